@@ -1,0 +1,79 @@
+// The baker's scene IR: what the glTF importer and the rig produce and every later bake step
+// (mesh cleanup, classification, visibility, layouts, packaging) reads or refines.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "caustics/formats/package.h"
+
+namespace caustics::bake {
+
+// One triangle list with one material (a glTF primitive after triangulation).
+struct Geometry {
+  uint32_t material = 0;  // index into Scene::materials
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;  // empty: to be computed by mesh cleanup
+  std::vector<glm::vec2> uvs;      // empty or one per position
+  std::vector<uint32_t> indices;   // triangle list, a multiple of 3
+  // Filled by mesh cleanup:
+  bool closed = false;
+};
+
+struct Mesh {
+  std::string name;  // glTF mesh name, or "mesh <i>"
+  std::vector<Geometry> geometries;
+};
+
+struct Instance {
+  std::string name;  // the node's name, or "node <i>"
+  uint32_t mesh = 0;
+  glm::mat4 transform{1.0f};  // object -> world
+};
+
+struct Material {
+  std::string name;
+  formats::MaterialParams params;
+  // Filled by classification:
+  formats::MaterialClass cls = formats::MaterialClass::Diffuse;
+  uint32_t reasons = 0;
+};
+
+struct Light {
+  std::string name;
+  formats::LightType type = formats::LightType::Point;
+  glm::vec3 color{1.0f};
+  float intensity = 1.0f;
+  float range = 0.0f;
+  float innerConeAngle = 0.0f;
+  float outerConeAngle = 0.7853982f;
+  glm::vec3 position{0.0f};
+  glm::vec3 direction{0.0f, 0.0f, -1.0f};
+};
+
+struct Camera {
+  std::string name;
+  glm::mat4 transform{1.0f};  // camera -> world
+  float yfov = 0.8f;
+  float aspect = 0.0f;
+  float znear = 0.05f;
+  float zfar = 0.0f;
+};
+
+struct Scene {
+  std::filesystem::path gltfPath;
+  // Every file the scene was built from, the glTF first (for source identity and --depfile).
+  std::vector<std::filesystem::path> sourceFiles;
+  std::vector<Material> materials;
+  std::vector<Mesh> meshes;
+  std::vector<Instance> instances;
+  std::vector<Light> lights;
+  std::vector<Camera> cameras;
+  std::vector<std::string> warnings;  // human-readable, each naming its object
+};
+
+}  // namespace caustics::bake

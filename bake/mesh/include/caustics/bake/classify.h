@@ -1,0 +1,28 @@
+// Material classification: diffuse / specular / mixed (docs/materials.md has the thresholds).
+#pragma once
+
+#include "caustics/bake/scene.h"
+
+namespace caustics::bake {
+
+struct ClassifyThresholds {
+  // A lobe counts as specular (delta or near-delta) when roughness <= this.
+  float specularRoughness = 0.1f;
+  // metallic >= this: a conductor, no diffuse part.
+  float metal = 0.9f;
+  // transmission >= this: a dielectric whose diffuse part is gone.
+  float transmission = 0.9f;
+  // The diffuse part is negligible below this weight (1 - metallic)(1 - transmission).
+  float diffuseWeight = 0.1f;
+};
+
+// Decides formats::MaterialClass and the reason bits for one material from its factors; a
+// texture that can lower them adds kReasonTextureScaled (docs/materials.md, "Textures").
+// Throws std::invalid_argument (naming the material) for parameters outside glTF's ranges or
+// thresholds outside [0, 1].
+void classifyMaterial(Material& m, const ClassifyThresholds& t = {});
+// Every material of the scene. Throws BakeError naming the file and the material; validates all
+// materials before changing any.
+void classifyMaterials(Scene& scene, const ClassifyThresholds& t = {});
+
+}  // namespace caustics::bake

@@ -1,0 +1,78 @@
+#include "occluder_scene.h"
+
+#include <mutex>
+
+#include "caustics/bake/error.h"
+
+namespace caustics::bake::detail {
+
+// Embree reports errors through a C callback (possibly from its worker threads); we keep the first
+// one and turn it into a BakeError at the next check, never throwing through Embree's frames.
+struct OccluderScene::ErrorSink {
+  std::mutex mutex;
+  std::string message;
+  static void callback(void* user, RTCError code, const char* text) {
+    auto* sink = static_cast<ErrorSink*>(user);
+    std::lock_guard lock(sink->mutex);
+    if (sink->message.empty()) {
+      sink->message = "RTCError " + std::to_string(static_cast<int>(code)) + ": " +
+                      (text ? text : "(no message)");
+    }
+  }
+};
+
+OccluderScene::OccluderScene(const Scene& scene, const std::vector<WorldGeometry>& world,
+                             uint32_t threads)
+    : m_file(scene.gltfPath), m_errors(std::make_unique<ErrorSink>()) {
+  // Embree's BVH builder uses TBB; cap it at the caller's thread count like our own workers.
+  const std::string config = "threads=" + std::to_string(threads) + ",verbose=0";
+  m_device.reset(rtcNewDevice(config.c_str()));
+  if (!m_device) {
+    throw BakeError(m_file, "Embree",
+                    "rtcNewDevice(\"" + config + "\") failed: RTCError " +
+                        std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))));
+  }
+  rtcSetDeviceErrorFunction(m_device.get(), &ErrorSink::callback, m_errors.get());
+
+  m_scene.reset(rtcNewScene(m_device.get()));
+  check("rtcNewScene");
+  if (!m_scene) throw BakeError(m_file, "Embree", "rtcNewScene returned null");
+  // Robust traversal: watertight triangle tests and conservative box tests, so a shadow ray
+  // between two adjacent triangles cannot leak through their shared edge.
+  rtcSetSceneFlags(m_scene.get(), RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(m_scene.get(), RTC_BUILD_QUALITY_MEDIUM);
+
+  for (const WorldGeometry& wg : world) {
+    const Geometry& g = scene.meshes[scene.instances[wg.instance].mesh].geometries[wg.geometry];
+    if (g.indices.empty()) continue;
+    RTCGeometry geom = rtcNewGeometry(m_device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+    if (!geom) check("rtcNewGeometry");
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, wg.xyz.data(), 0,
+                               3 * sizeof(float), (wg.xyz.size() - 1) / 3);
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, g.indices.data(),
+                               0, 3 * sizeof(uint32_t), g.indices.size() / 3);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(m_scene.get(), geom);
+    rtcReleaseGeometry(geom);
+    check("attaching a triangle mesh");
+  }
+  rtcCommitScene(m_scene.get());
+  check("rtcCommitScene");
+}
+
+OccluderScene::~OccluderScene() = default;
+
+void OccluderScene::check(const char* operation) const {
+  std::string message;
+  {
+    std::lock_guard lock(m_errors->mutex);
+    message = m_errors->message;
+  }
+  if (message.empty()) {
+    const RTCError code = rtcGetDeviceError(m_device.get());
+    if (code != RTC_ERROR_NONE) message = "RTCError " + std::to_string(static_cast<int>(code));
+  }
+  if (!message.empty()) throw BakeError(m_file, "Embree", std::string(operation) + ": " + message);
+}
+
+}  // namespace caustics::bake::detail

@@ -1,0 +1,62 @@
+// HDR images on the CPU: the render's layers, EXR and PNG output, tone mapping.
+// No Vulkan here: the runtime reads back GPU images into these.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace caustics::image {
+
+// A planar float image layer: `channels` floats per pixel, row 0 at the top.
+struct Layer {
+  std::string name;  // "" for the main RGB image; else e.g. "direct", "depth"
+  // Channel names in EXR order, e.g. {"R","G","B"}, {"Z"}, {"X","Y","Z"}.
+  std::vector<std::string> channelNames;
+  std::vector<float> pixels;  // width * height * channelNames.size(), interleaved
+
+  size_t channels() const { return channelNames.size(); }
+};
+
+struct Image {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  std::vector<Layer> layers;
+
+  // The layer named `name`; throws std::runtime_error naming it when absent.
+  const Layer& layer(const std::string& name) const;
+  Layer* find(const std::string& name);
+  const Layer* find(const std::string& name) const;
+};
+
+// A layer with `channelNames`, zero-filled.
+Layer makeLayer(const std::string& name, std::vector<std::string> channelNames, uint32_t width,
+                uint32_t height);
+
+// Writes every layer into one scanline EXR (half floats for colour, full floats for depth and
+// normals): the main layer's channels are R,G,B; layer L's channel C is "L.C". Atomic (temp +
+// rename); std::runtime_error naming the path on failure.
+void writeExr(const std::filesystem::path& path, const Image& image);
+
+// Reads an EXR written by writeExr (or any scanline/tiled EXR): channels grouped into layers by
+// their "layer." prefix. Throws std::runtime_error naming the file.
+Image readExr(const std::filesystem::path& path);
+
+struct ToneMap {
+  float exposure = 1.0f;  // linear scale before the curve
+};
+
+// ACES-fitted filmic curve (Narkowicz 2015) on exposure * x, then the sRGB transfer function;
+// NaN and negative inputs map to 0. Returns 8-bit sRGB.
+uint8_t toneMapChannel(float linear, const ToneMap& tm);
+
+// Tone-maps an RGB layer to an 8-bit sRGB PNG. Atomic; throws naming the path.
+void writePng(const std::filesystem::path& path, uint32_t width, uint32_t height, const Layer& rgb,
+              const ToneMap& tm = {});
+
+// Reads an 8-bit PNG (tests and tools). Throws naming the path.
+std::vector<uint8_t> readPng(const std::filesystem::path& path, uint32_t& width, uint32_t& height,
+                             int& channels);
+
+}  // namespace caustics::image

@@ -1,0 +1,372 @@
+// computeVisibility on analytic scenes: culling, solid angles, robustness, determinism.
+#include "caustics/bake/visibility.h"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "caustics/bake/error.h"
+#include "test_scenes.h"
+
+namespace caustics::bake {
+namespace {
+
+using formats::CullReason;
+using test::addInstance;
+using test::addMaterial;
+using test::addMesh;
+using test::addRect;
+using test::MaterialClass;
+
+constexpr double kPi = std::numbers::pi;
+
+// A mirror facing +z at the origin, a point light on its axis at z = 4, and optionally a large
+// diffuse wall between them at z = 2.
+Scene mirrorAndLight(bool wall) {
+  Scene s;
+  s.gltfPath = "mirror.gltf";
+  const uint32_t mirror = addMaterial(s, "mirror", MaterialClass::Specular);
+  const uint32_t paint = addMaterial(s, "paint", MaterialClass::Diffuse);
+  addRect(s, "mirror", mirror, {0, 0, 0}, {0, 0, 1}, 1.0f, 1.0f);
+  if (wall) addRect(s, "wall", paint, {0, 0, 2}, {0, 0, 1}, 10.0f, 10.0f);
+  s.lights.push_back(test::pointLight("key", {0, 0, 4}));
+  return s;
+}
+
+TEST(Visibility, LightBehindWallIsCulledNoSpecularVisible) {
+  const VisibilityResult open = computeVisibility(mirrorAndLight(false));
+  ASSERT_EQ(open.lights.size(), 1u);
+  EXPECT_EQ(open.lights[0].cull, CullReason::None);  // control: without the wall it is kept
+
+  const VisibilityResult walled = computeVisibility(mirrorAndLight(true));
+  ASSERT_EQ(walled.specularInstances.size(), 1u);
+  EXPECT_EQ(walled.specularInstances[0].instance, 0u);
+  EXPECT_EQ(walled.lights[0].cull, CullReason::NoSpecularVisible);
+  EXPECT_TRUE(walled.lights[0].visibleInstances.empty());
+  EXPECT_TRUE(walled.lights[0].samples.empty());
+  EXPECT_EQ(walled.lights[0].specularFluxShare, 0.0f);
+}
+
+TEST(Visibility, GlassSphereIsKeptWithItsSolidAngle) {
+  Scene s;
+  const uint32_t paint = addMaterial(s, "paint", MaterialClass::Diffuse);
+  const uint32_t glass = addMaterial(s, "glass", MaterialClass::Specular);
+  addRect(s, "floor", paint, {0, -2, 0}, {0, 1, 0}, 10.0f, 10.0f);
+  addInstance(s, "ball", addMesh(s, "ball", test::sphereGeometry(glass, 1.0f)));
+  s.lights.push_back(test::pointLight("key", {0, 0, 5}));
+  const VisibilityResult v = computeVisibility(s);
+  ASSERT_EQ(v.specularInstances.size(), 1u);
+  EXPECT_EQ(v.specularInstances[0].instance, 1u);
+  EXPECT_EQ(v.specularInstances[0].cls, MaterialClass::Specular);
+  EXPECT_NEAR(v.specularInstances[0].boundsMax.y, 1.0f, 1e-6f);
+  EXPECT_NEAR(v.specularInstances[0].area, 4.0 * kPi, 4.0 * kPi * 0.01);  // tessellated sphere
+  const LightVisibility& lv = v.lights[0];
+  EXPECT_EQ(lv.cull, CullReason::None);
+  ASSERT_EQ(lv.visibleInstances.size(), 1u);
+  EXPECT_EQ(lv.visibleInstances[0], 0u);
+  // Only the cap facing the light is lit: the sphere subtends 2 pi (1 - sqrt(1 - R^2/d^2)).
+  const double omega = 2.0 * kPi * (1.0 - std::sqrt(1.0 - 1.0 / 25.0));
+  EXPECT_NEAR(lv.specularFluxShare, omega / (4.0 * kPi), 0.03 * omega / (4.0 * kPi));
+  for (const VisibleSample& sample : lv.samples) {
+    ASSERT_GT(sample.position.z, 0.0f) << "a sample on the far side of the sphere is lit";
+  }
+}
+
+TEST(Visibility, NoSpecularMaterialCullsEveryLight) {
+  Scene s;
+  const uint32_t paint = addMaterial(s, "paint", MaterialClass::Diffuse);
+  addRect(s, "floor", paint, {0, 0, 0}, {0, 1, 0}, 10.0f, 10.0f);
+  s.lights.push_back(test::pointLight("a", {0, 1, 0}));
+  s.lights.push_back(test::directionalLight("sun", {0, -1, 0}));
+  s.lights.push_back(test::pointLight("dark", {0, 1, 0}, 0.0f));
+  const VisibilityResult v = computeVisibility(s);
+  EXPECT_TRUE(v.specularInstances.empty());
+  ASSERT_EQ(v.lights.size(), 3u);
+  EXPECT_EQ(v.lights[0].cull, CullReason::NoSpecularInScene);
+  EXPECT_EQ(v.lights[1].cull, CullReason::NoSpecularInScene);
+  EXPECT_EQ(v.lights[2].cull, CullReason::ZeroIntensity);  // the light's own reason comes first
+}
+
+TEST(Visibility, ZeroIntensityOrBlackColourIsCulled) {
+  Scene s = mirrorAndLight(false);
+  s.lights[0].intensity = 0.0f;
+  s.lights.push_back(test::pointLight("black", {0, 0, 4}));
+  s.lights.back().color = glm::vec3(0.0f);
+  s.lights.push_back(test::pointLight("blue", {0, 0, 4}));
+  s.lights.back().color = glm::vec3(0.0f, 0.0f, 1.0f);
+  const VisibilityResult v = computeVisibility(s);
+  EXPECT_EQ(v.lights[0].cull, CullReason::ZeroIntensity);
+  EXPECT_EQ(v.lights[1].cull, CullReason::ZeroIntensity);
+  EXPECT_EQ(v.lights[2].cull, CullReason::None);  // one channel suffices
+}
+
+TEST(Visibility, SpotPointingAwayFromTheMirrorIsCulled) {
+  Scene s = mirrorAndLight(false);
+  s.lights.clear();
+  s.lights.push_back(test::spotLight("away", {0, 0, 4}, {0, 0, 1}, 0.5f));
+  s.lights.push_back(test::spotLight("toward", {0, 0, 4}, {0, 0, -1}, 0.5f));
+  // The mirror (half-size 0.5 at distance 4, ~7 degrees) is outside a narrow cone aimed beside it.
+  s.lights.push_back(test::spotLight("beside", {0, 0, 4}, {1, 0, -1}, 0.3f));
+  const VisibilityResult v = computeVisibility(s);
+  EXPECT_EQ(v.lights[0].cull, CullReason::NoSpecularVisible);
+  EXPECT_EQ(v.lights[1].cull, CullReason::None);
+  EXPECT_EQ(v.lights[2].cull, CullReason::NoSpecularVisible);
+}
+
+TEST(Visibility, RangeLimitsPointLights) {
+  Scene s = mirrorAndLight(false);
+  s.lights[0].range = 3.9f;  // the mirror's nearest point is 4 away
+  EXPECT_EQ(computeVisibility(s).lights[0].cull, CullReason::NoSpecularVisible);
+  s.lights[0].range = 4.5f;
+  EXPECT_EQ(computeVisibility(s).lights[0].cull, CullReason::None);
+}
+
+TEST(Visibility, ClosedMirrorSphereAroundAPointLightTakesAllItsFlux) {
+  Scene s;
+  const uint32_t mirror = addMaterial(s, "mirror", MaterialClass::Specular);
+  addInstance(s, "shell", addMesh(s, "shell", test::sphereGeometry(mirror, 2.0f)),
+              glm::translate(glm::mat4(1.0f), glm::vec3(1, 2, 3)));
+  s.lights.push_back(test::pointLight("inside", {1.3f, 2.2f, 2.9f}));
+  const VisibilityResult v = computeVisibility(s);
+  EXPECT_EQ(v.lights[0].cull, CullReason::None);
+  EXPECT_NEAR(v.lights[0].specularFluxShare, 1.0f, 0.02f);
+}
+
+TEST(Visibility, DiscSolidAngleMatchesTheAnalyticValue) {
+  Scene s;
+  const uint32_t mirror = addMaterial(s, "mirror", MaterialClass::Specular);
+  addInstance(s, "disc", addMesh(s, "disc", test::discGeometry(mirror, 0.5f)));
+  const double d = 2.0, r = 0.5;
+  s.lights.push_back(test::pointLight("onAxis", {0, 0, static_cast<float>(d)}));
+  const VisibilityResult v = computeVisibility(s);
+  const double omega = 2.0 * kPi * (1.0 - d / std::sqrt(d * d + r * r));
+  const double expected = omega / (4.0 * kPi);
+  EXPECT_NEAR(v.lights[0].specularFluxShare, expected, 0.03 * expected);
+  // The weights are the solid angles themselves.
+  double sum = 0.0;
+  for (const VisibleSample& sample : v.lights[0].samples)
+    sum += static_cast<double>(sample.weight);
+  EXPECT_NEAR(sum, omega, 0.03 * omega);
+}
+
+TEST(Visibility, SpotShareUsesTheFalloffWeightedCone) {
+  // A mirror that fills the whole cone (radius tan 0.6 = 0.68 at distance 1) takes all the flux,
+  // whatever the falloff; one that fills the inner cone only (radius tan 0.3 = 0.31) takes the
+  // falloff-weighted inner share: (1 - cos 0.3) / ((1 - cos 0.3) + (cos 0.3 - cos 0.6) / 3).
+  for (const bool inner : {false, true}) {
+    Scene s;
+    const uint32_t mirror = addMaterial(s, "mirror", MaterialClass::Specular);
+    if (inner) {
+      addInstance(s, "disc", addMesh(s, "disc", test::discGeometry(mirror, std::tan(0.3f))),
+                  glm::rotate(glm::mat4(1.0f), glm::radians(-90.0f), glm::vec3(1, 0, 0)));
+    } else {
+      addRect(s, "floor", mirror, {0, 0, 0}, {0, 1, 0}, 4.0f, 4.0f);
+    }
+    s.lights.push_back(test::spotLight("spot", {0, 1, 0}, {0, -1, 0}, 0.6f, 0.3f));
+    const VisibilityResult v = computeVisibility(s);
+    const double ci = std::cos(0.3), co = std::cos(0.6);
+    const double expected = inner ? (1.0 - ci) / ((1.0 - ci) + (ci - co) / 3.0) : 1.0;
+    EXPECT_NEAR(v.lights[0].specularFluxShare, expected, 0.02 * expected) << "inner " << inner;
+  }
+}
+
+TEST(Visibility, DirectionalShareIsProjectedAreaOverTheSceneShadow) {
+  Scene s;
+  const uint32_t mirror = addMaterial(s, "mirror", MaterialClass::Specular);
+  const uint32_t paint = addMaterial(s, "paint", MaterialClass::Diffuse);
+  addRect(s, "mirror", mirror, {0, 0, 0}, {0, 1, 0}, 1.0f, 1.0f);
+  addRect(s, "floor", paint, {0, -0.01f, 0}, {0, 1, 0}, 4.0f, 4.0f);
+  s.lights.push_back(test::directionalLight("sun", {0, -1, 0}));
+  const VisibilityResult v = computeVisibility(s);
+  EXPECT_EQ(v.lights[0].cull, CullReason::None);
+  // Under a vertical sun the mirror's projected area is 1 m^2, the scene box's shadow 16 m^2.
+  EXPECT_NEAR(v.lights[0].specularFluxShare, 1.0 / 16.0, 1e-4);
+  double sum = 0.0;
+  for (const VisibleSample& sample : v.lights[0].samples)
+    sum += static_cast<double>(sample.weight);
+  EXPECT_NEAR(sum, 1.0, 1e-4);
+}
+
+TEST(Visibility, EverySpecularInstanceIsSampledEvenWhenTiny) {
+  Scene s;
+  const uint32_t mirror = addMaterial(s, "mirror", MaterialClass::Specular);
+  addRect(s, "huge", mirror, {0, 0, 0}, {0, 1, 0}, 100.0f, 100.0f);
+  addRect(s, "tiny", mirror, {20, 1, 0}, {0, 1, 0}, 1e-3f, 1e-3f);  // 1e-10 of the area
+  s.lights.push_back(test::pointLight("key", {20, 2, 0}));
+  const VisibilityOptions o;  // 65536 samples: the tiny mirror's share would be 7e-6 of one
+  const VisibilityResult v = computeVisibility(s, o);
+  ASSERT_EQ(v.specularInstances.size(), 2u);
+  ASSERT_EQ(v.lights[0].visibleInstances.size(), 2u);
+  size_t onTiny = 0;
+  for (const VisibleSample& sample : v.lights[0].samples)
+    onTiny += sample.specularInstance == 1;
+  EXPECT_EQ(onTiny, o.minSamplesPerInstance);
+  // The tiny mirror shadows its patch of the huge one but its own solid angle is tiny; the sum
+  // stays the huge mirror's (a plane seen from 2 m: half the sphere minus the far part).
+  EXPECT_GT(v.lights[0].specularFluxShare, 0.4f);
+}
+
+TEST(Visibility, ClassAndBoundsComeFromSpecularGeometryOnly) {
+  Scene s;
+  const uint32_t paint = addMaterial(s, "paint", MaterialClass::Diffuse);
+  const uint32_t lacquer = addMaterial(s, "lacquer", MaterialClass::Mixed);
+  const uint32_t chrome = addMaterial(s, "chrome", MaterialClass::Specular);
+  Mesh m;
+  m.name = "car";
+  m.geometries.push_back(test::gridGeometry(paint));
+  m.geometries.push_back(test::gridGeometry(lacquer));
+  for (glm::vec3& p : m.geometries.back().positions)
+    p += glm::vec3(0, 0, 1);
+  s.meshes.push_back(m);
+  addInstance(s, "mixedOnly", 0);
+  m.geometries.push_back(test::gridGeometry(chrome));
+  for (glm::vec3& p : m.geometries.back().positions)
+    p += glm::vec3(0, 0, 2);
+  s.meshes.push_back(m);
+  addInstance(s, "withChrome", 1);
+  addInstance(s, "diffuseOnly", addMesh(s, "wall", test::gridGeometry(paint)));
+  s.lights.push_back(test::pointLight("key", {0, 0, 5}));
+  const VisibilityResult v = computeVisibility(s);
+  ASSERT_EQ(v.specularInstances.size(), 2u);
+  EXPECT_EQ(v.specularInstances[0].cls, MaterialClass::Mixed);
+  EXPECT_EQ(v.specularInstances[1].cls, MaterialClass::Specular);
+  EXPECT_FLOAT_EQ(v.specularInstances[0].boundsMin.z, 1.0f);  // not the diffuse grid at z = 0
+  EXPECT_FLOAT_EQ(v.specularInstances[1].boundsMax.z, 2.0f);
+  EXPECT_NEAR(v.specularInstances[1].area, 2.0f, 1e-6f);
+}
+
+// A scene with every kind of decision, transformed by x -> offset + scale * x.
+Scene robustnessScene(float scale, glm::vec3 offset) {
+  Scene s;
+  const uint32_t paint = addMaterial(s, "paint", MaterialClass::Diffuse);
+  const uint32_t mirror = addMaterial(s, "mirror", MaterialClass::Specular);
+  const uint32_t glass = addMaterial(s, "glass", MaterialClass::Specular);
+  addRect(s, "floor", paint, {0, 0, 0}, {0, 1, 0}, 20.0f, 20.0f);
+  addRect(s, "mirrorOnFloor", mirror, {0, 0, 0}, {0, 1, 0}, 1.0f, 1.0f);  // coplanar
+  addRect(s, "wall", paint, {3, 0, 0}, {1, 0, 0}, 4.0f, 4.0f);
+  addInstance(s, "ballOnFloor", addMesh(s, "ball", test::sphereGeometry(glass, 0.5f, 16, 32)),
+              glm::translate(glm::mat4(1.0f), glm::vec3(-3, 0.5f, 0)));
+  s.lights.push_back(test::pointLight("above", {0, 3, 0}));
+  s.lights.push_back(test::pointLight("behindWall", {6, 0.5f, 0}));
+  s.lights.push_back(test::spotLight("upward", {0, 3, 0}, {0, 1, 0}, 0.5f));
+  s.lights.push_back(test::directionalLight("sun", {0.2f, -1, 0.1f}));
+  s.lights.push_back(test::pointLight("nearBall", {-3, 0.5f, 3}));
+  s.lights.push_back(test::spotLight("grazing", {-1.5f, 0.25f, 0}, {1, 0, 0}, 0.2f));
+  const glm::mat4 t =
+      glm::translate(glm::mat4(1.0f), offset) * glm::scale(glm::mat4(1.0f), glm::vec3(scale));
+  for (Instance& i : s.instances)
+    i.transform = t * i.transform;
+  for (Light& l : s.lights) {
+    l.position = glm::vec3(t * glm::vec4(l.position, 1.0f));
+    l.range *= scale;
+  }
+  return s;
+}
+
+TEST(Visibility, RobustOffsetsGiveTheSameDecisionsAtAnyScaleAndOffset) {
+  const VisibilityResult base = computeVisibility(robustnessScene(1.0f, glm::vec3(0.0f)));
+  // The expected decisions, so a scale-independent wrong answer fails too.
+  const CullReason expected[] = {CullReason::None,
+                                 CullReason::NoSpecularVisible,
+                                 CullReason::NoSpecularVisible,
+                                 CullReason::None,
+                                 CullReason::None,
+                                 CullReason::None};
+  ASSERT_EQ(base.lights.size(), std::size(expected));
+  for (size_t l = 0; l < base.lights.size(); ++l) {
+    EXPECT_EQ(base.lights[l].cull, expected[l]) << "light " << l;
+  }
+  EXPECT_EQ(base.lights[0].visibleInstances, (std::vector<uint32_t>{0, 1}));
+  EXPECT_EQ(base.lights[4].visibleInstances, (std::vector<uint32_t>{0, 1}));
+  // The grazing spot, 0.25 above the floor, lights the mirror lying on it at ~10 degrees.
+  EXPECT_EQ(base.lights[5].visibleInstances, (std::vector<uint32_t>{0}));
+
+  struct Variant {
+    float scale;
+    glm::vec3 offset;
+  };
+  for (const Variant& variant : {Variant{1e-3f, glm::vec3(0.0f)}, Variant{1e4f, glm::vec3(0.0f)},
+                                 Variant{1.0f, glm::vec3(1e5f, 1e5f, 1e5f)}}) {
+    const VisibilityResult v = computeVisibility(robustnessScene(variant.scale, variant.offset));
+    for (size_t l = 0; l < base.lights.size(); ++l) {
+      SCOPED_TRACE("scale " + std::to_string(variant.scale) + ", offset " +
+                   std::to_string(variant.offset.x) + ", light " + std::to_string(l));
+      EXPECT_EQ(v.lights[l].cull, base.lights[l].cull);
+      EXPECT_EQ(v.lights[l].visibleInstances, base.lights[l].visibleInstances);
+      // Solid angles and projected-area ratios are scale invariant.
+      // (3%: at 1e5 the ball's float vertices are quantized to 1/128, ~1% of its radius.)
+      EXPECT_NEAR(v.lights[l].specularFluxShare, base.lights[l].specularFluxShare,
+                  0.03 * static_cast<double>(base.lights[l].specularFluxShare) + 1e-7);
+    }
+  }
+}
+
+TEST(Visibility, DeterministicForAnyThreadCount) {
+  Scene s = robustnessScene(1.0f, glm::vec3(0.0f));
+  VisibilityOptions o;
+  o.samples = 20000;  // several chunks per light
+  o.threads = 1;
+  const VisibilityResult one = computeVisibility(s, o);
+  o.threads = 2;
+  const VisibilityResult two = computeVisibility(s, o);
+  o.threads = 5;
+  const VisibilityResult five = computeVisibility(s, o);
+  for (const VisibilityResult* other : {&two, &five}) {
+    ASSERT_EQ(other->lights.size(), one.lights.size());
+    for (size_t l = 0; l < one.lights.size(); ++l) {
+      const LightVisibility& a = one.lights[l];
+      const LightVisibility& b = other->lights[l];
+      EXPECT_EQ(a.cull, b.cull);
+      EXPECT_EQ(a.specularFluxShare, b.specularFluxShare);  // bitwise
+      EXPECT_EQ(a.visibleInstances, b.visibleInstances);
+      ASSERT_EQ(a.samples.size(), b.samples.size());
+      for (size_t i = 0; i < a.samples.size(); ++i) {
+        ASSERT_EQ(a.samples[i].position, b.samples[i].position);
+        ASSERT_EQ(a.samples[i].weight, b.samples[i].weight);
+        ASSERT_EQ(a.samples[i].specularInstance, b.samples[i].specularInstance);
+      }
+    }
+  }
+  // A different seed moves the samples (the seed is actually used).
+  o.seed = 7;
+  const VisibilityResult reseeded = computeVisibility(s, o);
+  ASSERT_FALSE(reseeded.lights[0].samples.empty());
+  EXPECT_NE(reseeded.lights[0].samples[0].position, one.lights[0].samples[0].position);
+}
+
+TEST(Visibility, MalformedInputNamesTheObject) {
+  Scene s = mirrorAndLight(false);
+  s.meshes[0].geometries[0].indices[4] = 99;
+  try {
+    computeVisibility(s);
+    FAIL() << "an out-of-range index was accepted";
+  } catch (const BakeError& e) {
+    EXPECT_NE(std::string(e.what()).find("mirror.gltf: mesh 'mirror_mesh' (0) geometry 0"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("99"), std::string::npos) << e.what();
+  }
+  s = mirrorAndLight(false);
+  s.lights[0].intensity = -1.0f;
+  try {
+    computeVisibility(s);
+    FAIL() << "a negative intensity was accepted";
+  } catch (const BakeError& e) {
+    EXPECT_NE(std::string(e.what()).find("light 'key' (0)"), std::string::npos) << e.what();
+  }
+  s = mirrorAndLight(false);
+  s.lights[0] = test::spotLight("wide", {0, 0, 4}, {0, 0, -1}, 2.0f);
+  EXPECT_THROW(computeVisibility(s), BakeError);
+  s = mirrorAndLight(false);
+  s.instances[0].transform[0][0] = std::nanf("");
+  EXPECT_THROW(computeVisibility(s), BakeError);
+  s = mirrorAndLight(false);
+  VisibilityOptions o;
+  o.samples = 0;
+  EXPECT_THROW(computeVisibility(s, o), BakeError);
+}
+
+}  // namespace
+}  // namespace caustics::bake

@@ -1,0 +1,283 @@
+// Encoding and decoding of well-formed packages: round trips, determinism, the container layout,
+// enum names and the hashes.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstring>
+#include <set>
+#include <string>
+
+#include "caustics/formats/package_io.h"
+#include "package_test_util.h"
+
+namespace caustics::formats {
+namespace {
+
+using testing::findSection;
+using testing::getU32;
+using testing::getU64;
+using testing::makeEmptyPackage;
+using testing::makeRichPackage;
+
+// A tripwire for fields added to package.h without a codec (several people edit that header).
+// When one fires: serialize the new field in formats/src/package_writer.cpp and
+// package_reader.cpp (with its validation rule), document it in docs/package-format.md, bump
+// kFormatVersion, regenerate tests/formats/corpus/, then update the size here. Sizes are those of
+// libstdc++ on x86-64 (std::string is 32 bytes, std::vector 24).
+#if defined(__GLIBCXX__) && defined(__x86_64__)
+#define CAUSTICS_RECORD_SIZE(T, n) \
+  static_assert(sizeof(T) == (n), #T " changed: update the package codec (see above)")
+CAUSTICS_RECORD_SIZE(MaterialParams, 104);
+CAUSTICS_RECORD_SIZE(MaterialRecord, 144);
+CAUSTICS_RECORD_SIZE(LightRecord, 104);
+CAUSTICS_RECORD_SIZE(TextureArrayRecord, 8);
+CAUSTICS_RECORD_SIZE(LightViewRecord, 184);
+CAUSTICS_RECORD_SIZE(SpecularInstanceRecord, 32);
+CAUSTICS_RECORD_SIZE(InstanceRecord, 104);
+CAUSTICS_RECORD_SIZE(AsInstanceRecord, 64);
+CAUSTICS_RECORD_SIZE(GeometryRecord, 48);
+CAUSTICS_RECORD_SIZE(MeshRecord, 56);
+CAUSTICS_RECORD_SIZE(Vertex, 32);
+CAUSTICS_RECORD_SIZE(CameraRecord, 112);
+CAUSTICS_RECORD_SIZE(SourceFile, 48);
+CAUSTICS_RECORD_SIZE(SourceIdentity, 96);
+CAUSTICS_RECORD_SIZE(Package, 360);
+#undef CAUSTICS_RECORD_SIZE
+#endif
+
+// Field-by-field comparison with a message per differing record (operator== alone would only say
+// "the packages differ").
+void expectSamePackage(const Package& a, const Package& b) {
+  EXPECT_EQ(a.source, b.source);
+  ASSERT_EQ(a.materials.size(), b.materials.size());
+  for (size_t i = 0; i < a.materials.size(); ++i) {
+    EXPECT_EQ(a.materials[i].name, b.materials[i].name) << "material " << i;
+    EXPECT_EQ(a.materials[i].cls, b.materials[i].cls) << "material " << i;
+    EXPECT_EQ(a.materials[i].reasons, b.materials[i].reasons) << "material " << i;
+    EXPECT_EQ(a.materials[i].params, b.materials[i].params) << "material " << i;
+  }
+  ASSERT_EQ(a.lights.size(), b.lights.size());
+  for (size_t i = 0; i < a.lights.size(); ++i)
+    EXPECT_EQ(a.lights[i], b.lights[i]) << "light " << i;
+  EXPECT_EQ(a.textureArrays, b.textureArrays);
+  ASSERT_EQ(a.lightViews.size(), b.lightViews.size());
+  for (size_t i = 0; i < a.lightViews.size(); ++i)
+    EXPECT_EQ(a.lightViews[i], b.lightViews[i]) << "light view " << i;
+  EXPECT_EQ(a.specularInstances, b.specularInstances);
+  EXPECT_EQ(a.instances, b.instances);
+  ASSERT_EQ(a.asInstances.size(), b.asInstances.size());
+  for (size_t i = 0; i < a.asInstances.size(); ++i) {
+    const AsInstanceRecord& x = a.asInstances[i];
+    const AsInstanceRecord& y = b.asInstances[i];
+    EXPECT_EQ(0, std::memcmp(x.transform, y.transform, sizeof x.transform)) << "AS instance " << i;
+    EXPECT_EQ(x.instanceCustomIndex, y.instanceCustomIndex) << "AS instance " << i;
+    EXPECT_EQ(x.mask, y.mask) << "AS instance " << i;
+    EXPECT_EQ(x.instanceShaderBindingTableRecordOffset, y.instanceShaderBindingTableRecordOffset)
+        << "AS instance " << i;
+    EXPECT_EQ(x.flags, y.flags) << "AS instance " << i;
+    EXPECT_EQ(x.accelerationStructureReference, y.accelerationStructureReference)
+        << "AS instance " << i;
+  }
+  ASSERT_EQ(a.meshes.size(), b.meshes.size());
+  for (size_t i = 0; i < a.meshes.size(); ++i)
+    EXPECT_EQ(a.meshes[i], b.meshes[i]) << "mesh " << i;
+  EXPECT_EQ(a.vertices, b.vertices);
+  EXPECT_EQ(a.indices, b.indices);
+  EXPECT_EQ(a.cameras, b.cameras);
+  EXPECT_TRUE(a == b) << "operator== disagrees with the field-by-field comparison";
+}
+
+TEST(PackageRoundTrip, RichPackageSurvivesFieldByField) {
+  const Package pkg = makeRichPackage();
+  // The sample must really exercise every section and every enum value.
+  EXPECT_FALSE(pkg.source.files.empty());
+  EXPECT_FALSE(pkg.materials.empty());
+  EXPECT_FALSE(pkg.lights.empty());
+  EXPECT_FALSE(pkg.textureArrays.empty());
+  EXPECT_FALSE(pkg.lightViews.empty());
+  EXPECT_FALSE(pkg.specularInstances.empty());
+  EXPECT_FALSE(pkg.instances.empty());
+  EXPECT_FALSE(pkg.asInstances.empty());
+  EXPECT_FALSE(pkg.meshes.empty());
+  EXPECT_FALSE(pkg.vertices.empty());
+  EXPECT_FALSE(pkg.indices.empty());
+  EXPECT_FALSE(pkg.cameras.empty());
+  std::set<int> classes, lightTypes, cullReasons, projections;
+  for (const MaterialRecord& m : pkg.materials)
+    classes.insert(int(m.cls));
+  for (const SpecularInstanceRecord& s : pkg.specularInstances)
+    classes.insert(int(s.cls));
+  for (const LightRecord& l : pkg.lights)
+    lightTypes.insert(int(l.type));
+  for (const LightRecord& l : pkg.lights)
+    cullReasons.insert(int(l.cullReason));
+  for (const LightViewRecord& v : pkg.lightViews)
+    projections.insert(int(v.projection));
+  EXPECT_EQ(classes.size(), 3u);
+  EXPECT_EQ(lightTypes.size(), 3u);
+  EXPECT_EQ(cullReasons.size(), 4u);
+  EXPECT_EQ(projections.size(), 2u);
+  uint32_t allReasons = 0;
+  for (const MaterialRecord& m : pkg.materials)
+    allReasons |= m.reasons;
+  EXPECT_EQ(allReasons, kAllMaterialReasons) << "every MaterialReason bit";
+
+  const std::vector<uint8_t> bytes = encodePackage(pkg);
+  const Package back = decodePackage(bytes, "rich.cbk");
+  expectSamePackage(pkg, back);
+}
+
+TEST(PackageRoundTrip, EmptyPackageStillHasEverySection) {
+  const Package pkg = makeEmptyPackage();
+  const std::vector<uint8_t> bytes = encodePackage(pkg);
+  for (SectionType type : kSectionTypes) {
+    const testing::SectionSpan s = findSection(bytes, type);
+    if (type == SectionType::SourceIdentity) {
+      // empty path (4), file count (4), combined hash (8), empty baker version (4)
+      EXPECT_EQ(s.size, 20u);
+    } else {
+      EXPECT_EQ(s.size, 4u) << toString(type) << ": just the count";
+      EXPECT_EQ(getU32(bytes, s.offset), 0u) << toString(type);
+    }
+  }
+  expectSamePackage(pkg, decodePackage(bytes));
+}
+
+TEST(PackageRoundTrip, FloatsAreBitExact) {
+  Package pkg = makeRichPackage();
+  const float denormal = std::bit_cast<float>(0x00000001u);
+  pkg.vertices[0].position = {-0.0f, denormal, -denormal};
+  pkg.vertices[0].uv = {123456.789f, -1e-30f};
+  const Package back = decodePackage(encodePackage(pkg));
+  for (size_t k = 0; k < 3; ++k)
+    EXPECT_EQ(std::bit_cast<uint32_t>(back.vertices[0].position[k]),
+              std::bit_cast<uint32_t>(pkg.vertices[0].position[k]));
+  EXPECT_EQ(std::bit_cast<uint32_t>(back.vertices[0].uv[1]), std::bit_cast<uint32_t>(-1e-30f));
+}
+
+TEST(PackageEncode, IsDeterministic) {
+  const Package pkg = makeRichPackage();
+  const std::vector<uint8_t> a = encodePackage(pkg);
+  const std::vector<uint8_t> b = encodePackage(makeRichPackage());
+  EXPECT_EQ(a, b);
+  // Canonical: decoding and re-encoding gives the same bytes.
+  EXPECT_EQ(encodePackage(decodePackage(a)), a);
+}
+
+TEST(PackageEncode, HeaderAndTableFollowTheDocumentedLayout) {
+  const std::vector<uint8_t> bytes = encodePackage(makeRichPackage());
+  ASSERT_GE(bytes.size(), kHeaderBytes + kSectionTypes.size() * kSectionEntryBytes);
+  EXPECT_EQ(0, std::memcmp(bytes.data(), kMagic.data(), kMagic.size()));
+  EXPECT_EQ(getU32(bytes, 8), kFormatVersion);
+  EXPECT_EQ(getU32(bytes, 12), kSectionTypes.size());
+  EXPECT_EQ(getU64(bytes, 16), bytes.size());
+  const uint64_t tableBytes = kSectionTypes.size() * kSectionEntryBytes;
+  EXPECT_EQ(getU64(bytes, 24),
+            hashBytes(std::span<const uint8_t>(bytes).subspan(kHeaderBytes, tableBytes)));
+
+  uint64_t expectedOffset = kHeaderBytes + tableBytes;
+  for (size_t i = 0; i < kSectionTypes.size(); ++i) {
+    const uint64_t entry = kHeaderBytes + i * kSectionEntryBytes;
+    EXPECT_EQ(getU32(bytes, entry), static_cast<uint32_t>(kSectionTypes[i])) << "entry " << i;
+    EXPECT_EQ(getU32(bytes, entry + 4), 0u) << "reserved, entry " << i;
+    const uint64_t offset = getU64(bytes, entry + 8);
+    const uint64_t size = getU64(bytes, entry + 16);
+    EXPECT_EQ(offset % 8, 0u) << toString(kSectionTypes[i]);
+    expectedOffset = (expectedOffset + 7) / 8 * 8;
+    EXPECT_EQ(offset, expectedOffset) << toString(kSectionTypes[i]);
+    EXPECT_EQ(getU64(bytes, entry + 24),
+              hashBytes(std::span<const uint8_t>(bytes).subspan(offset, size)))
+        << toString(kSectionTypes[i]);
+    expectedOffset = offset + size;
+  }
+  EXPECT_EQ(expectedOffset, bytes.size()) << "the last section ends the file";
+}
+
+TEST(PackageEncode, IndicesAreLittleEndianU32s) {
+  Package pkg = makeRichPackage();
+  pkg.indices[0] = 0;  // still valid
+  const std::vector<uint8_t> bytes = encodePackage(pkg);
+  const testing::SectionSpan s = findSection(bytes, SectionType::Indices);
+  ASSERT_EQ(s.size, 4 + 4 * pkg.indices.size());
+  EXPECT_EQ(getU32(bytes, s.offset), pkg.indices.size());
+  for (size_t i = 0; i < pkg.indices.size(); ++i) {
+    const uint64_t at = s.offset + 4 + 4 * i;
+    EXPECT_EQ(bytes[at] | bytes[at + 1] << 8 | bytes[at + 2] << 16 | uint32_t(bytes[at + 3]) << 24,
+              pkg.indices[i]);
+  }
+}
+
+TEST(PackageEncode, StringLimitIsEnforcedBothWays) {
+  Package pkg = makeRichPackage();
+  pkg.materials[0].name.assign(kMaxStringBytes, 'x');
+  EXPECT_EQ(decodePackage(encodePackage(pkg)).materials[0].name.size(), kMaxStringBytes);
+  pkg.materials[0].name.push_back('y');
+  try {
+    encodePackage(pkg);
+    FAIL() << "a " << pkg.materials[0].name.size() << "-byte name was encoded";
+  } catch (const std::length_error& e) {
+    EXPECT_NE(std::string(e.what()).find("material 0 name"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PackageEnums, ToStringNamesEveryValue) {
+  std::set<std::string> sections;
+  for (SectionType t : kSectionTypes)
+    sections.insert(toString(t));
+  EXPECT_EQ(sections.size(), kSectionTypes.size());
+  EXPECT_EQ(sections.count("unknown"), 0u);
+  EXPECT_STREQ(toString(SectionType::Lights), "lights");
+  EXPECT_STREQ(toString(static_cast<SectionType>(99)), "unknown");
+
+  EXPECT_STREQ(toString(MaterialClass::Diffuse), "diffuse");
+  EXPECT_STREQ(toString(MaterialClass::Specular), "specular");
+  EXPECT_STREQ(toString(MaterialClass::Mixed), "mixed");
+  EXPECT_STREQ(toString(static_cast<MaterialClass>(3)), "unknown");
+  EXPECT_STREQ(toString(LightType::Point), "point");
+  EXPECT_STREQ(toString(LightType::Spot), "spot");
+  EXPECT_STREQ(toString(LightType::Directional), "directional");
+  EXPECT_STREQ(toString(static_cast<LightType>(3)), "unknown");
+  EXPECT_STREQ(toString(CullReason::None), "none");
+  EXPECT_STREQ(toString(CullReason::NoSpecularInScene), "no_specular_in_scene");
+  EXPECT_STREQ(toString(CullReason::NoSpecularVisible), "no_specular_visible");
+  EXPECT_STREQ(toString(CullReason::ZeroIntensity), "zero_intensity");
+  EXPECT_STREQ(toString(static_cast<CullReason>(4)), "unknown");
+  EXPECT_STREQ(toString(Projection::Perspective), "perspective");
+  EXPECT_STREQ(toString(Projection::Orthographic), "orthographic");
+  EXPECT_STREQ(toString(static_cast<Projection>(2)), "unknown");
+}
+
+TEST(PackageHash, IsXxh3WithSeed) {
+  // XXH3-64 of the empty input with seed 0 (the reference value from xxHash's test vectors).
+  EXPECT_EQ(hashBytes({}), 0x2D06800538D394C2ull);
+  const std::vector<uint8_t> data = {1, 2, 3};
+  EXPECT_NE(hashBytes(data), hashBytes(data, 1));
+  EXPECT_EQ(hashBytes(data, 7), hashBytes(data, 7));
+}
+
+TEST(PackageHash, CombinedSourceHashCoversPathSizeHashInOrder) {
+  const std::vector<SourceFile> files = {{"a.gltf", 10, 0x1111}, {"b.bin", 20, 0x2222}};
+  // The documented byte string: per file u32 path length, path, u64 size, u64 hash.
+  std::vector<uint8_t> expected;
+  auto put = [&](uint64_t v, int n) {
+    for (int i = 0; i < n; ++i)
+      expected.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  };
+  for (const SourceFile& f : files) {
+    put(f.path.size(), 4);
+    expected.insert(expected.end(), f.path.begin(), f.path.end());
+    put(f.size, 8);
+    put(f.hash, 8);
+  }
+  EXPECT_EQ(combinedSourceHash(files), hashBytes(expected));
+  EXPECT_NE(combinedSourceHash(files), combinedSourceHash({files[1], files[0]})) << "order";
+  std::vector<SourceFile> other = files;
+  other[1].size = 21;
+  EXPECT_NE(combinedSourceHash(files), combinedSourceHash(other)) << "size";
+  // The length prefix separates paths that concatenate to the same bytes.
+  EXPECT_NE(combinedSourceHash({{"ab", 0, 0}, {"c", 0, 0}}),
+            combinedSourceHash({{"a", 0, 0}, {"bc", 0, 0}}));
+}
+
+}  // namespace
+}  // namespace caustics::formats

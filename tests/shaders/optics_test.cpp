@@ -1,0 +1,169 @@
+// shaders/shared/optics.h on the CPU: the same functions the caustic passes run on the GPU.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "shared/optics.h"
+#include "shared/scene_types.h"  // its CAUSTICS_ASSERT_SIZE checks run at compile time
+
+namespace caustics::shader {
+namespace {
+
+TEST(Fresnel, NormalIncidenceAndTotalInternalReflection) {
+  // ((n1 - n2) / (n1 + n2))^2 = 0.04 for glass in air, from either side.
+  EXPECT_NEAR(fresnelDielectric(1.0f, 1.0f / 1.5f), 0.04f, 1e-6f);
+  EXPECT_NEAR(fresnelDielectric(1.0f, 1.5f), 0.04f, 1e-6f);
+  // Inside glass beyond the critical angle asin(1/1.5) = 41.8 degrees: total reflection.
+  EXPECT_EQ(fresnelDielectric(std::cos(0.8f), 1.5f), 1.0f);
+  EXPECT_LT(fresnelDielectric(std::cos(0.7f), 1.5f), 1.0f);
+  // Grazing incidence reflects everything; IOR 1 reflects nothing.
+  EXPECT_NEAR(fresnelDielectric(0.0f, 1.0f / 1.5f), 1.0f, 1e-6f);
+  EXPECT_NEAR(fresnelDielectric(0.5f, 1.0f), 0.0f, 1e-7f);
+  // Brewster's angle: the p-polarized part vanishes, so R = rs^2 / 2.
+  const float thetaB = std::atan(1.5f), cosI = std::cos(thetaB);
+  const float cosT = std::sqrt(1.0f - std::pow(std::sin(thetaB) / 1.5f, 2.0f));
+  const float rs = (cosI - 1.5f * cosT) / (cosI + 1.5f * cosT);
+  EXPECT_NEAR(fresnelDielectric(cosI, 1.0f / 1.5f), 0.5f * rs * rs, 1e-6f);
+}
+
+TEST(Refraction, SnellsLawAndTir) {
+  for (float theta = 0.0f; theta < 1.5f; theta += 0.1f) {
+    vec3 d(std::sin(theta), -std::cos(theta), 0.0f);
+    vec3 t = refractDirection(d, vec3(0, 1, 0), 1.0f / 1.33f);
+    EXPECT_NEAR(length(t), 1.0f, 1e-5f);
+    EXPECT_NEAR(std::sin(theta), 1.33f * t.x, 1e-5f) << theta;  // n1 sin1 = n2 sin2
+    EXPECT_LT(t.y, 0.0f);
+  }
+  vec3 inside(std::sin(1.0f), -std::cos(1.0f), 0.0f);  // 57 degrees inside water: TIR
+  EXPECT_EQ(refractDirection(inside, vec3(0, 1, 0), 1.33f), vec3(0.0f));
+  vec3 r = reflectDirection(normalize(vec3(1, -1, 0)), vec3(0, 1, 0));
+  EXPECT_NEAR(r.x, std::sqrt(0.5f), 1e-6f);
+  EXPECT_NEAR(r.y, std::sqrt(0.5f), 1e-6f);
+}
+
+TEST(SolidAngle, PlaneCellsSumToTheAnalyticPyramid) {
+  // A square of half-size a on the plane at distance 1 subtends 4 asin(a^2 / (1 + a^2)).
+  const float a = 1.2f;
+  const int n = 512;
+  const float cell = 2.0f * a / n;
+  double sum = 0.0;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      sum += static_cast<double>(
+          planeSolidAngle(vec2(-a + (x + 0.5f) * cell, -a + (y + 0.5f) * cell), vec2(cell)));
+  const double a2 = static_cast<double>(a * a);
+  const double expected = 4.0 * std::asin(a2 / (1.0 + a2));
+  EXPECT_NEAR(sum, expected, 1e-4 * expected);
+}
+
+// The caustic splat's units, end to end on the CPU: a point light above a Lambertian floor, seen
+// by a camera looking straight down. Flux leaves the light in light-map texels (I * texel solid
+// angle), lands on the floor, and is splatted into camera pixels. Each pixel's estimate must equal
+// the direct radiance of the same light (the plane-mirror test's CPU twin).
+TEST(CausticSplat, FluxSplatsReproduceDirectLight) {
+  const float h = 2.0f;          // light height above the floor
+  const vec3 intensity(10.0f);   // W/sr
+  const vec3 rho(0.5f);
+  const float camHeight = 3.0f;  // camera above the floor, looking down (-y)
+  const float tanHalf = 0.3f;    // camera: +-0.3 on its image plane at distance 1
+  const int pixels = 16;
+  const float pixelPlane = 2.0f * tanHalf / pixels;
+  std::vector<vec3> splat(pixels * pixels, vec3(0.0f));
+
+  // Light map: a perspective view straight down, +-0.5 on its plane at distance 1, fine texels.
+  const int texels = 4096;  // ~230 texel rays per pixel side: binning error < 0.5%
+  const float texelPlane = 1.0f / texels;
+  for (int ty = 0; ty < texels; ++ty)
+    for (int tx = 0; tx < texels; ++tx) {
+      vec2 p(-0.5f + (tx + 0.5f) * texelPlane, -0.5f + (ty + 0.5f) * texelPlane);
+      vec3 phi = intensity * planeSolidAngle(p, vec2(texelPlane));
+      vec3 hit(p.x * h, 0.0f, p.y * h);  // where the texel's ray meets the floor y = 0
+      // Project into the camera at (0, camHeight, 0).
+      vec2 img(hit.x / camHeight, hit.z / camHeight);
+      int px = static_cast<int>(std::floor((img.x + tanHalf) / pixelPlane));
+      int py = static_cast<int>(std::floor((img.y + tanHalf) / pixelPlane));
+      if (px < 0 || py < 0 || px >= pixels || py >= pixels) continue;
+      vec2 centre(-tanHalf + (px + 0.5f) * pixelPlane, -tanHalf + (py + 0.5f) * pixelPlane);
+      float omega = planeSolidAngle(centre, vec2(pixelPlane));
+      vec3 toCam = vec3(0, camHeight, 0) - hit;
+      float dist = length(toCam);
+      splat[py * pixels + px] += causticSplatRadiance(phi, rho, omega, dist, toCam.y / dist);
+    }
+  for (int py = 0; py < pixels; ++py)
+    for (int px = 0; px < pixels; ++px) {
+      // Direct light at the pixel centre's floor point.
+      vec2 c(-tanHalf + (px + 0.5f) * pixelPlane, -tanHalf + (py + 0.5f) * pixelPlane);
+      vec3 p(c.x * camHeight, 0.0f, c.y * camHeight);
+      vec3 toLight = vec3(0, h, 0) - p;
+      float d = length(toLight);
+      vec3 direct = lambertPointLight(rho, intensity, toLight.y / d, d);
+      EXPECT_NEAR(splat[py * pixels + px].x, direct.x, 0.01f * direct.x) << px << "," << py;
+    }
+}
+
+TEST(Ggx, VisibleNormalsFollowTheAnalyticCdf) {
+  // At normal incidence the VNDF is D(m) cos(theta_m), whose CDF in tan^2 is
+  // tan^2 / (alpha^2 + tan^2): half the samples have tan^2(theta_m) < alpha^2.
+  const float alpha = 0.3f;
+  int below = 0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    float u1 = uintToUnitFloat(pcgHash(2u * i));
+    float u2 = uintToUnitFloat(pcgHash(2u * i + 1u));
+    vec3 m = sampleGgxVndf(vec3(0, 0, 1), alpha, u1, u2);
+    ASSERT_NEAR(length(m), 1.0f, 1e-4f);
+    ASSERT_GE(m.z, 0.0f);
+    float tan2 = (1.0f - m.z * m.z) / (m.z * m.z);
+    below += tan2 < alpha * alpha;
+  }
+  EXPECT_NEAR(static_cast<double>(below) / n, 0.5, 0.01);
+  // A near-delta lobe returns the macro normal.
+  vec3 m = sampleGgxVndf(normalize(vec3(0.3f, 0.2f, 0.9f)), 1e-4f, 0.7f, 0.3f);
+  EXPECT_GT(m.z, 0.9999f);
+}
+
+TEST(Basis, OrthonormalForEveryDirection) {
+  for (int i = 0; i < 1000; ++i) {
+    float z = 2.0f * uintToUnitFloat(pcgHash(3u * i)) - 1.0f;
+    float phi = 6.2831853f * uintToUnitFloat(pcgHash(3u * i + 1u));
+    float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+    vec3 n(r * std::cos(phi), r * std::sin(phi), z);
+    Basis b = makeBasis(n);
+    EXPECT_NEAR(dot(b.t, b.b), 0.0f, 1e-5f);
+    EXPECT_NEAR(dot(b.t, n), 0.0f, 1e-5f);
+    EXPECT_NEAR(length(b.t), 1.0f, 1e-5f);
+    vec3 v(0.1f, -0.4f, 0.7f);
+    vec3 back = toWorld(b, toLocal(b, v));
+    EXPECT_NEAR(length(back - v), 0.0f, 1e-5f);
+  }
+  EXPECT_NEAR(makeBasis(vec3(0, 0, -1)).t.x, 1.0f, 1e-6f);
+}
+
+TEST(Light, SpotAndRangeWindows) {
+  const float ci = std::cos(0.3f), co = std::cos(0.5f);
+  EXPECT_EQ(spotFalloff(1.0f, ci, co), 1.0f);
+  EXPECT_EQ(spotFalloff(std::cos(0.6f), ci, co), 0.0f);
+  float mid = spotFalloff(std::cos(0.4f), ci, co);
+  EXPECT_GT(mid, 0.0f);
+  EXPECT_LT(mid, 1.0f);
+  EXPECT_EQ(rangeWindow(5.0f, 0.0f), 1.0f);
+  EXPECT_EQ(rangeWindow(5.0f, 4.0f), 0.0f);
+  EXPECT_NEAR(rangeWindow(2.0f, 4.0f), 1.0f - 1.0f / 16.0f, 1e-6f);
+}
+
+TEST(Random, HashIsDeterministicAndUniform) {
+  EXPECT_EQ(pcgHash(12345u), pcgHash(12345u));
+  double sum = 0.0;
+  const int n = 100000;
+  for (int i = 0; i < n; ++i) {
+    float u = uintToUnitFloat(pcgHash(static_cast<uint>(i)));
+    ASSERT_GE(u, 0.0f);
+    ASSERT_LT(u, 1.0f);
+    sum += static_cast<double>(u);
+  }
+  EXPECT_NEAR(sum / n, 0.5, 0.005);
+}
+
+}  // namespace
+}  // namespace caustics::shader
