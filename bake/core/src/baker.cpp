@@ -52,6 +52,7 @@ const char* reasonName(uint32_t bit) {
     case formats::kReasonDielectricSpecular: return "dielectric_specular";
     case formats::kReasonDiffuseBase: return "diffuse_base";
     case formats::kReasonNoSpecular: return "no_specular";
+    case formats::kReasonTextureScaled: return "texture_scaled";
     default: return "unknown";
   }
 }
