@@ -26,12 +26,13 @@ GeneratedScene buildMetalRing() {
   const MeshData floor =
       makeGrid({-2.0, 0.0, 2.0}, {4.0, 0.0, 0.0}, {0.0, 0.0, -4.0}, 8, 8, glm::dvec2(4.0));
   b.addMeshNode("floor", b.addMesh("floor", floor, floorMaterial));
-  // 512 segments: the mirror's facets are ~3.7 mm, far below the caustic's curvature scale.
-  b.addMeshNode(
-      "ring", b.addMesh("ring", makeTube(kInnerRadius, kOuterRadius, kHeight, 512), metalMaterial));
+  // 512 segments: the mirror's facets are ~3.7 mm, far below the caustic's curvature scale. The
+  // ring stands 1 mm above the floor so its underside is not coplanar with it.
+  const MeshData ring = makeTube(kInnerRadius, kOuterRadius, kHeight, 512);
+  b.addMeshNode("ring", b.addMesh("ring", ring, metalMaterial), {{0.0, 0.001, 0.0}});
 
   // Elevation 31 degrees at the ring's centre: low enough that the rays forming the cusp reflect
-  // below the rim (README), high enough that the near wall shades only 0.17 m of the inside.
+  // below the rim (README), high enough that the near wall shades only 0.16 m of the inside.
   // 45 cd over d^2 = 7.9 m^2 at incidence sin(31) = 0.52 gives E = 3.0 lux on the floor
   // (radiance 0.76 for albedo 0.8).
   b.addSpotLight("spot", kSpotPosition, kSpotTarget - kSpotPosition, {1.0, 1.0, 1.0}, 45.0, 0.15,
