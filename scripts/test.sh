@@ -10,5 +10,8 @@ bash "$root/scripts/setup.sh"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAUSTICS_WERROR=ON \
   -DCAUSTICS_BUILD_TESTS=ON
 cmake --build "$build" -j "$jobs"
-# Tests that use the GPU run on lavapipe here; they enable the validation layers themselves.
+# Tests that use the GPU run on lavapipe here; they enable the validation layers themselves and
+# fail on any validation message. No ray-tracing device is a failure, not a skip: lavapipe from
+# Mesa >= 24.1 (setup.sh) provides one on every machine.
+export CAUSTICS_REQUIRE_VULKAN=1
 ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 1200
