@@ -1,6 +1,7 @@
 # caustics_bake_import: glTF 2.0 (tinygltf) -> the baker's scene IR, and the rig file.
 find_package(TinyGLTF REQUIRED)
-# stb_image only for stbi_info_from_memory: images are checked for decodability, never decoded.
+# stb_image: every image is checked for decodability; the images that metallicRoughness and
+# transmission textures use are decoded once, to their texel ranges (src/gltf_texture_range.cpp).
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 add_library(caustics_bake_import
@@ -8,6 +9,7 @@ add_library(caustics_bake_import
   src/gltf_document.cpp
   src/gltf_import.cpp
   src/gltf_schema.cpp
+  src/gltf_texture_range.cpp
   src/rig.cpp)
 target_include_directories(caustics_bake_import PUBLIC include PRIVATE src)
 # Debian's libtinygltf.so carries the implementation (TINYGLTF_IMPLEMENTATION, stb_image and

@@ -187,14 +187,21 @@ nlohmann::json buildReport(const Scene& scene, const formats::Package& pkg,
                      {"specular_instances", pkg.specularInstances.size()}};
 
   json materials = json::array();
-  for (const formats::MaterialRecord& m : pkg.materials) {
+  auto range = [](glm::vec2 r) { return json::array({r.x, r.y}); };
+  for (size_t i = 0; i < pkg.materials.size(); ++i) {
+    const formats::MaterialRecord& m = pkg.materials[i];
+    const Material& sm = scene.materials[i];
     const formats::MaterialParams& p = m.params;
+    // The ranges are what classification read: factor times the texture's extremes.
     materials.push_back({{"name", m.name},
                          {"class", formats::toString(m.cls)},
                          {"reasons", reasonList(m.reasons)},
                          {"roughness", p.roughness},
                          {"metallic", p.metallic},
                          {"transmission", p.transmission},
+                         {"roughness_range", range(sm.roughnessBounds())},
+                         {"metallic_range", range(sm.metallicBounds())},
+                         {"transmission_range", range(sm.transmissionBounds())},
                          {"ior", p.ior},
                          {"specular", p.specularFactor}});
   }

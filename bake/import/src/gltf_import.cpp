@@ -25,6 +25,7 @@
 #include "gltf_accessor.h"
 #include "gltf_document.h"
 #include "gltf_schema.h"
+#include "gltf_texture_range.h"
 
 namespace caustics::bake {
 namespace {
@@ -96,28 +97,37 @@ bool fileExists(const std::string& path, void* user) {
 }
 
 struct ImageState {
-  struct Failure {
-    int image;
-    std::string reason;
-  };
-  std::vector<Failure> failures;
+  std::vector<bool> needsRange;  // per image: a metallicRoughness or transmission texture uses it
+  // Per image: its texel ranges (decoded images only) and why it cannot be decoded (empty: it can).
+  std::vector<std::optional<detail::ChannelRange>> ranges;
+  std::vector<std::string> failures;
 };
 
-// The baker never needs pixels: it only checks that each image is decodable (stb_image reads the
-// header) and leaves decoding to the runtime.
+// tinygltf hands every image's bytes here exactly once (external file, data URI or bufferView),
+// so each image is decoded at most once however many materials share it. The baker keeps no
+// pixels: images that classification reads (docs/gltf-import.md, "Texture ranges") are decoded
+// and reduced to their channel ranges; the others are only checked for decodability (stb_image
+// reads the header) and left to the runtime.
 bool checkImage(tinygltf::Image* image, const int imageIndex, std::string* /*err*/,
                 std::string* /*warn*/, int /*reqWidth*/, int /*reqHeight*/,
                 const unsigned char* bytes, int size, void* user) {
   auto* state = static_cast<ImageState*>(user);
+  const size_t i = size_t(imageIndex);
+  if (i >= state->failures.size()) return true;  // cannot happen: the schema counted the images
   int w = 0, h = 0, comp = 0;
   if (size <= 0 || !stbi_info_from_memory(bytes, size, &w, &h, &comp)) {
     const char* reason = size <= 0 ? "empty" : stbi_failure_reason();
-    state->failures.push_back({imageIndex, reason ? reason : "unknown format"});
+    state->failures[i] = reason ? reason : "unknown format";
     return true;
   }
   image->width = w;
   image->height = h;
   image->component = comp;
+  if (state->needsRange[i]) {
+    std::string error;
+    state->ranges[i] = detail::imageChannelRange(bytes, size_t(size), error);
+    if (!state->ranges[i]) state->failures[i] = error;
+  }
   return true;
 }
 
@@ -133,6 +143,7 @@ class Importer {
     m_scene.gltfPath = m_file;
     m_scene.sourceFiles.push_back(m_file);
     collectExternalFiles(doc);
+    checkImageViews(doc);
     load(doc);
     warnUnsupportedExtensions();
     importMaterials();
@@ -185,6 +196,31 @@ class Importer {
     }
   }
 
+  // tinygltf hands the image loader a pointer into the buffer without checking that the image's
+  // bufferView lies inside it (it does enforce each buffer's byteLength against the GLB chunk,
+  // data URI or file), so an overlong view would be read past the end: check before the load.
+  void checkImageViews(const detail::GltfDocument& doc) {
+    const auto images = doc.json.find("images");
+    if (images == doc.json.end()) return;
+    for (size_t i = 0; i < images->size(); ++i) {
+      const auto& image = (*images)[i];
+      auto view = image.find("bufferView");
+      if (view == image.end()) continue;
+      const size_t v = view->get<size_t>();
+      const auto& bv = doc.json["bufferViews"][v];
+      const uint64_t offset = bv.value("byteOffset", uint64_t(0));
+      const uint64_t length = bv["byteLength"].get<uint64_t>();
+      const size_t b = bv["buffer"].get<size_t>();
+      const uint64_t bufferLength = doc.json["buffers"][b]["byteLength"].get<uint64_t>();
+      if (offset > bufferLength || length > bufferLength - offset) {
+        fail(label("image", i, image.value("name", std::string())),
+             "bufferView " + std::to_string(v) + " (bytes " + std::to_string(offset) + " to " +
+                 std::to_string(offset + length) + ") lies outside buffer " + std::to_string(b) +
+                 " (" + std::to_string(bufferLength) + " bytes)");
+      }
+    }
+  }
+
   void load(const detail::GltfDocument& doc) {
     tinygltf::TinyGLTF loader;
     FsState fsState;
@@ -194,6 +230,9 @@ class Importer {
     loader.SetFsCallbacks({&fileExists, &expandFilePath, &tinygltf::ReadWholeFile,
                            &tinygltf::WriteWholeFile, &fsState});
     ImageState imageState;
+    imageState.needsRange = detail::imagesNeedingRanges(doc.json);
+    imageState.ranges.resize(imageState.needsRange.size());
+    imageState.failures.resize(imageState.needsRange.size());
     loader.SetImageLoader(&checkImage, &imageState);
 
     std::string err, warnText;
@@ -219,12 +258,19 @@ class Importer {
       if (end > start) warn("tinygltf: " + warnText.substr(start, end - start));
       start = end + 1;
     }
-    for (const auto& f : imageState.failures) {
-      const tinygltf::Image& img = m_model.images[size_t(f.image)];
-      warn(label("image", size_t(f.image), img.name) +
-           (img.uri.empty() || detail::isDataUri(img.uri) ? "" : " ('" + img.uri + "')") +
-           ": cannot be decoded (stb_image: " + f.reason + "); the runtime treats it as missing");
+    for (size_t i = 0; i < imageState.failures.size() && i < m_model.images.size(); ++i) {
+      if (imageState.failures[i].empty()) continue;
+      warn(imageLabel(int(i)) + ": cannot be decoded (stb_image: " + imageState.failures[i] +
+           "); the runtime treats it as missing");
     }
+    m_imageRanges = std::move(imageState.ranges);
+    m_imageFailures = std::move(imageState.failures);
+  }
+
+  std::string imageLabel(int index) const {
+    const tinygltf::Image& img = m_model.images[size_t(index)];
+    return label("image", size_t(index), img.name) +
+           (img.uri.empty() || detail::isDataUri(img.uri) ? "" : " ('" + img.uri + "')");
   }
 
   void warnUnsupportedExtensions() {
@@ -264,7 +310,7 @@ class Importer {
     }
     const tinygltf::Texture& t = m_model.textures[size_t(texture)];
     if (t.source >= 0) return t.source;
-    for (const char* ext : {"KHR_texture_basisu", "EXT_texture_webp", "MSFT_texture_dds"}) {
+    for (const char* ext : detail::kAlternativeImageSources) {
       auto it = t.extensions.find(ext);
       if (it != t.extensions.end() && it->second.Has("source")) {
         return it->second.Get("source").GetNumberAsInt();
@@ -273,6 +319,20 @@ class Importer {
     warn(material + ": " + slot + " texture " + std::to_string(texture) +
          " has no image source; ignored");
     return -1;
+  }
+
+  // The texel ranges of the image a classification-relevant texture samples; nullptr (with a
+  // warning naming the material and the image) when it could not be decoded, so the factor holds.
+  const detail::ChannelRange* imageRange(int image, const std::string& material, const char* slot,
+                                         const char* fallback) {
+    const size_t i = size_t(image);
+    if (i < m_imageRanges.size() && m_imageRanges[i]) return &*m_imageRanges[i];
+    const std::string reason = i < m_imageFailures.size() && !m_imageFailures[i].empty()
+                                   ? m_imageFailures[i]
+                                   : std::string("not decoded");
+    warn(material + ": " + slot + " " + imageLabel(image) + " cannot be decoded (" + reason +
+         "); " + fallback);
+    return nullptr;
   }
 
   static const tinygltf::Value* extension(const tinygltf::ExtensionMap& map, const char* name) {
@@ -312,6 +372,16 @@ class Importer {
                        name, "metallicRoughnessTexture");
       p.normalImage =
           textureImage(gm.normalTexture.index, gm.normalTexture.texCoord, name, "normalTexture");
+      // glTF 2.0 spec, "Metallic-Roughness Material": the texture's G channel scales roughness,
+      // its B channel metalness. Sampling (filtering, mipmaps, KHR_texture_transform) only
+      // interpolates texels, so the texel range bounds every sampled value.
+      if (p.metallicRoughnessImage >= 0) {
+        if (const auto* r = imageRange(p.metallicRoughnessImage, name, "metallicRoughnessTexture",
+                                       "roughness and metallic are taken as their factors")) {
+          m.roughnessRange = p.roughness * glm::vec2(r->lo[1], r->hi[1]);
+          m.metallicRange = p.metallic * glm::vec2(r->lo[2], r->hi[2]);
+        }
+      }
       const double kInf = std::numeric_limits<double>::max();
 
       if (const auto* e = extension(gm.extensions, "KHR_materials_transmission")) {
@@ -320,6 +390,13 @@ class Importer {
         }
         p.transmissionImage =
             textureImage(e->Get("transmissionTexture"), name, "transmissionTexture");
+        // KHR_materials_transmission: the texture's R channel scales transmissionFactor.
+        if (p.transmissionImage >= 0) {
+          if (const auto* r = imageRange(p.transmissionImage, name, "transmissionTexture",
+                                         "transmission is taken as its factor")) {
+            m.transmissionRange = p.transmission * glm::vec2(r->lo[0], r->hi[0]);
+          }
+        }
       }
       if (const auto* e = extension(gm.extensions, "KHR_materials_ior")) {
         // Schema minimum 1.0 (KHR_materials_ior); below 1 would make the medium "faster than
@@ -877,6 +954,8 @@ class Importer {
   Scene m_scene;
   tinygltf::Model m_model;
   int m_defaultMaterial = -1;
+  std::vector<std::optional<detail::ChannelRange>> m_imageRanges;  // per image, decoded ones
+  std::vector<std::string> m_imageFailures;  // per image: why it cannot be decoded, or empty
 };
 
 }  // namespace

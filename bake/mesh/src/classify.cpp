@@ -53,35 +53,55 @@ std::optional<std::string> paramError(const MaterialParams& p) {
   return std::nullopt;
 }
 
+// A texture multiplies its factor by texels in [0, 1], so a range lies in [0, factor].
+std::optional<std::string> rangeError(const char* name, const std::optional<glm::vec2>& range,
+                                      const char* factorName, float factor) {
+  if (!range) return std::nullopt;
+  const glm::vec2 r = *range;
+  if (std::isfinite(r[0]) && std::isfinite(r[1]) && 0.0f <= r[0] && r[0] <= r[1] &&
+      r[1] <= factor) {
+    return std::nullopt;
+  }
+  return std::string(name) + " [" + formatNumber(r[0]) + ", " + formatNumber(r[1]) +
+         "] is not an interval within [0, " + factorName + " " + formatNumber(factor) + "]";
+}
+
+std::optional<std::string> materialError(const Material& m) {
+  const MaterialParams& p = m.params;
+  if (auto e = paramError(p)) return e;
+  if (auto e = rangeError("roughnessRange", m.roughnessRange, "roughness", p.roughness)) return e;
+  if (auto e = rangeError("metallicRange", m.metallicRange, "metallic", p.metallic)) return e;
+  if (auto e =
+          rangeError("transmissionRange", m.transmissionRange, "transmission", p.transmission)) {
+    return e;
+  }
+  return std::nullopt;
+}
+
 struct Decision {
   MaterialClass cls;
   uint32_t reasons;
 };
 
-// docs/materials.md explains every rule and threshold.
-Decision decide(const MaterialParams& p, const ClassifyThresholds& t) {
-  // Textures multiply the factors, so the factors are the upper bounds the texels can reach.
-  const bool textureScales =
-      (p.metallicRoughnessImage >= 0 && (p.metallic > 0 || p.roughness > 0)) ||
-      (p.transmissionImage >= 0 && p.transmission > 0);
-  const uint32_t textured = textureScales ? formats::kReasonTextureScaled : 0u;
-
-  if (p.roughness > t.specularRoughness) {
-    return {MaterialClass::Diffuse, formats::kReasonRough | textured};
+// Rules 2-5 of docs/materials.md for the surface's smooth part (roughness <= the threshold),
+// from the metallic and transmission ranges [lo, hi] over it: a class without a diffuse part
+// (Specular) must hold at the most diffuse texel (lo), a specular part exists if the most
+// specular texel (hi) has one.
+Decision decideSmooth(const MaterialParams& p, glm::vec2 metallic, glm::vec2 transmission,
+                      const ClassifyThresholds& t) {
+  if (metallic[0] >= t.metal) return {MaterialClass::Specular, formats::kReasonMetal};
+  if (transmission[0] >= t.transmission) {
+    return {MaterialClass::Specular, formats::kReasonTransmissive};
   }
-  if (p.metallic >= t.metal) return {MaterialClass::Specular, formats::kReasonMetal | textured};
-  if (p.transmission >= t.transmission) {
-    return {MaterialClass::Specular, formats::kReasonTransmissive | textured};
-  }
-  const uint32_t present = (p.metallic > 0 ? formats::kReasonMetal : 0u) |
-                           (p.transmission > 0 ? formats::kReasonTransmissive : 0u);
+  const uint32_t present = (metallic[1] > 0 ? formats::kReasonMetal : 0u) |
+                           (transmission[1] > 0 ? formats::kReasonTransmissive : 0u);
   // glTF: material = mix(dielectric, metal, metallic); KHR_materials_transmission puts
   // mix(diffuse, specular transmission, transmission) under the dielectric's specular layer, so
-  // the diffuse base weighs (1 - metallic)(1 - transmission).
+  // the diffuse base weighs (1 - metallic)(1 - transmission), largest at the range minima.
   const double diffuseWeight =
-      (1.0 - static_cast<double>(p.metallic)) * (1.0 - static_cast<double>(p.transmission));
+      (1.0 - static_cast<double>(metallic[0])) * (1.0 - static_cast<double>(transmission[0]));
   if (diffuseWeight < static_cast<double>(t.diffuseWeight)) {
-    return {MaterialClass::Specular, present | textured};
+    return {MaterialClass::Specular, present};
   }
   // KHR_materials_specular: the dielectric layer's F0 = min(F0(ior) * specularColor, 1) *
   // specularFactor, with F0(ior) = ((ior - 1) / (ior + 1))^2 (0.04 at ior 1.5, 1 at ior 0).
@@ -97,16 +117,44 @@ Decision decide(const MaterialParams& p, const ClassifyThresholds& t) {
   // its own: either keeps the material mixed when the dielectric layer is off.
   const MaterialClass cls =
       dielectric > 0.0 || present != 0 ? MaterialClass::Mixed : MaterialClass::Diffuse;
-  return {cls, formats::kReasonDiffuseBase | layer | present | textured};
+  return {cls, formats::kReasonDiffuseBase | layer | present};
+}
+
+bool varies(glm::vec2 range) {
+  return range[0] < range[1];
+}
+
+// docs/materials.md explains every rule and threshold.
+Decision decide(const Material& m, const ClassifyThresholds& t) {
+  const glm::vec2 roughness = m.roughnessBounds();
+  const glm::vec2 metallic = m.metallicBounds();
+  const glm::vec2 transmission = m.transmissionBounds();
+  // Rule 1: every texel rough. Only roughness was read, so only its texture counts.
+  if (roughness[0] > t.specularRoughness) {
+    return {MaterialClass::Diffuse,
+            formats::kReasonRough | (varies(roughness) ? formats::kReasonTextureScaled : 0u)};
+  }
+  Decision d = decideSmooth(m.params, metallic, transmission, t);
+  if (varies(roughness) || varies(metallic) || varies(transmission)) {
+    d.reasons |= formats::kReasonTextureScaled;
+  }
+  if (roughness[1] <= t.specularRoughness || d.cls == MaterialClass::Diffuse) {
+    // Every texel smooth; or the smooth texels have no specular part either, and the rough
+    // ones never do: Diffuse throughout.
+    if (roughness[1] > t.specularRoughness) d.reasons |= formats::kReasonRough;
+    return d;
+  }
+  // The range straddles the threshold: the smooth texels reflect or refract caustic paths, the
+  // rough ones receive caustic light like any rough surface. Both at once is Mixed.
+  return {MaterialClass::Mixed, d.reasons | formats::kReasonRough};
 }
 
 }  // namespace
 
 void classifyMaterial(Material& m, const ClassifyThresholds& t) {
   if (auto e = thresholdError(t)) throw std::invalid_argument("classification thresholds: " + *e);
-  if (auto e = paramError(m.params))
-    throw std::invalid_argument("material '" + m.name + "': " + *e);
-  const Decision d = decide(m.params, t);
+  if (auto e = materialError(m)) throw std::invalid_argument("material '" + m.name + "': " + *e);
+  const Decision d = decide(m, t);
   m.cls = d.cls;
   m.reasons = d.reasons;
 }
@@ -115,13 +163,13 @@ void classifyMaterials(Scene& scene, const ClassifyThresholds& t) {
   if (auto e = thresholdError(t)) throw BakeError(scene.gltfPath, "classification thresholds", *e);
   // Validate all first: a BakeError leaves every material as it was.
   for (size_t i = 0; i < scene.materials.size(); ++i) {
-    if (auto e = paramError(scene.materials[i].params)) {
+    if (auto e = materialError(scene.materials[i])) {
       throw BakeError(scene.gltfPath,
                       "material " + std::to_string(i) + " '" + scene.materials[i].name + "'", *e);
     }
   }
   for (Material& m : scene.materials) {
-    const Decision d = decide(m.params, t);
+    const Decision d = decide(m, t);
     m.cls = d.cls;
     m.reasons = d.reasons;
   }

@@ -1,5 +1,6 @@
 #include "test_gltf.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <fstream>
@@ -48,6 +49,96 @@ const std::vector<uint8_t>& tinyPng() {
       0x9c, 0x63, 0xf8, 0xcf, 0xc0, 0xf0, 0x1f, 0x00, 0x05, 0x00, 0x01, 0xff, 0x89, 0x99,
       0x3d, 0x1d, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
   return png;
+}
+
+namespace {
+
+// CRC-32 (ISO 3309, as PNG uses), bitwise: test images are tiny.
+uint32_t crc32(const uint8_t* data, size_t n, uint32_t crc = 0) {
+  crc = ~crc;
+  for (size_t i = 0; i < n; ++i) {
+    crc ^= data[i];
+    for (int k = 0; k < 8; ++k)
+      crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return ~crc;
+}
+
+void putU32be(std::vector<uint8_t>& out, uint32_t v) {
+  for (int i = 3; i >= 0; --i)
+    out.push_back(uint8_t(v >> (8 * i)));
+}
+
+void pngChunk(std::vector<uint8_t>& out, const char type[4], const std::vector<uint8_t>& data) {
+  putU32be(out, uint32_t(data.size()));
+  const size_t start = out.size();
+  out.insert(out.end(), type, type + 4);
+  out.insert(out.end(), data.begin(), data.end());
+  putU32be(out, crc32(out.data() + start, out.size() - start));
+}
+
+}  // namespace
+
+std::vector<uint8_t> encodePng(uint32_t width, uint32_t height, int channels, int bitDepth,
+                               const std::vector<uint16_t>& samples) {
+  if (samples.size() != size_t(width) * height * size_t(channels)) {
+    throw std::invalid_argument("encodePng: " + std::to_string(samples.size()) + " samples for " +
+                                std::to_string(width) + "x" + std::to_string(height) + "x" +
+                                std::to_string(channels));
+  }
+  static constexpr uint8_t kColorType[5] = {0, 0, 4, 2, 6};  // PNG colour type by channel count
+  std::vector<uint8_t> ihdr;
+  putU32be(ihdr, width);
+  putU32be(ihdr, height);
+  ihdr.insert(ihdr.end(), {uint8_t(bitDepth), kColorType[channels], 0, 0, 0});
+  // Scanlines: filter type 0 (none), then the samples, 16-bit ones big-endian.
+  std::vector<uint8_t> raw;
+  const size_t rowSamples = size_t(width) * size_t(channels);
+  for (uint32_t y = 0; y < height; ++y) {
+    raw.push_back(0);
+    for (size_t i = 0; i < rowSamples; ++i) {
+      const uint16_t v = samples[y * rowSamples + i];
+      if (bitDepth == 16) raw.push_back(uint8_t(v >> 8));
+      raw.push_back(uint8_t(v));
+    }
+  }
+  // zlib (RFC 1950) around deflate stored blocks (RFC 1951, BTYPE 00) of at most 65535 bytes.
+  std::vector<uint8_t> z = {0x78, 0x01};
+  size_t off = 0;
+  do {
+    const size_t n = std::min<size_t>(65535, raw.size() - off);
+    z.push_back(off + n == raw.size() ? 1 : 0);  // BFINAL on the last block
+    const uint16_t len = uint16_t(n), nlen = uint16_t(~len);
+    z.insert(z.end(), {uint8_t(len), uint8_t(len >> 8), uint8_t(nlen), uint8_t(nlen >> 8)});
+    z.insert(z.end(), raw.begin() + long(off), raw.begin() + long(off + n));
+    off += n;
+  } while (off < raw.size());
+  uint32_t a = 1, b = 0;  // Adler-32
+  for (uint8_t v : raw) {
+    a = (a + v) % 65521;
+    b = (b + a) % 65521;
+  }
+  putU32be(z, (b << 16) | a);
+  std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  pngChunk(png, "IHDR", ihdr);
+  pngChunk(png, "IDAT", z);
+  pngChunk(png, "IEND", {});
+  return png;
+}
+
+std::string base64(const std::vector<uint8_t>& data) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (size_t i = 0; i < data.size(); i += 3) {
+    uint32_t v = uint32_t(data[i]) << 16;
+    if (i + 1 < data.size()) v |= uint32_t(data[i + 1]) << 8;
+    if (i + 2 < data.size()) v |= uint32_t(data[i + 2]);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < data.size() ? kAlphabet[(v >> 6) & 63] : '=';
+    out += i + 2 < data.size() ? kAlphabet[v & 63] : '=';
+  }
+  return out;
 }
 
 GltfBuilder::GltfBuilder() {

@@ -33,6 +33,14 @@ void writeFile(const std::filesystem::path& path, const std::vector<uint8_t>& by
 // A valid 1x1 RGBA PNG (its header is all stb_image's info check reads).
 const std::vector<uint8_t>& tinyPng();
 
+// A PNG (ISO/IEC 15948) of width x height texels with `channels` 1 (grey), 2 (grey + alpha),
+// 3 (RGB) or 4 (RGBA) at `bitDepth` 8 or 16; `samples` row-major and interleaved, each below
+// 2^bitDepth. Uncompressed (zlib stored blocks), so a test states its texels exactly.
+std::vector<uint8_t> encodePng(uint32_t width, uint32_t height, int channels, int bitDepth,
+                               const std::vector<uint16_t>& samples);
+// RFC 4648 base64, for data: URIs.
+std::string base64(const std::vector<uint8_t>& bytes);
+
 // glTF component types and primitive modes (glTF 2.0 spec, "Accessors" and "Meshes").
 inline constexpr int kUByte = 5121, kUShort = 5123, kUInt = 5125, kFloat = 5126;
 inline constexpr int kPoints = 0, kLines = 1, kLineLoop = 2, kLineStrip = 3, kTriangles = 4,

@@ -1,5 +1,6 @@
 #include "caustics/bake/classify.h"
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -144,20 +145,134 @@ TEST(Classify, ThresholdBoundaries) {
                MaterialClass::Specular, kReasonMetal | kReasonTransmissive);
 }
 
-TEST(Classify, TexturesFlagThatTheyCanLowerTheFactors) {
-  Material m = material(1.0f, 0.0f);
-  m.params.metallicRoughnessImage = 0;
-  EXPECT_CLASS(classify(m), MaterialClass::Specular, kReasonMetal | kReasonTextureScaled);
-  m = material(0.0f, 0.8f);
+// --- texture ranges (docs/materials.md, "Textures") ----------------------------------------
+
+// A material whose textures give these [lo, hi] ranges (factor = hi, as an importer computes
+// factor x texel range with a texel at 1).
+Material textured(glm::vec2 roughness, glm::vec2 metallic = {0, 0}, glm::vec2 transmission = {0, 0},
+                  float ior = 1.5f) {
+  Material m = material(metallic[1], roughness[1], transmission[1], ior);
+  m.roughnessRange = roughness;
+  m.metallicRange = metallic;
+  m.transmissionRange = transmission;
+  return m;
+}
+
+TEST(Classify, RoughnessRangeEntirelyAboveTheThresholdIsDiffuse) {
+  EXPECT_CLASS(classify(textured({0.2f, 0.9f}, {1, 1})), MaterialClass::Diffuse,
+               kReasonRough | kReasonTextureScaled);
+  // A uniform texture is no variation: the class is the factor's.
+  EXPECT_CLASS(classify(textured({0.3f, 0.3f}, {1, 1})), MaterialClass::Diffuse, kReasonRough);
+  // Rule 1 reads roughness only: a varying metallic texture on a rough surface changes nothing.
+  EXPECT_CLASS(classify(textured({0.5f, 0.5f}, {0, 1})), MaterialClass::Diffuse, kReasonRough);
+}
+
+TEST(Classify, SmoothRangeUsesTheMinimaForSpecularAndTheMaximaForPresence) {
+  // Every texel smooth and at least 0.9 metal: no diffuse part anywhere.
+  EXPECT_CLASS(classify(textured({0.0f, 0.05f}, {0.95f, 1.0f})), MaterialClass::Specular,
+               kReasonMetal | kReasonTextureScaled);
+  // Texels at metallic 0.5 keep a diffuse base: Mixed.
+  EXPECT_CLASS(
+      classify(textured({0, 0}, {0.5f, 1.0f})), MaterialClass::Mixed,
+      kReasonMetal | kReasonDielectricSpecular | kReasonDiffuseBase | kReasonTextureScaled);
+  // A metal mask on a dielectric with its specular layer off: the metal texels still reflect.
+  Material mask = textured({0, 0}, {0, 1});
+  mask.params.specularFactor = 0.0f;
+  EXPECT_CLASS(classify(mask), MaterialClass::Mixed,
+               kReasonMetal | kReasonNoSpecular | kReasonDiffuseBase | kReasonTextureScaled);
+  // The same mask but all texels 0 (a black texture): no metal part, dielectric off: Diffuse.
+  mask.metallicRange = glm::vec2(0, 0);
+  EXPECT_CLASS(classify(mask), MaterialClass::Diffuse, kReasonNoSpecular | kReasonDiffuseBase);
+  // Transmission: every texel >= 0.9 is glass; a [0, 1] mask is glass on a diffuse base.
+  EXPECT_CLASS(classify(textured({0, 0}, {0, 0}, {0.9f, 1.0f})), MaterialClass::Specular,
+               kReasonTransmissive | kReasonTextureScaled);
+  EXPECT_CLASS(
+      classify(textured({0, 0}, {0, 0}, {0, 1})), MaterialClass::Mixed,
+      kReasonTransmissive | kReasonDielectricSpecular | kReasonDiffuseBase | kReasonTextureScaled);
+  // Diffuse weight at the range minima: (1 - 0.8)(1 - 0.6) = 0.08 < 0.1 even though the maxima
+  // would give 0; the minima 0.5 and 0.5 give 0.25: a diffuse part.
+  EXPECT_CLASS(classify(textured({0, 0}, {0.8f, 0.9f}, {0.6f, 0.7f})), MaterialClass::Specular,
+               kReasonMetal | kReasonTransmissive | kReasonTextureScaled);
+  EXPECT_CLASS(classify(textured({0, 0}, {0.5f, 0.9f}, {0.5f, 0.7f})), MaterialClass::Mixed,
+               kReasonMetal | kReasonTransmissive | kReasonDielectricSpecular | kReasonDiffuseBase |
+                   kReasonTextureScaled);
+}
+
+TEST(Classify, RoughnessRangeStraddlingTheThresholdIsMixed) {
+  // TransmissionRoughnessTest's tiles: roughness factor 1, texture G from 0 to 1, transmission 1.
+  EXPECT_CLASS(classify(textured({0, 1}, {0, 0}, {1, 1})), MaterialClass::Mixed,
+               kReasonRough | kReasonTransmissive | kReasonTextureScaled);
+  // ... and its mirror row: metallic 1.
+  EXPECT_CLASS(classify(textured({0, 1}, {1, 1})), MaterialClass::Mixed,
+               kReasonRough | kReasonMetal | kReasonTextureScaled);
+  // A plastic with smooth patches: those reflect (F0 0.04), the rest is rough.
+  EXPECT_CLASS(
+      classify(textured({0.05f, 0.8f})), MaterialClass::Mixed,
+      kReasonRough | kReasonDielectricSpecular | kReasonDiffuseBase | kReasonTextureScaled);
+  // Smooth texels without any specular part (ior 1, no metal, no transmission): nothing on the
+  // surface continues a caustic path, so it stays Diffuse.
+  EXPECT_CLASS(classify(textured({0, 1}, {0, 0}, {0, 0}, 1.0f)), MaterialClass::Diffuse,
+               kReasonRough | kReasonNoSpecular | kReasonDiffuseBase | kReasonTextureScaled);
+}
+
+TEST(Classify, RoughnessRangeThresholdBoundaries) {
+  const ClassifyThresholds t;
+  const float above = std::nextafter(t.specularRoughness, 1.0f);
+  // hi == threshold: every texel specular (<=), not a straddle.
+  EXPECT_CLASS(classify(textured({0, t.specularRoughness}, {1, 1}), t), MaterialClass::Specular,
+               kReasonMetal | kReasonTextureScaled);
+  // hi just above: a straddle.
+  EXPECT_CLASS(classify(textured({0, above}, {1, 1}), t), MaterialClass::Mixed,
+               kReasonRough | kReasonMetal | kReasonTextureScaled);
+  // lo == threshold still has specular texels; lo just above has none.
+  EXPECT_CLASS(classify(textured({t.specularRoughness, 1}, {1, 1}), t), MaterialClass::Mixed,
+               kReasonRough | kReasonMetal | kReasonTextureScaled);
+  EXPECT_CLASS(classify(textured({above, 1}, {1, 1}), t), MaterialClass::Diffuse,
+               kReasonRough | kReasonTextureScaled);
+  // metallic lo == the metal threshold: Specular; just below: Mixed.
+  EXPECT_CLASS(classify(textured({0, 0}, {t.metal, 1}), t), MaterialClass::Specular,
+               kReasonMetal | kReasonTextureScaled);
+  EXPECT_CLASS(
+      classify(textured({0, 0}, {std::nextafter(t.metal, 0.0f), 1}), t), MaterialClass::Mixed,
+      kReasonMetal | kReasonDielectricSpecular | kReasonDiffuseBase | kReasonTextureScaled);
+}
+
+TEST(Classify, ImageIndicesAloneDoNotChangeTheClass) {
+  // An image the importer could not decode leaves no range: the factors hold (the runtime
+  // treats the image as missing), and nothing varies.
+  Material m = material(0.0f, 0.8f);
   m.params.metallicRoughnessImage = 2;
-  EXPECT_CLASS(classify(m), MaterialClass::Diffuse, kReasonRough | kReasonTextureScaled);
-  // Both factors 0: the texture cannot change anything.
-  m = material(0.0f, 0.0f);
-  m.params.metallicRoughnessImage = 2;
-  EXPECT_CLASS(classify(m), MaterialClass::Mixed, kReasonDielectricSpecular | kReasonDiffuseBase);
-  m = material(0.0f, 0.0f, 1.0f);
   m.params.transmissionImage = 1;
-  EXPECT_CLASS(classify(m), MaterialClass::Specular, kReasonTransmissive | kReasonTextureScaled);
+  EXPECT_CLASS(classify(m), MaterialClass::Diffuse, kReasonRough);
+  m = material(1.0f, 0.0f);
+  m.params.metallicRoughnessImage = 0;
+  EXPECT_CLASS(classify(m), MaterialClass::Specular, kReasonMetal);
+}
+
+TEST(Classify, RangesOutsideZeroToTheFactorAreErrors) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const glm::vec2 bad : {glm::vec2(0.5f, 0.2f), glm::vec2(-0.1f, 0.5f), glm::vec2(0.0f, 0.7f),
+                              glm::vec2(nan, 0.5f)}) {
+    Material m = material(0.0f, 0.6f);  // roughness factor 0.6: the range must lie in [0, 0.6]
+    m.roughnessRange = bad;
+    EXPECT_THROW(classify(m), std::invalid_argument) << bad.x << ", " << bad.y;
+  }
+  Scene scene;
+  scene.gltfPath = "scene.gltf";
+  scene.materials = {material(1.0f, 0.0f), material(0.5f, 0.0f)};
+  scene.materials[1].name = "Masked";
+  scene.materials[1].metallicRange = glm::vec2(0.0f, 1.0f);
+  try {
+    classifyMaterials(scene);
+    ADD_FAILURE() << "no error for metallicRange [0, 1] with metallic 0.5";
+  } catch (const BakeError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("scene.gltf: material 1 'Masked': metallicRange [0, 1] is not an "
+                           "interval within [0, metallic 0.5]"),
+              std::string::npos)
+        << message;
+  }
+  EXPECT_EQ(scene.materials[0].reasons, 0u) << "validated before any change";
 }
 
 TEST(Classify, InvalidParametersAndThresholdsAreErrors) {

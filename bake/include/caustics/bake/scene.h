@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,18 @@ struct Instance {
 struct Material {
   std::string name;
   formats::MaterialParams params;
+  // [min, max] a parameter takes over the surface: its factor times the range of the texel
+  // values its texture holds (glTF: metallicRoughnessTexture G = roughness, B = metallic;
+  // KHR_materials_transmission: transmissionTexture R). Empty: no decodable texture, the factor
+  // holds everywhere. Set by the importer; classification reads them (docs/materials.md).
+  std::optional<glm::vec2> roughnessRange;
+  std::optional<glm::vec2> metallicRange;
+  std::optional<glm::vec2> transmissionRange;
+  glm::vec2 roughnessBounds() const { return roughnessRange.value_or(glm::vec2(params.roughness)); }
+  glm::vec2 metallicBounds() const { return metallicRange.value_or(glm::vec2(params.metallic)); }
+  glm::vec2 transmissionBounds() const {
+    return transmissionRange.value_or(glm::vec2(params.transmission));
+  }
   // Filled by classification:
   formats::MaterialClass cls = formats::MaterialClass::Diffuse;
   uint32_t reasons = 0;

@@ -16,10 +16,13 @@ struct ClassifyThresholds {
   float diffuseWeight = 0.1f;
 };
 
-// Decides formats::MaterialClass and the reason bits for one material from its factors; a
-// texture that can lower them adds kReasonTextureScaled (docs/materials.md, "Textures").
-// Throws std::invalid_argument (naming the material) for parameters outside glTF's ranges or
-// thresholds outside [0, 1].
+// Decides formats::MaterialClass and the reason bits for one material from the ranges its
+// roughness, metallic and transmission take over the surface (Material::roughnessBounds() ...:
+// the factors, or factor x texel range where the importer decoded a texture). A texture that
+// makes a parameter vary adds kReasonTextureScaled; a roughness range straddling
+// specularRoughness makes a material with a specular part Mixed (docs/materials.md, "Textures").
+// Throws std::invalid_argument (naming the material) for parameters outside glTF's ranges, a
+// range outside [0, its factor], or thresholds outside [0, 1].
 void classifyMaterial(Material& m, const ClassifyThresholds& t = {});
 // Every material of the scene. Throws BakeError naming the file and the material; validates all
 // materials before changing any.
