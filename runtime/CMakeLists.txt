@@ -8,3 +8,13 @@
 add_subdirectory(${CMAKE_SOURCE_DIR}/shaders ${CMAKE_BINARY_DIR}/shaders)
 add_subdirectory(vk)
 add_subdirectory(rt)
+#   scene/   caustics_scene   the package + glTF images on the GPU (buffers, textures, BLAS/TLAS)
+#   passes/  caustics_passes  the frame graph and the render passes (docs/runtime.md)
+#   apps/    caustics-render  the offline renderer
+add_subdirectory(scene)
+add_subdirectory(passes)
+add_subdirectory(apps/render)
+# The render tests live in tests/runtime/render (tests/runtime/CMakeLists.txt is the Vulkan layer's).
+if(CAUSTICS_BUILD_TESTS)
+  add_subdirectory(${CMAKE_SOURCE_DIR}/tests/runtime/render ${CMAKE_BINARY_DIR}/tests/runtime/render)
+endif()

@@ -12,6 +12,7 @@ add_library(caustics_vk
   src/timer.cpp
   src/descriptors.cpp
   src/pipeline.cpp
-  src/acceleration_structure.cpp)
+  src/acceleration_structure.cpp
+  src/raster.cpp)
 target_include_directories(caustics_vk PUBLIC include)
 target_link_libraries(caustics_vk PUBLIC Vulkan::Vulkan PRIVATE caustics_warnings)

@@ -28,3 +28,5 @@ foreach(t runtime_device_test runtime_ray_tracing_test)
   # The shared test headers (shaders/tests/*.h) are included by C++ too.
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/shaders)
 endforeach()
+
+add_subdirectory(caustics)

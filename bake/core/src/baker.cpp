@@ -70,10 +70,13 @@ formats::SourceIdentity sourceIdentity(const Scene& scene, const std::string& ba
   formats::SourceIdentity id;
   id.gltfPath = scene.gltfPath.generic_string();
   id.bakerVersion = bakerVersion;
-  const std::filesystem::path base = scene.gltfPath.parent_path();
+  // Both sides absolute: a rig given relative to the working directory must still be recorded
+  // relative to the glTF's folder, which is where checkSourceCurrent resolves it.
+  const std::filesystem::path base = std::filesystem::absolute(scene.gltfPath).parent_path();
   for (const std::filesystem::path& file : scene.sourceFiles) {
     formats::SourceFile sf;
-    std::filesystem::path rel = file.lexically_relative(base.empty() ? "." : base);
+    std::filesystem::path rel = std::filesystem::absolute(file).lexically_normal().lexically_relative(
+        base.lexically_normal());
     sf.path = (rel.empty() ? file : rel).generic_string();
     sf.hash = formats::hashFile(file, &sf.size);
     id.files.push_back(std::move(sf));

@@ -129,3 +129,26 @@ TEST(Depfile, EscapesLikeMake) {
 
 }  // namespace
 }  // namespace caustics::bake
+
+namespace caustics::bake {
+namespace {
+
+// A rig given relative to the working directory is recorded relative to the glTF's folder, so the
+// package is current when checked from there.
+TEST(Baker, RelativeRigPathStaysCurrent) {
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(CAUSTICS_SOURCE_DIR);
+  BakeOptions o;
+  o.input = "scenes/glass_sphere/glass_sphere.gltf";
+  o.rig = "scenes/rigs/LightsPunctualLamp.rig.json";  // any valid rig
+  o.visibility.samples = 1024;
+  BakeResult r = bakeScene(o);
+  std::filesystem::current_path(cwd);
+  ASSERT_EQ(r.package.source.files.back().path, "../rigs/LightsPunctualLamp.rig.json");
+  EXPECT_EQ(formats::checkSourceCurrent(
+                r.package.source, std::filesystem::path(CAUSTICS_SOURCE_DIR) / "scenes/glass_sphere"),
+            "");
+}
+
+}  // namespace
+}  // namespace caustics::bake

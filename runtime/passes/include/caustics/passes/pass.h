@@ -1,0 +1,120 @@
+// Render passes and the frame graph that runs them (docs/runtime.md).
+//
+// A pass declares its inputs and outputs as data (name, kind, the state it uses them in);
+// setScene() builds its pipelines, SBT and scene-sized resources; enabled() says whether the frame
+// needs it (skip what a scene doesn't need); execute() records commands. The frame graph moves
+// every declared resource into the declared state (barriers) before execute() and times each pass
+// with GPU timestamps.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "caustics/vk/commands.h"
+#include "caustics/vk/resources.h"
+#include "caustics/vk/timer.h"
+#include "shared/scene_types.h"
+
+namespace caustics::scene {
+class GpuScene;
+}
+
+namespace caustics::passes {
+
+// Well-known resource names shared by the passes.
+namespace res {
+inline constexpr const char* kCamera = "camera";                // buffer: GpuCamera
+inline constexpr const char* kDepth = "gbuffer.depth";          // D32
+inline constexpr const char* kPosition = "gbuffer.position";    // RGBA32F world pos, linear depth
+inline constexpr const char* kNormal = "gbuffer.normal";        // RGBA16F world normal, material
+inline constexpr const char* kAlbedo = "gbuffer.albedo";        // RGBA8 base colour
+inline constexpr const char* kMaterial = "gbuffer.material";    // RGBA16F metal, rough, trans, class
+inline constexpr const char* kDirect = "direct";                // RGBA32F
+inline constexpr const char* kObservation = "observation";      // RGBA32F
+// Caustic accumulation buffers: per pixel RGB, float or fixed-point (shaders/shared/caustics.h).
+inline constexpr const char* kCausticsIllumination = "caustics_illumination";  // buffer
+inline constexpr const char* kCausticsMixed = "caustics_mixed";                // buffer
+inline constexpr const char* kHdr = "hdr";                      // RGBA32F composite
+}  // namespace res
+
+enum class ResourceKind { Image, Buffer };
+
+struct ResourceUse {
+  std::string name;
+  ResourceKind kind = ResourceKind::Image;
+  vk::ResourceState state;
+  bool optional = false;  // absent resources are skipped instead of failing
+};
+
+struct PassIo {
+  std::vector<ResourceUse> inputs;
+  std::vector<ResourceUse> outputs;
+};
+
+// Named GPU resources of a renderer (not owned: passes or the renderer own them).
+class FrameResources {
+ public:
+  void set(const std::string& name, vk::Image& image);
+  void set(const std::string& name, vk::Buffer& buffer);
+  bool has(const std::string& name) const;
+  vk::Image& image(const std::string& name) const;    // throws naming the resource
+  vk::Buffer& buffer(const std::string& name) const;  // throws naming the resource
+
+ private:
+  std::map<std::string, vk::Image*> m_images;
+  std::map<std::string, vk::Buffer*> m_buffers;
+};
+
+// Per-frame settings (caustics-render's options).
+struct FrameSettings {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  float raysPerTexel = 1.0f;   // fractional: a stratified subset of texels
+  uint32_t maxDepth = 3;       // specular events
+  uint32_t mapResolution = 0;  // 0: the package's resolutions
+  bool caustics = true;
+  uint32_t seed = 0;
+  uint32_t frame = 0;  // index of the frame in an accumulation
+};
+
+struct FrameContext {
+  vk::Device& device;
+  vk::CommandBuffer& cmd;
+  scene::GpuScene& scene;
+  FrameResources& resources;
+  const FrameSettings& settings;
+  const shader::GpuCamera& camera;
+};
+
+class Pass {
+ public:
+  virtual ~Pass() = default;
+  virtual std::string_view name() const = 0;
+  virtual PassIo io() const = 0;
+  // Pipelines, SBTs, and the outputs this pass owns (registered in `resources`).
+  virtual void setScene(scene::GpuScene& scene, FrameResources& resources,
+                        const FrameSettings& settings) = 0;
+  virtual bool enabled(const FrameContext&) const { return true; }
+  virtual void execute(FrameContext& ctx) = 0;
+  // Counters for --timings (e.g. rays_traced); read after the frame completed.
+  virtual std::map<std::string, double> stats() const { return {}; }
+};
+
+class FrameGraph {
+ public:
+  void add(std::unique_ptr<Pass> pass);
+  void setScene(scene::GpuScene& scene, FrameResources& resources, const FrameSettings& settings);
+  // Records every enabled pass in order, with barriers and timestamp scopes named after the pass.
+  // Returns the names of the passes that ran.
+  std::vector<std::string> execute(FrameContext& ctx, vk::GpuTimer* timer);
+  const std::vector<std::unique_ptr<Pass>>& passes() const { return m_passes; }
+
+ private:
+  std::vector<std::unique_ptr<Pass>> m_passes;
+};
+
+}  // namespace caustics::passes

@@ -1,0 +1,94 @@
+// The non-caustic render passes (docs/runtime.md): gbuffer (raster), shading and observation (ray
+// tracing, one raygen per pixel), composite (compute). Each owns its outputs and registers them in
+// FrameResources under the passes::res names.
+#pragma once
+
+#include <memory>
+
+#include "caustics/passes/pass.h"
+#include "caustics/passes/scene_set.h"
+#include "caustics/rt/rt_pipeline.h"
+#include "caustics/rt/sbt.h"
+#include "caustics/vk/descriptors.h"
+#include "caustics/vk/pipeline.h"
+
+namespace caustics::passes {
+
+// The camera buffer read by vertex/fragment shaders, and storage images/buffers in RT shaders.
+inline constexpr vk::ResourceState kGraphicsRead{
+    VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+    VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_UNDEFINED};
+
+// Rasterizes every instance into depth (D32) + position, normal, albedo, material.
+class GbufferPass : public Pass {
+ public:
+  std::string_view name() const override { return "gbuffer"; }
+  PassIo io() const override;
+  void setScene(scene::GpuScene& scene, FrameResources& resources,
+                const FrameSettings& settings) override;
+  void execute(FrameContext& ctx) override;
+
+ private:
+  vk::Image m_depth, m_position, m_normal, m_albedo, m_material;
+  SceneSet m_sceneSet;
+  vk::PipelineLayout m_layout;
+  vk::Pipeline m_pipeline;
+};
+
+// A ray-tracing pass with one raygen per G-buffer pixel writing one RGBA32F image.
+class PixelTracePass : public Pass {
+ public:
+  PixelTracePass(std::string name, std::string output, std::string raygen, bool observation);
+  std::string_view name() const override { return m_name; }
+  PassIo io() const override;
+  void setScene(scene::GpuScene& scene, FrameResources& resources,
+                const FrameSettings& settings) override;
+  void execute(FrameContext& ctx) override;
+  std::map<std::string, double> stats() const override { return m_stats; }
+
+ private:
+  std::string m_name, m_output, m_raygen;
+  bool m_observation;
+  vk::Image m_image;
+  SceneSet m_sceneSet;
+  vk::DescriptorSetLayout m_setLayout;
+  vk::DescriptorPool m_pool;
+  VkDescriptorSet m_set = VK_NULL_HANDLE;
+  vk::PipelineLayout m_layout;
+  rt::RtPipeline m_pipeline;
+  rt::ShaderBindingTable m_sbt;
+  std::map<std::string, double> m_stats;
+};
+
+// Direct light (Lambert + shadow rays + ambient) -> `direct`.
+std::unique_ptr<Pass> makeShadingPass();
+// Observation caustics through mirrors and glass -> `observation`.
+std::unique_ptr<Pass> makeObservationPass();
+
+// hdr = direct + observation (+ the caustic buffers when present and written this frame).
+class CompositePass : public Pass {
+ public:
+  // `causticsFixedPoint`: how the caustic buffers encode their words (shared/caustics.h).
+  explicit CompositePass(bool causticsFixedPoint) : m_fixedPoint(causticsFixedPoint) {}
+  std::string_view name() const override { return "composite"; }
+  PassIo io() const override;
+  void setScene(scene::GpuScene& scene, FrameResources& resources,
+                const FrameSettings& settings) override;
+  void execute(FrameContext& ctx) override;
+  // Whether the caustic passes ran this frame (else their buffers are read as 0).
+  void setCausticsActive(bool active) { m_causticsActive = active; }
+
+ private:
+  bool m_fixedPoint;
+  bool m_causticsActive = false;
+  bool m_hasIllumination = false, m_hasMixed = false;
+  vk::Image m_hdr;
+  vk::Buffer m_dummy;
+  vk::DescriptorSetLayout m_setLayout;
+  vk::DescriptorPool m_pool;
+  VkDescriptorSet m_set = VK_NULL_HANDLE;
+  vk::PipelineLayout m_layout;
+  vk::Pipeline m_pipeline;
+};
+
+}  // namespace caustics::passes

@@ -1,0 +1,87 @@
+#include "caustics/passes/render_passes.h"
+#include "caustics/scene/gpu_scene.h"
+#include "caustics/vk/device.h"
+#if CAUSTICS_WITH_CAUSTIC_PASSES
+#include "shared/caustics.h"
+#endif
+#include "shared/render_passes.h"
+
+namespace caustics::passes {
+
+PassIo CompositePass::io() const {
+  PassIo io;
+  io.inputs.push_back({res::kDirect, ResourceKind::Image, vk::state::kComputeRead, false});
+  io.inputs.push_back({res::kObservation, ResourceKind::Image, vk::state::kComputeRead, false});
+  io.inputs.push_back(
+      {res::kCausticsIllumination, ResourceKind::Buffer, vk::state::kComputeRead, true});
+  io.inputs.push_back({res::kCausticsMixed, ResourceKind::Buffer, vk::state::kComputeRead, true});
+  io.outputs.push_back({res::kHdr, ResourceKind::Image, vk::state::kComputeReadWrite, false});
+  return io;
+}
+
+void CompositePass::setScene(scene::GpuScene& scene, FrameResources& resources,
+                             const FrameSettings& settings) {
+  using namespace shader;
+  vk::Device& device = scene.device();
+  vk::ImageDesc d;
+  d.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  d.width = settings.width;
+  d.height = settings.height;
+  d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  d.name = res::kHdr;
+  m_hdr = vk::Image(device, d);
+  resources.set(res::kHdr, m_hdr);
+  vk::BufferDesc b;
+  b.size = 16;
+  b.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  b.name = "composite: no caustics";
+  m_dummy = vk::Buffer(device, b);
+
+  const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
+  const VkDescriptorType img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+  const VkDescriptorType buf = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  m_setLayout = vk::DescriptorSetLayout(
+      device,
+      {{kCompositeBindingDirect, img, 1, cs, false, false, "direct"},
+       {kCompositeBindingObservation, img, 1, cs, false, false, "observation"},
+       {kCompositeBindingIllumination, buf, 1, cs, false, false, "caustics_illumination"},
+       {kCompositeBindingMixed, buf, 1, cs, false, false, "caustics_mixed"},
+       {kCompositeBindingHdr, img, 1, cs, false, false, "hdr"}},
+      "composite");
+  const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {{&m_setLayout, 1}};
+  m_pool = vk::DescriptorPool(device, sets, "composite");
+  m_set = m_pool.allocate(m_setLayout, 0, "composite");
+  m_hasIllumination = resources.has(res::kCausticsIllumination);
+  m_hasMixed = resources.has(res::kCausticsMixed);
+  vk::DescriptorWriter(m_setLayout)
+      .image(kCompositeBindingDirect, resources.image(res::kDirect), VK_IMAGE_LAYOUT_GENERAL)
+      .image(kCompositeBindingObservation, resources.image(res::kObservation),
+             VK_IMAGE_LAYOUT_GENERAL)
+      .buffer(kCompositeBindingIllumination,
+              m_hasIllumination ? resources.buffer(res::kCausticsIllumination) : m_dummy)
+      .buffer(kCompositeBindingMixed, m_hasMixed ? resources.buffer(res::kCausticsMixed) : m_dummy)
+      .image(kCompositeBindingHdr, m_hdr, VK_IMAGE_LAYOUT_GENERAL)
+      .update(device, m_set);
+  const VkDescriptorSetLayout layouts[] = {m_setLayout.handle()};
+  const VkPushConstantRange push{cs, 0, sizeof(CompositePush)};
+  m_layout = vk::PipelineLayout(device, layouts, std::span(&push, 1), "composite");
+  const auto module = vk::ShaderModule::fromFile(device, spirvDir() / "passes/composite.comp.spv");
+  vk::SpecializationConstants constants;
+#if CAUSTICS_WITH_CAUSTIC_PASSES
+  constants.set(kCausticsFixedPointConstantId, m_fixedPoint ? 1u : 0u);
+#endif
+  m_pipeline = vk::createComputePipeline(device, m_layout, module, "composite",
+                                         constants.empty() ? nullptr : &constants);
+}
+
+void CompositePass::execute(FrameContext& ctx) {
+  const shader::CompositePush push{{ctx.settings.width, ctx.settings.height},
+                                   m_hasIllumination && m_causticsActive ? 1u : 0u,
+                                   m_hasMixed && m_causticsActive ? 1u : 0u};
+  ctx.cmd.bindPipeline(m_pipeline);
+  ctx.cmd.bindDescriptorSet(m_pipeline, 0, m_set);
+  ctx.cmd.pushConstants(m_layout, VK_SHADER_STAGE_COMPUTE_BIT, push);
+  ctx.cmd.dispatch((ctx.settings.width + 7) / 8, (ctx.settings.height + 7) / 8);
+}
+
+}  // namespace caustics::passes

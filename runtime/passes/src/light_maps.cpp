@@ -1,0 +1,304 @@
+// light_maps pass and the state shared with caustic_trace (docs/runtime.md, "Caustic tracing").
+#include "caustics/passes/light_maps.h"
+
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include "caustics/scene/gpu_scene.h"
+#include "caustics/vk/device.h"
+#include "caustics/vk/transfer.h"
+
+#ifndef CAUSTICS_SPIRV_DIR
+#error "CAUSTICS_SPIRV_DIR must be defined by the build (runtime/passes/CMakeLists.txt)"
+#endif
+
+namespace caustics::passes {
+
+namespace {
+
+constexpr VkShaderStageFlags kRtStages = VK_SHADER_STAGE_RAYGEN_BIT_KHR |
+                                         VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
+                                         VK_SHADER_STAGE_MISS_BIT_KHR;
+
+vk::DescriptorBinding binding(uint32_t b, VkDescriptorType type, const char* name,
+                              bool partiallyBound = false) {
+  return {b, type, 1, kRtStages, partiallyBound, false, name};
+}
+
+vk::Buffer makeBuffer(vk::Device& device, VkDeviceSize size, const std::string& name) {
+  vk::BufferDesc d;
+  d.size = size;
+  d.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  d.name = name;
+  return vk::Buffer(device, d);
+}
+
+vk::Image makeMap(vk::Device& device, VkFormat format, uint32_t res, uint32_t layers,
+                  const std::string& name) {
+  vk::ImageDesc d;
+  d.format = format;
+  d.width = res;
+  d.height = res;
+  d.layers = layers;
+  d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+            VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  d.name = name;
+  return vk::Image(device, d);
+}
+
+bool isPowerOfTwo(uint32_t v) {
+  return v != 0 && (v & (v - 1)) == 0;
+}
+
+}  // namespace
+
+std::filesystem::path defaultSpirvDir() {
+  if (const char* env = std::getenv("CAUSTICS_SPIRV_DIR"); env && *env) return env;
+  return CAUSTICS_SPIRV_DIR;
+}
+
+bool causticsFixedPoint(const vk::Device& device, const CausticOptions& options) {
+  return options.forceFixedPoint || !device.caps().bufferFloat32AtomicAdd;
+}
+
+std::string lightMapName(const char* kind, uint32_t array) {
+  return std::string(kind) + "." + std::to_string(array);
+}
+
+shader::CausticPush CausticState::push(const MapArray& a, const FrameSettings& s) const {
+  shader::CausticPush p{};
+  p.resolution = a.resolution;
+  p.layers = a.layers;
+  p.instanceWords = m_instanceWords;
+  p.maxDepth = s.maxDepth;
+  p.raysPerTexel = s.raysPerTexel;
+  p.seed = s.seed;
+  p.frame = s.frame;
+  p.specularRoughness = m_options.specularRoughness;
+  p.depthRelTolerance = m_options.depthRelTolerance;
+  p.depthAbsTolerance = m_options.depthAbsTolerance;
+  return p;
+}
+
+void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
+                            const FrameSettings& settings) {
+  vk::Device& device = scene.device();
+  const formats::Package& pkg = scene.package();
+  m_scene = &scene;
+  if (settings.width == 0 || settings.height == 0) {
+    throw std::invalid_argument("caustic passes: frame size " + std::to_string(settings.width) +
+                                "x" + std::to_string(settings.height) + " is empty");
+  }
+  if (!(settings.raysPerTexel >= 0.0f) || settings.raysPerTexel > 1024.0f) {
+    throw std::invalid_argument("caustic passes: rays per texel " +
+                                std::to_string(settings.raysPerTexel) + " is outside [0, 1024]");
+  }
+  if (settings.mapResolution != 0 &&
+      (!isPowerOfTwo(settings.mapResolution) || settings.mapResolution > 8192)) {
+    throw std::invalid_argument("caustic passes: --map-res " +
+                                std::to_string(settings.mapResolution) +
+                                " is not a power of two in [1, 8192]");
+  }
+  m_fixedPoint = causticsFixedPoint(device, m_options);
+  m_needed = scene.hasSpecular() && !pkg.lightViews.empty();
+
+  // Accumulation buffers exist even when nothing traces: the composite reads zeros.
+  const VkDeviceSize words =
+      VkDeviceSize(settings.width) * settings.height * shader::kCausticWordsPerPixel;
+  m_accumulation = makeBuffer(device, words * 4, res::kCausticsIllumination);
+  m_mixed = makeBuffer(device, words * 4, res::kCausticsMixed);
+  m_stats = makeBuffer(device, sizeof(shader::CausticStats), kCausticStatsBuffer);
+  device.submitOnce([&](vk::CommandBuffer& cmd) {
+    for (vk::Buffer* b : {&m_accumulation, &m_mixed, &m_stats}) {
+      cmd.transition(*b, vk::state::kTransferDst);
+      cmd.fillBuffer(*b, 0);
+    }
+  });
+  resources.set(res::kCausticsIllumination, m_accumulation);
+  resources.set(res::kCausticsMixed, m_mixed);
+  resources.set(kCausticStatsBuffer, m_stats);
+
+  // Which lights get traced: those with a view of non-zero budget (culled lights have no view).
+  std::vector<bool> traced(pkg.lights.size(), false);
+  for (const auto& v : pkg.lightViews) {
+    if (v.light < traced.size() && v.rayBudget > 0) traced[v.light] = true;
+  }
+  m_lightsTraced = 0;
+  for (bool t : traced)
+    m_lightsTraced += t ? 1u : 0u;
+  m_lightsSkipped = static_cast<uint32_t>(pkg.lights.size()) - m_lightsTraced;
+  m_arrays.clear();
+  m_boundCamera = VK_NULL_HANDLE;
+  m_boundPosition = VK_NULL_HANDLE;
+  if (!m_needed) {
+    m_lightsTraced = 0;
+    m_lightsSkipped = static_cast<uint32_t>(pkg.lights.size());
+    return;
+  }
+
+  m_setLayout = vk::DescriptorSetLayout(
+      device,
+      {binding(shader::kCausticBindingTlas, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, "tlas"),
+       binding(shader::kCausticBindingVertices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "vertices"),
+       binding(shader::kCausticBindingIndices, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "indices"),
+       binding(shader::kCausticBindingGeometries, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "geometries"),
+       binding(shader::kCausticBindingInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "instances"),
+       binding(shader::kCausticBindingMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "materials"),
+       binding(shader::kCausticBindingLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "lights"),
+       binding(shader::kCausticBindingLightViews, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "light views"),
+       // Camera and G-buffer are bound per frame by caustic_trace (light_maps never reads them).
+       binding(shader::kCausticBindingCamera, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "camera", true),
+       binding(shader::kCausticBindingGbufferPosition, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
+               "gbuffer position", true),
+       binding(shader::kCausticBindingAccumulation, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+               "accumulation"),
+       binding(shader::kCausticBindingStats, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "stats"),
+       binding(shader::kCausticBindingMapPosition, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, "lm position"),
+       binding(shader::kCausticBindingMapNormal, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, "lm normal"),
+       binding(shader::kCausticBindingMapMaterial, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, "lm material"),
+       binding(shader::kCausticBindingLayerViews, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "layer views"),
+       binding(shader::kCausticBindingViewInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+               "view instances")},
+      "caustics");
+  const VkPushConstantRange range{kRtStages, 0, sizeof(shader::CausticPush)};
+  const VkDescriptorSetLayout setHandle = m_setLayout.handle();
+  m_layout = vk::PipelineLayout(device, std::span(&setHandle, 1), std::span(&range, 1), "caustics");
+
+  const std::filesystem::path dir =
+      (m_options.spirvDir.empty() ? defaultSpirvDir() : m_options.spirvDir) / "passes";
+  const auto chit = vk::ShaderModule::fromFile(device, dir / "caustic.rchit.spv");
+  const auto miss = vk::ShaderModule::fromFile(device, dir / "caustic.rmiss.spv");
+  const auto mapGen = vk::ShaderModule::fromFile(device, dir / "light_maps.rgen.spv");
+  const auto traceGen = vk::ShaderModule::fromFile(
+      device, dir / (m_fixedPoint ? "caustic_trace_fixed.rgen.spv" : "caustic_trace.rgen.spv"));
+  // Hit group 0: scene triangles (every package instance has SBT offset 0). Hook for the photon
+  // spheres (next issue): add their procedural hit group after it, as group / record 1.
+  for (int which = 0; which < 2; ++which) {
+    rt::RtPipelineBuilder b;
+    b.addRaygen(which == 0 ? mapGen : traceGen);
+    b.addMiss(miss);
+    b.addTriangleHitGroup(&chit);
+    b.setMaxRecursionDepth(1);
+    rt::RtPipeline& p = which == 0 ? mapPipeline : tracePipeline;
+    p = b.build(device, m_layout, which == 0 ? "light_maps" : "caustic_trace");
+    (which == 0 ? mapSbt : traceSbt) = rt::ShaderBindingTable(
+        device, p, rt::SbtRecords::onePerGroup(p), which == 0 ? "light_maps" : "caustic_trace");
+  }
+
+  // Which instances each view covers: a bitset per view over package instances.
+  m_instanceWords = std::max<uint32_t>(1, static_cast<uint32_t>((pkg.instances.size() + 31) / 32));
+  std::vector<uint32_t> bits(size_t(m_instanceWords) * pkg.lightViews.size(), 0u);
+  for (size_t v = 0; v < pkg.lightViews.size(); ++v) {
+    for (uint32_t s : pkg.lightViews[v].instances) {
+      const uint32_t inst = pkg.specularInstances.at(s).instance;
+      bits[v * m_instanceWords + inst / 32] |= 1u << (inst % 32);
+    }
+  }
+  m_viewInstances = makeBuffer(device, bits.size() * 4, "caustics view instances");
+  vk::uploadBuffer(device, m_viewInstances, std::span<const uint32_t>(bits));
+
+  const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {
+      {&m_setLayout, static_cast<uint32_t>(pkg.textureArrays.size())}};
+  m_pool = vk::DescriptorPool(device, sets, "caustics");
+  for (uint32_t a = 0; a < pkg.textureArrays.size(); ++a) {
+    MapArray m;
+    m.resolution =
+        settings.mapResolution ? settings.mapResolution : pkg.textureArrays[a].resolution;
+    m.layers = pkg.textureArrays[a].layers;
+    // At least two layers: a one-layer image's default view would be 2D, the shaders use arrays.
+    const uint32_t imageLayers = std::max<uint32_t>(2, m.layers);
+    std::vector<uint32_t> table(imageLayers, shader::kCausticNoView);
+    for (uint32_t v = 0; v < pkg.lightViews.size(); ++v) {
+      const auto& view = pkg.lightViews[v];
+      if (view.textureArray != a) continue;
+      table.at(view.layer) = v;
+      m.anyBudget = m.anyBudget || view.rayBudget > 0;
+    }
+    m.layerViews = makeBuffer(device, table.size() * 4, lightMapName("lm_layer_views", a));
+    vk::uploadBuffer(device, m.layerViews, std::span<const uint32_t>(table));
+    m.position = makeMap(device, VK_FORMAT_R32G32B32A32_SFLOAT, m.resolution, imageLayers,
+                         lightMapName("lm_position", a));
+    m.normal = makeMap(device, VK_FORMAT_R16G16B16A16_SFLOAT, m.resolution, imageLayers,
+                       lightMapName("lm_normal", a));
+    m.material = makeMap(device, VK_FORMAT_R32_UINT, m.resolution, imageLayers,
+                         lightMapName("lm_material", a));
+    m.set = m_pool.allocate(m_setLayout, 0, lightMapName("caustics", a));
+    writeSet(m, nullptr, nullptr);
+    m_arrays.push_back(std::move(m));
+  }
+  for (uint32_t a = 0; a < m_arrays.size(); ++a) {
+    resources.set(lightMapName("lm_position", a), m_arrays[a].position);
+    resources.set(lightMapName("lm_normal", a), m_arrays[a].normal);
+    resources.set(lightMapName("lm_material", a), m_arrays[a].material);
+  }
+}
+
+void CausticState::writeSet(MapArray& m, vk::Buffer* camera, vk::Image* gbufferPosition) {
+  scene::GpuScene& scene = *m_scene;
+  vk::DescriptorWriter w(m_setLayout);
+  w.accelerationStructure(shader::kCausticBindingTlas, scene.tlas())
+      .buffer(shader::kCausticBindingVertices, scene.vertices())
+      .buffer(shader::kCausticBindingIndices, scene.indices())
+      .buffer(shader::kCausticBindingGeometries, scene.geometries())
+      .buffer(shader::kCausticBindingInstances, scene.instances())
+      .buffer(shader::kCausticBindingMaterials, scene.materials())
+      .buffer(shader::kCausticBindingLights, scene.lights())
+      .buffer(shader::kCausticBindingLightViews, scene.lightViews())
+      .buffer(shader::kCausticBindingAccumulation, m_accumulation)
+      .buffer(shader::kCausticBindingStats, m_stats)
+      .image(shader::kCausticBindingMapPosition, m.position, VK_IMAGE_LAYOUT_GENERAL)
+      .image(shader::kCausticBindingMapNormal, m.normal, VK_IMAGE_LAYOUT_GENERAL)
+      .image(shader::kCausticBindingMapMaterial, m.material, VK_IMAGE_LAYOUT_GENERAL)
+      .buffer(shader::kCausticBindingLayerViews, m.layerViews)
+      .buffer(shader::kCausticBindingViewInstances, m_viewInstances);
+  // Camera and G-buffer are partially bound: only caustic_trace reads them (bindFrame).
+  if (camera) w.buffer(shader::kCausticBindingCamera, *camera);
+  if (gbufferPosition) {
+    w.image(shader::kCausticBindingGbufferPosition, *gbufferPosition, VK_IMAGE_LAYOUT_GENERAL);
+  }
+  w.update(scene.device(), m.set);
+}
+
+void CausticState::bindFrame(vk::Buffer& camera, vk::Image& gbufferPosition) {
+  if (camera.handle() == m_boundCamera && gbufferPosition.view() == m_boundPosition) return;
+  for (MapArray& a : m_arrays)
+    writeSet(a, &camera, &gbufferPosition);
+  m_boundCamera = camera.handle();
+  m_boundPosition = gbufferPosition.view();
+}
+
+PassIo LightMapsPass::io() const {
+  PassIo io;
+  for (uint32_t a = 0; a < m_state->arrays().size(); ++a) {
+    for (const char* kind : {"lm_position", "lm_normal", "lm_material"}) {
+      io.outputs.push_back(
+          {lightMapName(kind, a), ResourceKind::Image, vk::state::kRayTracingReadWrite, false});
+    }
+  }
+  return io;
+}
+
+void LightMapsPass::setScene(scene::GpuScene& scene, FrameResources& resources,
+                             const FrameSettings& settings) {
+  m_state->setScene(scene, resources, settings);
+}
+
+bool LightMapsPass::enabled(const FrameContext& ctx) const {
+  return ctx.settings.caustics && m_state->needed();
+}
+
+void LightMapsPass::execute(FrameContext& ctx) {
+  for (CausticState::MapArray& a : m_state->arrays()) {
+    if (!a.anyBudget) continue;  // no view of this array gets rays: nothing to map
+    ctx.cmd.bindPipeline(m_state->mapPipeline.pipeline());
+    ctx.cmd.bindDescriptorSet(m_state->mapPipeline.pipeline(), 0, a.set);
+    ctx.cmd.pushConstants(m_state->layout(),
+                          VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
+                              VK_SHADER_STAGE_MISS_BIT_KHR,
+                          m_state->push(a, ctx.settings));
+    m_state->mapSbt.cmdTraceRays(ctx.cmd, a.resolution, a.resolution, a.layers);
+  }
+}
+
+}  // namespace caustics::passes

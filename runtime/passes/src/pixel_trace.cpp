@@ -1,0 +1,113 @@
+#include "caustics/passes/render_passes.h"
+#include "caustics/rt/rt_pipeline.h"
+#include "caustics/scene/gpu_scene.h"
+#include "caustics/vk/device.h"
+#include "shared/render_passes.h"
+
+namespace caustics::passes {
+namespace {
+const char* const kGbufferInputs[] = {res::kPosition, res::kNormal, res::kAlbedo, res::kMaterial};
+}  // namespace
+
+PixelTracePass::PixelTracePass(std::string name, std::string output, std::string raygen,
+                               bool observation)
+    : m_name(std::move(name)),
+      m_output(std::move(output)),
+      m_raygen(std::move(raygen)),
+      m_observation(observation) {}
+
+PassIo PixelTracePass::io() const {
+  PassIo io;
+  io.inputs.push_back({res::kCamera, ResourceKind::Buffer, vk::state::kRayTracingRead, false});
+  for (const char* n : kGbufferInputs) {
+    io.inputs.push_back({n, ResourceKind::Image, vk::state::kRayTracingRead, false});
+  }
+  io.outputs.push_back({m_output, ResourceKind::Image, vk::state::kRayTracingReadWrite, false});
+  return io;
+}
+
+void PixelTracePass::setScene(scene::GpuScene& scene, FrameResources& resources,
+                              const FrameSettings& settings) {
+  using namespace shader;
+  vk::Device& device = scene.device();
+  vk::ImageDesc d;
+  d.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  d.width = settings.width;
+  d.height = settings.height;
+  d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  d.name = m_output;
+  m_image = vk::Image(device, d);
+  resources.set(m_output, m_image);
+
+  m_sceneSet = SceneSet(device, scene, resources.buffer(res::kCamera));
+  const VkShaderStageFlags rgen = VK_SHADER_STAGE_RAYGEN_BIT_KHR;
+  const VkDescriptorType img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+  m_setLayout =
+      vk::DescriptorSetLayout(device,
+                              {{kPassBindingPosition, img, 1, rgen, false, false, "position"},
+                               {kPassBindingNormal, img, 1, rgen, false, false, "normal"},
+                               {kPassBindingAlbedo, img, 1, rgen, false, false, "albedo"},
+                               {kPassBindingMaterial, img, 1, rgen, false, false, "material"},
+                               {kPassBindingOutput, img, 1, rgen, false, false, "output"}},
+                              m_name);
+  const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {{&m_setLayout, 1}};
+  m_pool = vk::DescriptorPool(device, sets, m_name);
+  m_set = m_pool.allocate(m_setLayout, 0, m_name);
+  vk::DescriptorWriter w(m_setLayout);
+  const uint32_t bindings[] = {kPassBindingPosition, kPassBindingNormal, kPassBindingAlbedo,
+                               kPassBindingMaterial};
+  for (int i = 0; i < 4; ++i) {
+    w.image(bindings[i], resources.image(kGbufferInputs[i]), VK_IMAGE_LAYOUT_GENERAL);
+  }
+  w.image(kPassBindingOutput, m_image, VK_IMAGE_LAYOUT_GENERAL);
+  w.update(device, m_set);
+
+  const VkDescriptorSetLayout layouts[] = {m_sceneSet.layout().handle(), m_setLayout.handle()};
+  const VkPushConstantRange push{rgen, 0, sizeof(TracePush)};
+  m_layout = vk::PipelineLayout(device, layouts, std::span(&push, 1), m_name);
+
+  const std::filesystem::path dir = spirvDir() / "passes";
+  const auto raygen = vk::ShaderModule::fromFile(device, dir / (m_raygen + ".rgen.spv"));
+  const auto shadowMiss = vk::ShaderModule::fromFile(device, dir / "shadow.rmiss.spv");
+  rt::RtPipelineBuilder b;
+  b.addRaygen(raygen);
+  b.addMiss(shadowMiss);  // miss 0: shadow rays (common/lighting.glsl)
+  if (m_observation) {
+    const auto miss = vk::ShaderModule::fromFile(device, dir / "observation.rmiss.spv");
+    const auto chit = vk::ShaderModule::fromFile(device, dir / "observation.rchit.spv");
+    b.addMiss(miss);  // miss 1: the path leaves the scene
+    b.addTriangleHitGroup(&chit);
+    m_pipeline = b.build(device, m_layout, m_name);
+  } else {
+    // Shadow rays skip closest-hit shaders; the group only gives hits an SBT record.
+    b.addTriangleHitGroup(nullptr);
+    m_pipeline = b.build(device, m_layout, m_name);
+  }
+  m_sbt =
+      rt::ShaderBindingTable(device, m_pipeline, rt::SbtRecords::onePerGroup(m_pipeline), m_name);
+}
+
+void PixelTracePass::execute(FrameContext& ctx) {
+  const shader::TracePush push{ctx.settings.seed, ctx.settings.frame, ctx.settings.maxDepth,
+                               static_cast<uint32_t>(ctx.scene.package().lights.size())};
+  ctx.cmd.bindPipeline(m_pipeline.pipeline());
+  ctx.cmd.bindDescriptorSet(m_pipeline.pipeline(), 0, m_sceneSet.set());
+  ctx.cmd.bindDescriptorSet(m_pipeline.pipeline(), 1, m_set);
+  ctx.cmd.pushConstants(m_layout, VK_SHADER_STAGE_RAYGEN_BIT_KHR, push);
+  m_sbt.cmdTraceRays(ctx.cmd, ctx.settings.width, ctx.settings.height);
+  // Upper bound of rays (the shader returns early on background / diffuse pixels).
+  const double pixels = double(ctx.settings.width) * ctx.settings.height;
+  const double lights = double(push.lightCount);
+  m_stats["rays_traced_max"] =
+      m_observation ? pixels * ctx.settings.maxDepth * (1.0 + lights) : pixels * lights;
+}
+
+std::unique_ptr<Pass> makeShadingPass() {
+  return std::make_unique<PixelTracePass>("shading", res::kDirect, "shading", false);
+}
+
+std::unique_ptr<Pass> makeObservationPass() {
+  return std::make_unique<PixelTracePass>("observation", res::kObservation, "observation", true);
+}
+
+}  // namespace caustics::passes

@@ -1,0 +1,378 @@
+#include "caustics/scene/gpu_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <stdexcept>
+#include <utility>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "caustics/formats/package_io.h"
+#include "caustics/rt/blas.h"
+#include "caustics/rt/tlas.h"
+#include "caustics/vk/commands.h"
+#include "caustics/vk/transfer.h"
+#include "gltf_images.h"
+
+namespace caustics::scene {
+namespace {
+
+glm::vec3 toVec3(const formats::Vec3& v) {
+  return {v[0], v[1], v[2]};
+}
+glm::vec4 toVec4(const formats::Vec4& v) {
+  return {v[0], v[1], v[2], v[3]};
+}
+glm::mat4 toMat4(const formats::Mat4& m) {
+  return glm::make_mat4(m.data());
+}
+
+// Every read use of the scene's (read-only) buffers: one barrier after the upload covers all of
+// them, so passes need no barriers for scene data.
+constexpr vk::ResourceState kSceneRead{
+    VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_RAY_TRACING_SHADER_BIT_KHR |
+        VK_PIPELINE_STAGE_2_ACCELERATION_STRUCTURE_BUILD_BIT_KHR,
+    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_READ_BIT, VK_IMAGE_LAYOUT_UNDEFINED};
+
+// The batch keeps a pointer to the destination: `dst` must stay where it is until the submit.
+template <class T>
+void makeBuffer(vk::Buffer& dst, vk::Device& device, vk::StagingBatch& batch,
+                const std::vector<T>& items, VkBufferUsageFlags usage, const std::string& name) {
+  vk::BufferDesc d;
+  // Never 0 bytes: empty sections (no lights) still bind a valid buffer.
+  d.size = std::max<VkDeviceSize>(sizeof(T) * items.size(), 16);
+  d.usage = usage | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  d.name = name;
+  dst = vk::Buffer(device, d);
+  if (!items.empty()) {
+    batch.upload(dst, std::as_bytes(std::span(items.data(), items.size())));
+  }
+}
+
+}  // namespace
+
+formats::Package loadPackage(const std::filesystem::path& gltfPath,
+                             const std::filesystem::path& packagePath) {
+  if (!std::filesystem::exists(gltfPath)) {
+    throw std::runtime_error(gltfPath.string() + ": glTF file not found");
+  }
+  if (!std::filesystem::exists(packagePath)) {
+    throw std::runtime_error(packagePath.string() + ": package file not found");
+  }
+  formats::Package p = formats::readPackage(packagePath);
+  if (!p.source.files.empty() &&
+      std::filesystem::path(p.source.files.front().path).filename() != gltfPath.filename()) {
+    throw std::runtime_error("package " + packagePath.string() + " was baked from '" +
+                             p.source.files.front().path + "', not from " + gltfPath.string());
+  }
+  const std::string stale = formats::checkSourceCurrent(p.source, gltfPath.parent_path());
+  if (!stale.empty()) {
+    throw std::runtime_error("package " + packagePath.string() + " is stale: " + stale +
+                             " (re-bake it with caustics-bake)");
+  }
+  return p;
+}
+
+shader::GpuMaterial toGpuMaterial(const formats::MaterialRecord& m,
+                                  const std::vector<int32_t>& imageToTexture) {
+  const formats::MaterialParams& p = m.params;
+  auto texture = [&](int32_t image) {
+    return image >= 0 && static_cast<size_t>(image) < imageToTexture.size()
+               ? imageToTexture[static_cast<size_t>(image)]
+               : -1;
+  };
+  shader::GpuMaterial g{};
+  g.baseColor = toVec4(p.baseColor);
+  g.metallic = p.metallic;
+  g.roughness = p.roughness;
+  g.transmission = p.transmission;
+  g.ior = p.ior;
+  g.specularColor = toVec3(p.specularColor);
+  g.specularFactor = p.specularFactor;
+  g.attenuationColor = toVec3(p.attenuationColor);
+  g.attenuationDistance = p.attenuationDistance;
+  g.emissive = toVec3(p.emissive) * p.emissiveStrength;
+  g.thickness = p.thickness;
+  g.baseColorTexture = texture(p.baseColorImage);
+  g.metallicRoughnessTexture = texture(p.metallicRoughnessImage);
+  g.normalTexture = texture(p.normalImage);
+  g.transmissionTexture = texture(p.transmissionImage);
+  g.materialClass = static_cast<uint32_t>(m.cls);
+  g.doubleSided = p.doubleSided ? 1u : 0u;
+  return g;
+}
+
+shader::GpuLight toGpuLight(const formats::LightRecord& l) {
+  shader::GpuLight g{};
+  g.position = toVec3(l.position);
+  g.type = static_cast<uint32_t>(l.type);
+  const glm::vec3 d = toVec3(l.direction);
+  g.direction = glm::length(d) > 0.0f ? glm::normalize(d) : glm::vec3(0, 0, -1);
+  g.range = l.range;
+  g.intensity = toVec3(l.color) * l.intensity;
+  if (l.type == formats::LightType::Spot) {
+    g.cosInnerCone = std::cos(l.innerConeAngle);
+    g.cosOuterCone = std::cos(l.outerConeAngle);
+  } else {
+    // No cone: spotFalloff is never evaluated for point/directional lights.
+    g.cosInnerCone = 1.0f;
+    g.cosOuterCone = -1.0f;
+  }
+  g.culled = l.culled ? 1u : 0u;
+  return g;
+}
+
+shader::GpuLightView toGpuLightView(const formats::LightViewRecord& v) {
+  shader::GpuLightView g{};
+  g.view = toMat4(v.view);
+  g.proj = toMat4(v.proj);
+  g.viewInverse = glm::inverse(g.view);
+  g.light = v.light;
+  g.projection = static_cast<uint32_t>(v.projection);
+  g.resolution = v.resolution;
+  g.textureArray = v.textureArray;
+  g.layer = v.layer;
+  g.rayBudget = v.rayBudget;
+  return g;
+}
+
+std::vector<shader::GpuGeometry> toGpuGeometries(const formats::Package& p) {
+  std::vector<shader::GpuGeometry> out;
+  for (const auto& mesh : p.meshes) {
+    for (const auto& g : mesh.geometries) {
+      out.push_back({g.firstVertex, g.firstIndex, g.indexCount, g.material});
+    }
+  }
+  return out;
+}
+
+std::vector<shader::GpuInstance> toGpuInstances(const formats::Package& p) {
+  std::vector<uint32_t> firstGeometry(p.meshes.size() + 1, 0);
+  for (size_t m = 0; m < p.meshes.size(); ++m) {
+    firstGeometry[m + 1] = firstGeometry[m] + static_cast<uint32_t>(p.meshes[m].geometries.size());
+  }
+  std::vector<shader::GpuInstance> out;
+  for (size_t i = 0; i < p.instances.size(); ++i) {
+    const formats::InstanceRecord& r = p.instances[i];
+    if (r.mesh >= p.meshes.size()) {
+      throw std::runtime_error("instance " + std::to_string(i) + " ('" + r.name +
+                               "') references mesh " + std::to_string(r.mesh) + " of " +
+                               std::to_string(p.meshes.size()));
+    }
+    shader::GpuInstance g{};
+    g.objectToWorld = toMat4(r.transform);
+    g.normalToWorld = glm::transpose(glm::inverse(g.objectToWorld));
+    g.mesh = r.mesh;
+    g.firstGeometry = firstGeometry[r.mesh];
+    g.geometryCount = static_cast<uint32_t>(p.meshes[r.mesh].geometries.size());
+    g.mask = i < p.asInstances.size() ? p.asInstances[i].mask : 0xFFu;
+    out.push_back(g);
+  }
+  return out;
+}
+
+struct GpuScene::Impl {
+  explicit Impl(vk::Device& device) : tlas(device, "scene") {}
+  rt::TlasBuilder tlas;
+  vk::Sampler sampler;
+};
+
+GpuScene::GpuScene(vk::Device& device, formats::Package package,
+                   const std::filesystem::path& gltfPath)
+    : m_device(&device), m_package(std::move(package)), m_impl(std::make_unique<Impl>(device)) {
+  const formats::Package& p = m_package;
+  if (p.asInstances.size() != p.instances.size()) {
+    throw std::runtime_error("package: " + std::to_string(p.asInstances.size()) +
+                             " AS instances for " + std::to_string(p.instances.size()) +
+                             " instances");
+  }
+
+  // Textures: one per (glTF image, colour space) the materials use; base colour is sRGB-encoded
+  // (glTF 2.0 §3.9.2), every other map is linear.
+  std::map<std::pair<int32_t, bool>, int32_t> textureOf;
+  std::vector<std::pair<int32_t, bool>> wanted;
+  for (const auto& m : p.materials) {
+    const std::pair<int32_t, bool> uses[] = {{m.params.baseColorImage, true},
+                                             {m.params.metallicRoughnessImage, false},
+                                             {m.params.normalImage, false},
+                                             {m.params.transmissionImage, false}};
+    for (const auto& u : uses) {
+      if (u.first >= 0 && !textureOf.count(u)) {
+        textureOf[u] = static_cast<int32_t>(wanted.size());
+        wanted.push_back(u);
+      }
+    }
+  }
+  vk::StagingBatch batch(device);
+  std::vector<std::vector<uint8_t>> texels;
+  std::unique_ptr<GltfImageSource> images;
+  if (!wanted.empty()) images = std::make_unique<GltfImageSource>(gltfPath);
+  for (const auto& [image, srgb] : wanted) {
+    DecodedImage decoded = images->decode(image);
+    vk::ImageDesc d;
+    d.format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
+    d.width = decoded.width;
+    d.height = decoded.height;
+    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    d.name = "image " + std::to_string(image) + (srgb ? " (sRGB)" : "");
+    m_textures.push_back(std::make_unique<vk::Image>(device, d));
+    texels.push_back(std::move(decoded.rgba));
+  }
+  if (m_textures.empty()) {
+    vk::ImageDesc d;
+    d.format = VK_FORMAT_R8G8B8A8_UNORM;
+    d.width = d.height = 1;
+    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    d.name = "white (no textures)";
+    m_textures.push_back(std::make_unique<vk::Image>(device, d));
+    texels.push_back({255, 255, 255, 255});
+  }
+  for (size_t i = 0; i < m_textures.size(); ++i) {
+    batch.upload(*m_textures[i], std::as_bytes(std::span(texels[i])), vk::state::kShaderSampled);
+  }
+
+  // The material's per-slot lookup wants image -> texture for its colour space.
+  std::vector<shader::GpuMaterial> materials;
+  for (const auto& m : p.materials) {
+    int32_t maxImage = -1;
+    for (const auto& [key, t] : textureOf)
+      maxImage = std::max(maxImage, key.first);
+    std::vector<int32_t> srgbMap(static_cast<size_t>(maxImage + 1), -1);
+    std::vector<int32_t> linearMap(static_cast<size_t>(maxImage + 1), -1);
+    for (const auto& [key, t] : textureOf) {
+      (key.second ? srgbMap : linearMap)[static_cast<size_t>(key.first)] = t;
+    }
+    shader::GpuMaterial g = toGpuMaterial(m, linearMap);
+    g.baseColorTexture =
+        m.params.baseColorImage >= 0 ? srgbMap[static_cast<size_t>(m.params.baseColorImage)] : -1;
+    materials.push_back(g);
+  }
+
+  std::vector<shader::GpuVertex> vertices;
+  vertices.reserve(p.vertices.size());
+  for (const auto& v : p.vertices) {
+    vertices.push_back({toVec3(v.position), v.uv[0], toVec3(v.normal), v.uv[1]});
+  }
+  std::vector<shader::GpuLight> lights;
+  for (const auto& l : p.lights)
+    lights.push_back(toGpuLight(l));
+  std::vector<shader::GpuLightView> views;
+  for (const auto& v : p.lightViews)
+    views.push_back(toGpuLightView(v));
+  const std::vector<shader::GpuInstance> instances = toGpuInstances(p);
+
+  const VkBufferUsageFlags asInput =
+      VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR;
+  makeBuffer(m_vertices, device, batch, vertices, asInput, "vertices");
+  makeBuffer(m_indices, device, batch, p.indices, asInput, "indices");
+  makeBuffer(m_geometries, device, batch, toGpuGeometries(p), 0, "geometries");
+  makeBuffer(m_instances, device, batch, instances, 0, "instances");
+  makeBuffer(m_materials, device, batch, materials, 0, "materials");
+  makeBuffer(m_lights, device, batch, lights, 0, "lights");
+  makeBuffer(m_lightViews, device, batch, views, 0, "light views");
+  batch.submitAndWait();
+
+  // One BLAS per mesh, its geometries as BLAS geometries (geometry index = gl_GeometryIndexEXT).
+  // Vertices are Morton-ordered by the baker (lavapipe's builder needs spatial order).
+  std::vector<rt::BlasDesc> descs;
+  for (size_t m = 0; m < p.meshes.size(); ++m) {
+    rt::BlasDesc d;
+    d.name = "mesh " + std::to_string(m) + " '" + p.meshes[m].name + "'";
+    for (const auto& g : p.meshes[m].geometries) {
+      rt::TriangleGeometry t;
+      // The vertex address points at the geometry's first vertex (indices are relative to it).
+      t.vertexAddress =
+          m_vertices.address() + VkDeviceAddress(g.firstVertex) * sizeof(shader::GpuVertex);
+      t.vertexStride = sizeof(shader::GpuVertex);
+      t.vertexCount = g.vertexCount;
+      t.indexAddress = m_indices.address() + VkDeviceAddress(g.firstIndex) * sizeof(uint32_t);
+      t.indexCount = g.indexCount;
+      t.firstVertex = 0;
+      t.opaque = true;  // no any-hit: every surface blocks shadow rays (docs/runtime.md)
+      d.triangles.push_back(t);
+    }
+    descs.push_back(std::move(d));
+  }
+  rt::BlasBuilder blases(device);
+  for (auto& d : descs)
+    blases.add(std::move(d));
+  blases.finalize();
+
+  // Custom index = instance index (GpuInstance lookup); one hit record for everything: the passes
+  // trace with sbtRecordStride 0 and read per-geometry data from the buffers.
+  std::vector<formats::AsInstanceRecord> records = p.asInstances;
+  for (size_t i = 0; i < records.size(); ++i) {
+    records[i].instanceCustomIndex = static_cast<uint32_t>(i);
+    records[i].instanceShaderBindingTableRecordOffset = 0;
+  }
+  device.submitOnce(
+      [&](vk::CommandBuffer& cmd) {
+        cmd.transition(m_vertices, vk::state::kAsBuildInput);
+        cmd.transition(m_indices, vk::state::kAsBuildInput);
+        blases.cmdBuild(cmd);
+      },
+      "scene BLAS");
+  m_impl->tlas.setInstances(records, blases.addresses());
+  m_impl->tlas.finalize();
+  device.submitOnce(
+      [&](vk::CommandBuffer& cmd) {
+        m_impl->tlas.cmdBuild(cmd);
+        for (vk::Buffer* b : {&m_vertices, &m_indices, &m_geometries, &m_instances, &m_materials,
+                              &m_lights, &m_lightViews}) {
+          cmd.transition(*b, kSceneRead);
+        }
+        cmd.flushBarriers();
+      },
+      "scene TLAS");
+  m_blases = blases.take();
+
+  // World bounds of the instances (the geometries' object bounds, transformed).
+  bool first = true;
+  for (size_t i = 0; i < p.instances.size(); ++i) {
+    const glm::mat4 m = toMat4(p.instances[i].transform);
+    for (const auto& g : p.meshes[p.instances[i].mesh].geometries) {
+      for (int c = 0; c < 8; ++c) {
+        const glm::vec3 local((c & 1) ? g.boundsMax[0] : g.boundsMin[0],
+                              (c & 2) ? g.boundsMax[1] : g.boundsMin[1],
+                              (c & 4) ? g.boundsMax[2] : g.boundsMin[2]);
+        const glm::vec3 w = glm::vec3(m * glm::vec4(local, 1.0f));
+        m_boundsMin = first ? w : glm::min(m_boundsMin, w);
+        m_boundsMax = first ? w : glm::max(m_boundsMax, w);
+        first = false;
+      }
+    }
+  }
+
+  vk::SamplerDesc s;
+  s.name = "scene textures";
+  s.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  if (device.caps().samplerAnisotropy) s.maxAnisotropy = 8.0f;
+  m_impl->sampler = vk::Sampler(device, s);
+}
+
+GpuScene::~GpuScene() = default;
+
+const vk::AccelerationStructure& GpuScene::tlas() const {
+  return m_impl->tlas.tlas();
+}
+
+VkSampler GpuScene::sampler() const {
+  return m_impl->sampler.handle();
+}
+
+bool GpuScene::hasSpecular() const {
+  return std::any_of(
+      m_package.materials.begin(), m_package.materials.end(),
+      [](const formats::MaterialRecord& m) { return m.cls != formats::MaterialClass::Diffuse; });
+}
+
+uint32_t GpuScene::keptLightCount() const {
+  return static_cast<uint32_t>(
+      std::count_if(m_package.lights.begin(), m_package.lights.end(),
+                    [](const formats::LightRecord& l) { return !l.culled; }));
+}
+
+}  // namespace caustics::scene

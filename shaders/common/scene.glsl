@@ -1,0 +1,122 @@
+// The scene's descriptor set (set 0, shared/render_passes.h) and surface/material helpers.
+// Include after shared/scene_types.h and shared/render_passes.h. Define CAUSTICS_SCENE_TLAS before
+// including to declare the TLAS (ray-tracing stages only).
+#ifndef CAUSTICS_COMMON_SCENE_GLSL
+#define CAUSTICS_COMMON_SCENE_GLSL
+
+#extension GL_EXT_nonuniform_qualifier : require
+
+#ifdef CAUSTICS_SCENE_TLAS
+layout(set = 0, binding = kSceneBindingTlas) uniform accelerationStructureEXT tlas;
+#endif
+layout(set = 0, binding = kSceneBindingVertices, scalar) readonly buffer SceneVertices {
+  GpuVertex vertices[];
+};
+layout(set = 0, binding = kSceneBindingIndices, scalar) readonly buffer SceneIndices {
+  uint indices[];
+};
+layout(set = 0, binding = kSceneBindingGeometries, scalar) readonly buffer SceneGeometries {
+  GpuGeometry geometries[];
+};
+layout(set = 0, binding = kSceneBindingInstances, scalar) readonly buffer SceneInstances {
+  GpuInstance instances[];
+};
+layout(set = 0, binding = kSceneBindingMaterials, scalar) readonly buffer SceneMaterials {
+  GpuMaterial materials[];
+};
+layout(set = 0, binding = kSceneBindingLights, scalar) readonly buffer SceneLights {
+  GpuLight lights[];
+};
+layout(set = 0, binding = kSceneBindingCamera, scalar) readonly buffer SceneCamera {
+  GpuCamera camera;
+};
+layout(set = 0, binding = kSceneBindingTextures) uniform sampler2D textures[];
+
+// Material parameters at a surface point (textures applied; glTF 2.0 §3.9.2: metallic in B,
+// roughness in G of the metallicRoughness texture; transmission in R).
+struct MaterialSample {
+  vec3 baseColor;
+  float metallic;
+  float roughness;
+  float transmission;
+  uint materialClass;
+};
+
+vec4 sampleTexture(int index, vec2 uv) {
+  // Explicit LOD 0: ray-tracing stages have no derivatives (the textures have one mip).
+  return textureLod(textures[nonuniformEXT(index)], uv, 0.0);
+}
+
+MaterialSample evalMaterial(uint materialIndex, vec2 uv) {
+  GpuMaterial m = materials[materialIndex];
+  MaterialSample s;
+  vec4 base = m.baseColor;
+  if (m.baseColorTexture >= 0) base *= sampleTexture(m.baseColorTexture, uv);
+  s.baseColor = base.rgb;
+  s.metallic = m.metallic;
+  s.roughness = m.roughness;
+  if (m.metallicRoughnessTexture >= 0) {
+    vec4 mr = sampleTexture(m.metallicRoughnessTexture, uv);
+    s.roughness *= mr.g;
+    s.metallic *= mr.b;
+  }
+  s.transmission = m.transmission;
+  if (m.transmissionTexture >= 0) s.transmission *= sampleTexture(m.transmissionTexture, uv).r;
+  s.materialClass = m.materialClass;
+  return s;
+}
+
+// Albedo of the Lambertian part: baseColor * (1 - metallic) * (1 - transmission).
+vec3 diffuseAlbedo(MaterialSample s) {
+  return s.baseColor * (1.0 - s.metallic) * (1.0 - s.transmission);
+}
+
+// A surface point of a triangle hit, in world space.
+struct SurfaceHit {
+  vec3 position;
+  vec3 normal;          // interpolated shading normal (unit, object orientation)
+  vec3 geometryNormal;  // face normal from the winding (unit)
+  vec2 uv;
+  uint material;
+};
+
+// instance: TLAS custom index; geometry: index within the instance's mesh (gl_GeometryIndexEXT).
+SurfaceHit fetchSurface(uint instance, uint geometry, uint primitive, vec2 bary) {
+  GpuInstance inst = instances[instance];
+  GpuGeometry g = geometries[inst.firstGeometry + geometry];
+  uint base = g.firstIndex + 3u * primitive;
+  GpuVertex v0 = vertices[g.firstVertex + indices[base]];
+  GpuVertex v1 = vertices[g.firstVertex + indices[base + 1u]];
+  GpuVertex v2 = vertices[g.firstVertex + indices[base + 2u]];
+  vec3 w = vec3(1.0 - bary.x - bary.y, bary.x, bary.y);
+  vec3 p = w.x * v0.position + w.y * v1.position + w.z * v2.position;
+  vec3 n = w.x * v0.normal + w.y * v1.normal + w.z * v2.normal;
+  SurfaceHit h;
+  h.position = (inst.objectToWorld * vec4(p, 1.0)).xyz;
+  mat3 nm = mat3(inst.normalToWorld);
+  h.normal = normalize(nm * n);
+  h.geometryNormal = normalize(nm * cross(v1.position - v0.position, v2.position - v0.position));
+  h.uv = w.x * vec2(v0.u, v0.v) + w.y * vec2(v1.u, v1.v) + w.z * vec2(v2.u, v2.v);
+  h.material = g.material;
+  return h;
+}
+
+// Ray origin offset against self-intersection: Wächter & Binder, "A Fast and Robust Method for
+// Avoiding Self-Intersection", Ray Tracing Gems (2019), ch. 6 (integer ULP offset along n, a
+// fixed offset near the origin), plus a relative offset for the raster-interpolated G-buffer
+// positions, which carry more error than a ray hit.
+vec3 offsetRay(vec3 p, vec3 n) {
+  const float origin = 1.0 / 32.0;
+  const float floatScale = 1.0 / 65536.0;
+  const float intScale = 256.0;
+  ivec3 of = ivec3(intScale * n);
+  vec3 pi = vec3(intBitsToFloat(floatBitsToInt(p.x) + ((p.x < 0.0) ? -of.x : of.x)),
+                 intBitsToFloat(floatBitsToInt(p.y) + ((p.y < 0.0) ? -of.y : of.y)),
+                 intBitsToFloat(floatBitsToInt(p.z) + ((p.z < 0.0) ? -of.z : of.z)));
+  vec3 q = vec3(abs(p.x) < origin ? p.x + floatScale * n.x : pi.x,
+                abs(p.y) < origin ? p.y + floatScale * n.y : pi.y,
+                abs(p.z) < origin ? p.z + floatScale * n.z : pi.z);
+  return q + n * (1e-4 * max(1.0, max(abs(p.x), max(abs(p.y), abs(p.z)))));
+}
+
+#endif  // CAUSTICS_COMMON_SCENE_GLSL

@@ -1,0 +1,105 @@
+// Caustic accumulation buffers and the caustic passes' push constants (docs/runtime.md,
+// "Caustic tracing"). Shared by the caustic_trace / light_maps shaders, the composite (through
+// common/caustics.glsl) and the C++ readback.
+//
+// Layout of `caustics_illumination` (and `caustics_mixed`, same layout): 3 words per camera pixel,
+// word 3 * (y * width + x) + c for channel c (R, G, B), radiance in W/(sr m^2). A word is either
+// - a float (device has shaderBufferFloat32AtomicAdd: atomicAdd on float), or
+// - fixed point (fallback): an unsigned 32-bit count of kCausticFixedScale W/(sr m^2).
+//   Scale 2^-12: resolution 2.4e-4 (0.05 % of a typical direct radiance ~0.5), range
+//   2^32 * 2^-12 = 1.05e6 per pixel. A splat is rounded stochastically (floor(v / scale + u),
+//   u uniform in [0, 1)), so splats smaller than one unit stay unbiased. An add that would wrap
+//   saturates the word at 0xFFFFFFFF (kCausticFixedSaturated), which decodes to +infinity-like
+//   1.05e6 and stays there ("sticky"), so an overflow is visible instead of wrapping to black.
+// The mode is chosen by the host: the SPIR-V variant caustic_trace_fixed.rgen.spv is the
+// fixed-point one; readers use the specialization constant kCausticsFixedPointConstantId.
+#ifndef CAUSTICS_SHADERS_SHARED_CAUSTICS_H
+#define CAUSTICS_SHADERS_SHARED_CAUSTICS_H
+
+#include "shared/host_device.h"
+
+CAUSTICS_SHADER_BEGIN
+
+CAUSTICS_CONST(uint, kCausticWordsPerPixel, 3u);
+CAUSTICS_CONST(float, kCausticFixedScale, 1.0f / 4096.0f);  // W/(sr m^2) per unit
+CAUSTICS_CONST(uint, kCausticFixedSaturated, 0xFFFFFFFFu);
+// constant_id of the "accumulation is fixed point" specialization constant (uint 0 / 1) used by
+// readers of the buffer (common/caustics.glsl).
+CAUSTICS_CONST(uint, kCausticsFixedPointConstantId, 0u);
+
+// Descriptor bindings of the caustic passes (set 0; one set per light-map texture array).
+CAUSTICS_CONST(uint, kCausticBindingTlas, 0u);
+CAUSTICS_CONST(uint, kCausticBindingVertices, 1u);
+CAUSTICS_CONST(uint, kCausticBindingIndices, 2u);
+CAUSTICS_CONST(uint, kCausticBindingGeometries, 3u);
+CAUSTICS_CONST(uint, kCausticBindingInstances, 4u);
+CAUSTICS_CONST(uint, kCausticBindingMaterials, 5u);
+CAUSTICS_CONST(uint, kCausticBindingLights, 6u);
+CAUSTICS_CONST(uint, kCausticBindingLightViews, 7u);
+CAUSTICS_CONST(uint, kCausticBindingCamera, 8u);
+CAUSTICS_CONST(uint, kCausticBindingGbufferPosition, 9u);
+CAUSTICS_CONST(uint, kCausticBindingAccumulation, 10u);
+CAUSTICS_CONST(uint, kCausticBindingStats, 11u);
+CAUSTICS_CONST(uint, kCausticBindingMapPosition, 12u);
+CAUSTICS_CONST(uint, kCausticBindingMapNormal, 13u);
+CAUSTICS_CONST(uint, kCausticBindingMapMaterial, 14u);
+CAUSTICS_CONST(uint, kCausticBindingLayerViews, 15u);     // uint per layer: light view, ~0u none
+CAUSTICS_CONST(uint, kCausticBindingViewInstances, 16u);  // bitset per view over instances
+
+CAUSTICS_CONST(uint, kCausticNoView, 0xFFFFFFFFu);
+
+// Counters written by caustic_trace (atomics), read back for stats.
+struct CausticStats {
+  uint raysTraced;  // every traceRayEXT call
+  uint deposits;    // splats that passed the camera depth test
+  uint saturated;   // fixed point: adds that saturated a word
+  uint invalid;     // NaN/Inf splats dropped (should stay 0)
+};
+CAUSTICS_ASSERT_SIZE(CausticStats, 16);
+
+// Push constants of light_maps and caustic_trace (one texture array per dispatch).
+struct CausticPush {
+  uint resolution;  // texels per side of this array's layers
+  uint layers;
+  uint instanceWords;  // words per view in the view-instance bitset
+  uint maxDepth;       // specular events
+  float raysPerTexel;  // may be fractional (a stratified subset of texels)
+  uint seed;
+  uint frame;
+  float specularRoughness;  // GGX lobes up to this roughness are traced (the bake threshold)
+  float depthRelTolerance;  // camera depth test: |d - d_gbuffer| <= rel * d + abs
+  float depthAbsTolerance;
+  uint _pad0;
+  uint _pad1;
+};
+CAUSTICS_ASSERT_SIZE(CausticPush, 48);
+
+// Payload of the caustic rays (closest hit / miss).
+struct CausticHit {
+  vec3 position;   // world
+  float t;         // < 0: miss
+  vec3 normal;     // world shading normal (interpolated), unit
+  uint material;   // index into materials
+  vec3 geoNormal;  // world geometric normal, unit, cross(v1 - v0, v2 - v0) order
+  uint instance;   // custom index (GpuInstance)
+};
+CAUSTICS_ASSERT_SIZE(CausticHit, 48);
+
+CAUSTICS_SHADER_END
+
+#ifdef __cplusplus
+#include <cmath>
+namespace caustics::shader {
+// Host decoder of one accumulation word (the composite's readCaustic, on the CPU).
+inline float decodeCausticWord(uint32_t word, bool fixedPoint) {
+  if (fixedPoint)
+    return static_cast<float>(static_cast<double>(word) * static_cast<double>(kCausticFixedScale));
+  float f;
+  static_assert(sizeof(f) == sizeof(word));
+  __builtin_memcpy(&f, &word, sizeof(f));
+  return f;
+}
+}  // namespace caustics::shader
+#endif
+
+#endif  // CAUSTICS_SHADERS_SHARED_CAUSTICS_H

@@ -1,0 +1,66 @@
+// Bindings and push constants of the render passes (gbuffer, shading, observation, composite),
+// shared by runtime/passes (C++) and shaders/passes (GLSL). docs/runtime.md describes the passes.
+#ifndef CAUSTICS_SHADERS_SHARED_RENDER_PASSES_H
+#define CAUSTICS_SHADERS_SHARED_RENDER_PASSES_H
+
+#include "shared/host_device.h"
+
+CAUSTICS_SHADER_BEGIN
+
+// Set 0: the scene (runtime/passes SceneSet), the same in every pass.
+CAUSTICS_CONST(uint, kSceneBindingTlas, 0u);
+CAUSTICS_CONST(uint, kSceneBindingVertices, 1u);    // GpuVertex[]
+CAUSTICS_CONST(uint, kSceneBindingIndices, 2u);     // uint[]
+CAUSTICS_CONST(uint, kSceneBindingGeometries, 3u);  // GpuGeometry[]
+CAUSTICS_CONST(uint, kSceneBindingInstances, 4u);   // GpuInstance[]
+CAUSTICS_CONST(uint, kSceneBindingMaterials, 5u);   // GpuMaterial[]
+CAUSTICS_CONST(uint, kSceneBindingLights, 6u);      // GpuLight[]
+CAUSTICS_CONST(uint, kSceneBindingCamera, 7u);      // GpuCamera
+CAUSTICS_CONST(uint, kSceneBindingTextures, 8u);    // sampler2D[] (variable count)
+
+// Set 1 of the per-pixel passes: the G-buffer (storage images) and the pass's output.
+CAUSTICS_CONST(uint, kPassBindingPosition, 0u);  // rgba32f: world position, linear view depth
+CAUSTICS_CONST(uint, kPassBindingNormal, 1u);    // rgba16f: world normal, material index
+CAUSTICS_CONST(uint, kPassBindingAlbedo, 2u);    // rgba8: base colour (linear)
+CAUSTICS_CONST(uint, kPassBindingMaterial,
+               3u);                            // rgba16f: metallic, roughness, transmission, class
+CAUSTICS_CONST(uint, kPassBindingOutput, 4u);  // rgba32f
+
+// Composite (compute): set 0.
+CAUSTICS_CONST(uint, kCompositeBindingDirect, 0u);
+CAUSTICS_CONST(uint, kCompositeBindingObservation, 1u);
+CAUSTICS_CONST(uint, kCompositeBindingIllumination, 2u);  // caustic buffer (or a dummy)
+CAUSTICS_CONST(uint, kCompositeBindingMixed, 3u);         // caustic buffer (or a dummy)
+CAUSTICS_CONST(uint, kCompositeBindingHdr, 4u);
+
+// Radiance of the constant environment seen by rays that leave the scene (W/(sr m^2), linear
+// RGB): a dim grey sky, so glass and mirrors show something where they look out of the scene.
+CAUSTICS_CONST(float, kEnvironmentRadiance, 0.05f);
+// Ambient term of the direct pass: kAmbient * diffuse albedo, a stand-in for indirect light
+// (the method's global illumination stage is out of scope here).
+CAUSTICS_CONST(float, kAmbient, 0.03f);
+
+struct GbufferPush {
+  uint instance;
+  uint geometry;  // global geometry index: instances[instance].firstGeometry + g
+};
+CAUSTICS_ASSERT_SIZE(GbufferPush, 8);
+
+struct TracePush {
+  uint seed;
+  uint frame;
+  uint maxDepth;  // specular events of an observation path
+  uint lightCount;
+};
+CAUSTICS_ASSERT_SIZE(TracePush, 16);
+
+struct CompositePush {
+  uvec2 size;
+  uint hasIllumination;  // caustic buffers bound (else treated as 0)
+  uint hasMixed;
+};
+CAUSTICS_ASSERT_SIZE(CompositePush, 16);
+
+CAUSTICS_SHADER_END
+
+#endif  // CAUSTICS_SHADERS_SHARED_RENDER_PASSES_H

@@ -1,0 +1,12 @@
+# Caustic passes (light_maps, caustic_trace) on a validated device: analytic mirror, glass-sphere
+# focus, metal-ring cusp, determinism, convergence, skipping. See docs/runtime.md.
+caustics_add_shaders(caustics_caustic_test_shaders SOURCES
+  ${CMAKE_SOURCE_DIR}/shaders/tests/caustics_gbuffer.rgen.glsl)
+
+caustics_add_test(runtime_caustics_test
+  SOURCES ../vk_test_env.cpp caustic_harness.cpp caustics_test.cpp
+  LIBS caustics_passes caustics_scene caustics_bake_core caustics_image nlohmann_json::nlohmann_json)
+add_dependencies(runtime_caustics_test caustics_caustic_test_shaders caustics_runtime_test_shaders)
+target_compile_definitions(runtime_caustics_test PRIVATE CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}")
+target_include_directories(runtime_caustics_test PRIVATE ${CMAKE_SOURCE_DIR}/shaders
+                           ${CMAKE_SOURCE_DIR}/tests/runtime)

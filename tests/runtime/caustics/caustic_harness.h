@@ -1,0 +1,91 @@
+// Test rig for the caustic passes: writes small glTF scenes, bakes them, and runs light_maps +
+// caustic_trace through the frame graph with a ray-traced stand-in for the G-buffer position
+// (shaders/tests/caustics_gbuffer.rgen.glsl), then reads the accumulation back.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "caustics/formats/package.h"
+#include "caustics/passes/caustic_passes.h"
+#include "caustics/scene/gpu_scene.h"
+
+namespace caustics::test {
+
+struct TestMaterial {
+  glm::vec4 baseColor{0.8f, 0.8f, 0.8f, 1.0f};
+  float metallic = 0.0f;
+  float roughness = 1.0f;
+};
+struct TestMesh {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;
+  std::vector<uint32_t> indices;
+  uint32_t material = 0;
+};
+struct TestPointLight {
+  glm::vec3 position{0.0f};
+  float intensity = 1.0f;  // cd, taken as W/sr
+};
+
+// An axis-aligned quad (4 vertices, 2 triangles, counter-clockwise seen from `normal`).
+TestMesh makeQuad(glm::vec3 corner, glm::vec3 edgeU, glm::vec3 edgeV, glm::vec3 normal,
+                  uint32_t material);
+// Writes `dir`/`name`.gltf + .bin (KHR_lights_punctual point lights).
+std::filesystem::path writeGltf(const std::filesystem::path& dir, const std::string& name,
+                                const std::vector<TestMesh>& meshes,
+                                const std::vector<TestMaterial>& materials,
+                                const std::vector<TestPointLight>& lights);
+formats::Package bake(const std::filesystem::path& gltf);
+
+shader::GpuCamera makeCamera(glm::vec3 position, glm::vec3 target, glm::vec3 up, float yfov,
+                             uint32_t width, uint32_t height);
+
+class CausticHarness {
+ public:
+  CausticHarness(vk::Device& device, formats::Package package, const std::filesystem::path& gltf,
+                 const shader::GpuCamera& camera, const passes::FrameSettings& settings,
+                 const passes::CausticOptions& options = {});
+  ~CausticHarness();
+
+  // One frame with `settings` (frame index and seed as given); the decoded caustic radiance.
+  std::vector<glm::vec3> frame(const passes::FrameSettings& settings);
+  // Mean of `frames` frames (frame index 0..frames-1).
+  std::vector<glm::vec3> accumulate(passes::FrameSettings settings, uint32_t frames);
+  const std::vector<std::string>& ran() const { return m_ran; }
+  std::map<std::string, double> stats() const;
+  // Raw accumulation words of the last frame.
+  const std::vector<uint32_t>& words() const { return m_words; }
+  bool fixedPoint() const { return m_fixedPoint; }
+  // gbuffer.position read back: xyz world, w linear depth (0: background).
+  const std::vector<glm::vec4>& positions() const { return m_positions; }
+  // Layer `layer` of a light map of texture array 0 (RGBA32F position) read back.
+  std::vector<glm::vec4> lightMapPositions(uint32_t layer);
+  const passes::FrameGraph& graph() const { return m_graph; }
+  scene::GpuScene& scene() { return *m_scene; }
+
+ private:
+  struct GbufferPipeline;
+  vk::Device* m_device;
+  std::unique_ptr<scene::GpuScene> m_scene;
+  shader::GpuCamera m_camera;
+  passes::FrameSettings m_settings;
+  passes::FrameResources m_resources;
+  passes::FrameGraph m_graph;
+  vk::Buffer m_cameraBuffer;
+  vk::Image m_position;
+  std::vector<glm::vec4> m_positions;
+  std::vector<uint32_t> m_words;
+  std::vector<std::string> m_ran;
+  bool m_fixedPoint = false;
+};
+
+void writePng(const std::filesystem::path& path, uint32_t width, uint32_t height,
+              const std::vector<glm::vec3>& rgb, float exposure);
+
+}  // namespace caustics::test

@@ -1,0 +1,18 @@
+# Render tests (runtime/scene, runtime/passes, caustics-render). render_logic_test needs no GPU;
+# render_device_test runs the passes on a validated Vulkan device (lavapipe on CPU machines) and
+# fails on any validation warning or error. Scenes are baked in the tests (caustics_bake_core).
+caustics_add_test(render_logic_test
+  SOURCES render_logic_test.cpp
+  LIBS caustics_passes caustics_scene)
+target_include_directories(render_logic_test PRIVATE ${CMAKE_SOURCE_DIR}/runtime/scene/src)
+
+if(TARGET caustics_bake_core)
+  caustics_add_test(render_device_test
+    SOURCES ${CMAKE_SOURCE_DIR}/tests/runtime/vk_test_env.cpp render_device_test.cpp
+            render_test_scenes.cpp
+    LIBS caustics_passes caustics_scene caustics_image caustics_bake_core)
+  target_include_directories(render_device_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/runtime)
+  target_compile_definitions(render_device_test PRIVATE CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}"
+    CAUSTICS_RENDER_EXE="$<TARGET_FILE:caustics-render>")
+  add_dependencies(render_device_test caustics-render caustics_pass_shaders)
+endif()

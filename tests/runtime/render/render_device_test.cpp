@@ -1,0 +1,416 @@
+// Device tests of the render passes on analytic scenes (validation on: any message fails).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "caustics/image/image.h"
+#include "caustics/passes/renderer.h"
+#include "caustics/scene/gpu_scene.h"
+#include "render_test_scenes.h"
+#include "shared/optics.h"
+#include "shared/render_passes.h"
+#include "vk_test_env.h"
+
+namespace fs = std::filesystem;
+
+namespace caustics::test {
+namespace {
+
+const fs::path kGlassGltf = fs::path(CAUSTICS_SOURCE_DIR) / "scenes/glass_sphere/glass_sphere.gltf";
+
+struct Frame {
+  uint32_t width = 0, height = 0;
+  shader::GpuCamera camera{};
+  std::vector<float> position, normal, albedo, material, direct, observation, hdr;
+  size_t at(uint32_t x, uint32_t y) const { return 4 * (size_t(y) * width + x); }
+};
+
+class RenderTest : public VulkanTest {
+ protected:
+  static void SetUpTestSuite() {
+    s_dir = freshTempDir("device");
+    s_analyticGltf = writeAnalyticScene(s_dir);
+    s_analyticPkg = s_dir / "analytic.cbk";
+    bakePackage(s_analyticGltf, s_analyticPkg);
+    s_glassPkg = s_dir / "glass_sphere.cbk";
+    bakePackage(kGlassGltf, s_glassPkg);
+  }
+  static void TearDownTestSuite() {
+    if (!std::getenv("CAUSTICS_KEEP_TEST_DIR")) fs::remove_all(s_dir);
+  }
+
+  void SetUp() override {
+    VulkanTest::SetUp();
+    if (!IsSkipped()) setenv("CAUSTICS_SPIRV_DIR", CAUSTICS_SPIRV_DIR, 1);
+  }
+
+  // Renders one frame without the caustic passes (they are tested by their own suite).
+  Frame render(const fs::path& gltf, const fs::path& pkg, const glm::mat4* cameraToWorld,
+               float yfov, uint32_t w, uint32_t h, uint32_t seed = 0) {
+    scene::GpuScene s(device(), scene::loadPackage(gltf, pkg), gltf);
+    passes::FrameSettings settings;
+    settings.width = w;
+    settings.height = h;
+    settings.caustics = false;
+    settings.seed = seed;
+    passes::Renderer r(device(), s, settings);
+    Frame f;
+    f.width = w;
+    f.height = h;
+    if (cameraToWorld) {
+      f.camera = passes::makeCamera(*cameraToWorld, yfov, w, h, 0.01f, 100.0f);
+    } else {
+      const auto& c = s.package().cameras.at(0);
+      const glm::mat4 m = glm::make_mat4(c.transform.data());
+      f.camera = passes::makeCamera(m, c.yfov, w, h, c.znear, 100.0f);
+    }
+    const auto times = r.renderFrame(f.camera, 0);
+    EXPECT_FALSE(times.empty());
+    for (const auto& t : times)
+      EXPECT_GE(t.ms, 0.0) << t.name;
+    f.position = r.readImage(passes::res::kPosition);
+    f.normal = r.readImage(passes::res::kNormal);
+    f.albedo = r.readImage(passes::res::kAlbedo);
+    f.material = r.readImage(passes::res::kMaterial);
+    f.direct = r.readImage(passes::res::kDirect);
+    f.observation = r.readImage(passes::res::kObservation);
+    f.hdr = r.readImage(passes::res::kHdr);
+    return f;
+  }
+
+  static glm::vec2 project(const shader::GpuCamera& c, const glm::vec3& p) {
+    const glm::vec4 clip = c.viewProj * glm::vec4(p, 1.0f);
+    const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+    return (ndc * 0.5f + 0.5f) * c.resolution;
+  }
+
+  static inline fs::path s_dir, s_analyticGltf, s_analyticPkg, s_glassPkg;
+};
+
+// Direct radiance of the analytic floor at p: Lambert from the point light + ambient.
+float floorDirect(const glm::vec3& p) {
+  const glm::vec3 d = kLightPos - p;
+  const float dist = glm::length(d);
+  return shader::lambertPointLight(glm::vec3(kFloorAlbedo), glm::vec3(kLightIntensity), d.y / dist,
+                                   dist)
+             .x +
+         shader::kAmbient * kFloorAlbedo;
+}
+
+// Where the segment p -> light crosses the occluder's plane y = 1, relative to its rectangle:
+// +1 clearly inside (shadowed), -1 clearly outside (lit), 0 near the edge.
+int occluderShadow(const glm::vec3& p, const glm::vec3& target, float margin = 0.05f) {
+  if ((p.y - 1.0f) * (target.y - 1.0f) >= 0.0f) return -1;
+  const float t = (1.0f - p.y) / (target.y - p.y);
+  const glm::vec3 s = p + t * (target - p);
+  const bool inside = s.x > 1.0f + margin && s.x < 1.6f - margin && std::abs(s.z) < 0.3f - margin;
+  const bool outside = s.x < 1.0f - margin || s.x > 1.6f + margin || std::abs(s.z) > 0.3f + margin;
+  return inside ? 1 : (outside ? -1 : 0);
+}
+
+// The same for the mirror (z = kMirrorZ, |x| <= 2, 0 <= y <= 2), which shadows the floor behind it.
+int mirrorShadow(const glm::vec3& p, const glm::vec3& target, float margin = 0.05f) {
+  if ((p.z - kMirrorZ) * (target.z - kMirrorZ) >= 0.0f) return -1;
+  const float t = (kMirrorZ - p.z) / (target.z - p.z);
+  const glm::vec3 s = p + t * (target - p);
+  const bool inside = std::abs(s.x) < 2.0f - margin && s.y < 2.0f - margin;
+  const bool outside = std::abs(s.x) > 2.0f + margin || s.y > 2.0f + margin;
+  return inside ? 1 : (outside ? -1 : 0);
+}
+
+// Shadowed by the occluder or the mirror: +1 surely, -1 surely not, 0 near an edge.
+int floorShadow(const glm::vec3& p) {
+  const int a = occluderShadow(p, kLightPos), b = mirrorShadow(p, kLightPos);
+  if (a > 0 || b > 0) return 1;
+  return a < 0 && b < 0 ? -1 : 0;
+}
+
+glm::mat4 analyticCamera() {
+  return passes::lookAtCameraToWorld({1.5f, 3.0f, 3.5f}, {1.0f, 0.0f, -0.5f});
+}
+
+TEST_F(RenderTest, GlassSphereUploadsAndGbufferHoldsTheSphere) {
+  scene::GpuScene s(device(), scene::loadPackage(kGlassGltf, s_glassPkg), kGlassGltf);
+  EXPECT_EQ(s.package().instances.size(), 2u);
+  EXPECT_TRUE(s.hasSpecular());
+  EXPECT_GE(s.textureCount(), 1u);
+  EXPECT_NE(s.tlas().address(), 0u);
+  EXPECT_GT(s.vertices().size(), 0u);
+
+  const Frame f = render(kGlassGltf, s_glassPkg, nullptr, 0.0f, 64, 64);
+  // The sphere: centre (0, 0.5, 0) (its node), radius from its mesh bounds.
+  uint32_t glass = ~0u, sphereMesh = ~0u;
+  for (uint32_t i = 0; i < s.package().materials.size(); ++i) {
+    if (s.package().materials[i].name == "glass") glass = i;
+  }
+  for (const auto& inst : s.package().instances) {
+    if (inst.name == "glass_sphere") sphereMesh = inst.mesh;
+  }
+  ASSERT_NE(glass, ~0u);
+  ASSERT_NE(sphereMesh, ~0u);
+  const auto& g = s.package().meshes[sphereMesh].geometries.at(0);
+  const float radius = 0.5f * (g.boundsMax[0] - g.boundsMin[0]);
+  const glm::vec3 centre(0.0f, 0.5f, 0.0f);
+  const glm::vec2 px = project(f.camera, centre);
+  const size_t i = f.at(uint32_t(px.x), uint32_t(px.y));
+  EXPECT_EQ(f.normal[i + 3], float(glass)) << "material index at the sphere centre's pixel";
+  EXPECT_EQ(f.material[i + 3], float(shader::kMaterialSpecular)) << "class";
+  EXPECT_NEAR(f.material[i + 2], 1.0f, 1e-3f) << "transmission";
+  const glm::vec3 p(f.position[i], f.position[i + 1], f.position[i + 2]);
+  EXPECT_NEAR(glm::length(p - centre), radius, 0.02f * radius) << "G-buffer point on the sphere";
+  const glm::vec3 n(f.normal[i], f.normal[i + 1], f.normal[i + 2]);
+  EXPECT_GT(glm::dot(n, glm::normalize(f.camera.position - p)), 0.9f) << "normal faces camera";
+  EXPECT_NEAR(f.position[i + 3],
+              glm::dot(p - f.camera.position, -glm::vec3(f.camera.viewInverse[2])), 1e-3f)
+      << "linear view depth";
+}
+
+TEST_F(RenderTest, GlassSphereShadowsTheFloorThroughTheTlas) {
+  const Frame f = render(kGlassGltf, s_glassPkg, nullptr, 0.0f, 64, 64);
+  // The glTF's light node and sphere node; the radius from the sphere mesh's bounds.
+  const glm::vec3 light(0.25f, 2.0f, 0.0f), centre(0.0f, 0.5f, 0.0f);
+  const formats::Package pkg = scene::loadPackage(kGlassGltf, s_glassPkg);
+  float radius = 0.0f;
+  for (const auto& inst : pkg.instances) {
+    if (inst.name == "glass_sphere") {
+      const auto& g = pkg.meshes[inst.mesh].geometries.at(0);
+      radius = 0.5f * (g.boundsMax[1] - g.boundsMin[1]);
+    }
+  }
+  ASSERT_GT(radius, 0.0f);
+  const float albedo = 0.8f, intensity = 10.0f;
+  int shadowed = 0, lit = 0;
+  for (uint32_t y = 0; y < f.height; ++y) {
+    for (uint32_t x = 0; x < f.width; ++x) {
+      const size_t i = f.at(x, y);
+      if (f.position[i + 3] <= 0.0f || f.normal[i + 3] != 0.0f) continue;  // floor is material 0
+      const glm::vec3 p(f.position[i], f.position[i + 1], f.position[i + 2]);
+      // Distance of the sphere centre from the segment p -> light.
+      const glm::vec3 d = light - p;
+      const float t = glm::clamp(glm::dot(centre - p, d) / glm::dot(d, d), 0.0f, 1.0f);
+      const float miss = glm::length(p + t * d - centre);
+      const float ambient = shader::kAmbient * albedo;
+      if (miss < 0.9f * radius) {
+        EXPECT_NEAR(f.direct[i], ambient, 1e-3f) << "shadowed floor pixel " << x << "," << y;
+        ++shadowed;
+      } else if (miss > 1.1f * radius) {
+        const float dist = glm::length(d);
+        const float expected =
+            shader::lambertPointLight(glm::vec3(albedo), glm::vec3(intensity), d.y / dist, dist).x +
+            ambient;
+        EXPECT_NEAR(f.direct[i], expected, 0.02f * expected) << "lit floor pixel " << x << "," << y;
+        ++lit;
+      }
+    }
+  }
+  EXPECT_GT(shadowed, 10);
+  EXPECT_GT(lit, 200);
+}
+
+TEST_F(RenderTest, DirectLightOnTheFloorMatchesLambertAndShadowsAreAmbient) {
+  const glm::mat4 cam = analyticCamera();
+  const Frame f = render(s_analyticGltf, s_analyticPkg, &cam, glm::radians(70.0f), 64, 64);
+  int lit = 0, shadowed = 0;
+  for (uint32_t y = 0; y < f.height; ++y) {
+    for (uint32_t x = 0; x < f.width; ++x) {
+      const size_t i = f.at(x, y);
+      if (f.position[i + 3] <= 0.0f || f.normal[i + 3] != 0.0f) continue;
+      const glm::vec3 p(f.position[i], f.position[i + 1], f.position[i + 2]);
+      EXPECT_NEAR(p.y, 0.0f, 1e-4f);
+      const int s = floorShadow(p);
+      if (s < 0) {
+        const float expected = floorDirect(p);
+        for (int c = 0; c < 3; ++c) {
+          EXPECT_NEAR(f.direct[i + c], expected, 0.02f * expected) << "pixel " << x << "," << y;
+        }
+        ++lit;
+      } else if (s > 0) {
+        EXPECT_NEAR(f.direct[i], shader::kAmbient * kFloorAlbedo, 1e-4f)
+            << "shadowed pixel " << x << "," << y;
+        ++shadowed;
+      }
+    }
+  }
+  EXPECT_GT(lit, 500);
+  EXPECT_GT(shadowed, 5);
+  // The floor point directly under the light: L = (rho / pi) I / d^2 (+ ambient).
+  const glm::vec2 px = project(f.camera, {0.0f, 0.0f, 0.0f});
+  const size_t i = f.at(uint32_t(px.x), uint32_t(px.y));
+  const glm::vec3 p(f.position[i], f.position[i + 1], f.position[i + 2]);
+  ASSERT_LT(glm::length(p), 0.1f);
+  EXPECT_NEAR(f.direct[i], floorDirect(p), 0.02f * floorDirect(p));
+}
+
+TEST_F(RenderTest, ObservationThroughThePlaneMirrorEqualsTheMirroredFloor) {
+  const glm::mat4 cam = analyticCamera();
+  const Frame f = render(s_analyticGltf, s_analyticPkg, &cam, glm::radians(70.0f), 64, 64);
+  int checked = 0;
+  for (uint32_t y = 0; y < f.height; ++y) {
+    for (uint32_t x = 0; x < f.width; ++x) {
+      const size_t i = f.at(x, y);
+      if (f.position[i + 3] <= 0.0f) continue;
+      if (f.normal[i + 3] != 2.0f) {
+        // Non-specular pixels get no observation radiance.
+        EXPECT_EQ(f.observation[i], 0.0f) << x << "," << y;
+        continue;
+      }
+      EXPECT_EQ(f.material[i + 3], float(shader::kMaterialSpecular));
+      const glm::vec3 p(f.position[i], f.position[i + 1], f.position[i + 2]);
+      const glm::vec3 d = glm::normalize(p - f.camera.position);
+      const glm::vec3 r = shader::reflectDirection(d, {0.0f, 0.0f, 1.0f});
+      if (r.y > -0.05f) continue;
+      const glm::vec3 q = p + (-p.y / r.y) * r;  // floor point seen in the mirror
+      if (std::abs(q.x) > kFloorHalf - 0.1f || std::abs(q.z) > kFloorHalf - 0.1f) continue;
+      if (occluderShadow(p, q, 0.1f) >= 0 || floorShadow(q) >= 0) continue;
+      // A perfect mirror (F = F0 = 1) shows the floor's radiance: direct + ambient.
+      const float expected = floorDirect(q);
+      EXPECT_NEAR(f.observation[i], expected, 0.02f * expected) << "mirror pixel " << x << "," << y;
+      EXPECT_NEAR(f.hdr[i], f.direct[i] + f.observation[i], 1e-5f);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST_F(RenderTest, NoNanOrInfInAnyLayerAndSameSeedIsBitIdentical) {
+  const Frame a = render(kGlassGltf, s_glassPkg, nullptr, 0.0f, 48, 48, 7);
+  for (const auto* layer :
+       {&a.position, &a.normal, &a.albedo, &a.material, &a.direct, &a.observation, &a.hdr}) {
+    for (size_t i = 0; i < layer->size(); ++i) {
+      ASSERT_TRUE(std::isfinite((*layer)[i])) << "element " << i;
+    }
+  }
+  // The glass refracts: its pixels see the environment/floor (observation > 0).
+  float glassObservation = 0.0f;
+  for (size_t i = 0; i < a.observation.size(); i += 4)
+    glassObservation += a.observation[i];
+  EXPECT_GT(glassObservation, 0.0f);
+  const Frame b = render(kGlassGltf, s_glassPkg, nullptr, 0.0f, 48, 48, 7);
+  EXPECT_EQ(a.hdr, b.hdr) << "same seed, same image";
+}
+
+// --- caustics-render --------------------------------------------------------------------------
+
+int runRender(const std::string& args, std::string* output) {
+  const std::string cmd = std::string(CAUSTICS_RENDER_EXE) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return -1;
+  char buf[512];
+  std::string out;
+  while (fgets(buf, sizeof buf, pipe))
+    out += buf;
+  const int status = pclose(pipe);
+  if (output) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST_F(RenderTest, CliRefusesAStalePackageNamingTheChangedFile) {
+  const fs::path dir = s_dir / "stale";
+  fs::create_directories(dir);
+  fs::copy_file(kGlassGltf, dir / "glass_sphere.gltf", fs::copy_options::overwrite_existing);
+  fs::copy_file(kGlassGltf.parent_path() / "glass_sphere.bin", dir / "glass_sphere.bin",
+                fs::copy_options::overwrite_existing);
+  bakePackage(dir / "glass_sphere.gltf", dir / "p.cbk");
+  {
+    std::fstream bin(dir / "glass_sphere.bin", std::ios::in | std::ios::out | std::ios::binary);
+    bin.seekp(100);
+    const char byte = 0x5A;
+    bin.write(&byte, 1);
+  }
+  std::string out;
+  const int rc =
+      runRender((dir / "glass_sphere.gltf").string() + " --package " + (dir / "p.cbk").string() +
+                    " --out " + (dir / "o.png").string() + " --width 16 --height 16",
+                &out);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find("glass_sphere.bin"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "o.png"));
+  // Bad command lines exit 2.
+  EXPECT_EQ(runRender((dir / "glass_sphere.gltf").string() + " --out x.png", &out), 2) << out;
+  EXPECT_EQ(runRender((dir / "glass_sphere.gltf").string() + " --package " +
+                          (dir / "p.cbk").string() + " --out x.bmp",
+                      &out),
+            2)
+      << out;
+  // A missing package is bad input.
+  EXPECT_EQ(runRender((dir / "glass_sphere.gltf").string() + " --package " +
+                          (dir / "missing.cbk").string() + " --out " + (dir / "o.png").string(),
+                      &out),
+            1);
+  EXPECT_NE(out.find("missing.cbk"), std::string::npos) << out;
+}
+
+TEST_F(RenderTest, CliWritesTheExrLayersDeterministically) {
+  const fs::path a = s_dir / "a.exr", b = s_dir / "b.exr", t = s_dir / "t.json";
+  const std::string base = kGlassGltf.string() + " --package " + s_glassPkg.string() +
+                           " --width 32 --height 32 --seed 3 --no-caustics --out ";
+  std::string out;
+  ASSERT_EQ(runRender(base + a.string() + " --timings " + t.string(), &out), 0) << out;
+  ASSERT_EQ(runRender(base + b.string(), &out), 0) << out;
+  const image::Image ia = image::readExr(a), ib = image::readExr(b);
+  for (const char* name : {"", "direct", "caustics_illumination", "caustics_mixed", "observation",
+                           "depth", "normal"}) {
+    const image::Layer* la = ia.find(name);
+    const image::Layer* lb = ib.find(name);
+    ASSERT_TRUE(la && lb) << "layer '" << name << "'";
+    EXPECT_EQ(la->pixels, lb->pixels) << "layer '" << name << "' differs between runs";
+    for (float v : la->pixels)
+      ASSERT_TRUE(std::isfinite(v)) << "layer '" << name << "'";
+  }
+  std::ifstream timings(t);
+  std::stringstream buffer;
+  buffer << timings.rdbuf();
+  const std::string json = buffer.str();
+  for (const char* key : {"\"passes\"", "\"gbuffer\"", "\"shading\"", "\"observation\"",
+                          "\"composite\"", "\"rays_traced\"", "\"device\"", "\"driver\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
+  }
+}
+
+}  // namespace
+}  // namespace caustics::test
+
+namespace caustics::test {
+namespace {
+
+// With the caustic passes built in: the composite adds their buffers (hdr = direct + observation
+// + caustics_illumination + caustics_mixed) and every layer stays finite.
+TEST_F(RenderTest, CliCompositesTheCausticLayers) {
+  const fs::path a = s_dir / "caustics.exr";
+  std::string out;
+  ASSERT_EQ(runRender(kGlassGltf.string() + " --package " + s_glassPkg.string() +
+                          " --width 48 --height 48 --seed 1 --out " + a.string(),
+                      &out),
+            0)
+      << out;
+  const image::Image img = image::readExr(a);
+  const auto& hdr = img.layer("").pixels;
+  const auto& direct = img.layer("direct").pixels;
+  const auto& observation = img.layer("observation").pixels;
+  const auto& illum = img.layer("caustics_illumination").pixels;
+  const auto& mixed = img.layer("caustics_mixed").pixels;
+  double causticSum = 0.0;
+  for (size_t i = 0; i < hdr.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(hdr[i]) && std::isfinite(illum[i])) << i;
+    causticSum += double(illum[i]);
+    const float sum = direct[i] + observation[i] + illum[i] + mixed[i];
+    // EXR colour layers are half floats: compare with half precision.
+    EXPECT_NEAR(hdr[i], sum, 2e-3f * std::max(1.0f, std::abs(sum))) << "element " << i;
+  }
+  std::printf("caustics_illumination sum over the image: %g\n", causticSum);
+}
+
+}  // namespace
+}  // namespace caustics::test
