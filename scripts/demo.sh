@@ -17,7 +17,7 @@ mkdir -p "$out"
 "$build/bin/caustics-bake" "$gltf" -o "$out/$scene.cbk" --report "$out/$scene.report.json"
 if [ -x "$build/bin/caustics-render" ]; then
   "$build/bin/caustics-render" "$gltf" --package "$out/$scene.cbk" --out "$out/$scene.png" \
-    --width 480 --height 270 --timings "$out/$scene.timings.json"
+    --width 480 --height 270 --frames 4 --timings "$out/$scene.timings.json"
 fi
 echo
 echo "demo outputs in $out:"
