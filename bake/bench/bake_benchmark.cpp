@@ -20,7 +20,8 @@ void bakeOnce(benchmark::State& state, const std::filesystem::path& scene) {
     caustics::bake::BakeOptions o;
     o.input = scene;
     caustics::bake::BakeResult r = caustics::bake::bakeScene(o);
-    for (const auto& [name, ms] : r.report.at("timings_ms").items()) stageMs[name] += ms.get<double>();
+    for (const auto& [name, ms] : r.report.at("timings_ms").items())
+      stageMs[name] += ms.get<double>();
     triangles = r.report.at("scene").at("triangles").get<uint64_t>();
     lights = r.report.at("lights").size();
     benchmark::DoNotOptimize(r.package.vertices.data());
@@ -36,7 +37,8 @@ void bakeOnce(benchmark::State& state, const std::filesystem::path& scene) {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   std::vector<std::filesystem::path> scenes;
-  for (int i = 1; i < argc; ++i) scenes.emplace_back(argv[i]);
+  for (int i = 1; i < argc; ++i)
+    scenes.emplace_back(argv[i]);
   if (scenes.empty()) {
     std::fprintf(stderr, "usage: caustics-bake-bench [benchmark flags] SCENE.gltf...\n");
     return 2;

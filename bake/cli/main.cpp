@@ -22,14 +22,17 @@ namespace {
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 
-bool isPowerOfTwo(uint32_t v) { return v != 0 && (v & (v - 1)) == 0; }
+bool isPowerOfTwo(uint32_t v) {
+  return v != 0 && (v & (v - 1)) == 0;
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace caustics;
-  CLI::App app{"caustics-bake: classify materials, cull lights and lay out light-space maps for "
-               "the caustics runtime"};
+  CLI::App app{
+      "caustics-bake: classify materials, cull lights and lay out light-space maps for "
+      "the caustics runtime"};
   app.set_version_flag("--version", bake::kBakerVersion);
 
   bake::BakeOptions options;
@@ -38,7 +41,8 @@ int main(int argc, char** argv) {
   float maxHalfAngleDeg = options.layout.maxHalfAngle * 180.0f / 3.14159265f;
   app.add_option("scene", options.input, "input .gltf or .glb")->required();
   app.add_option("-o,--output", output, "output package (.cbk)")->required();
-  app.add_option("--rig", options.rig, "rig JSON adding lights, camera, ground (docs/rig-format.md)");
+  app.add_option("--rig", options.rig,
+                 "rig JSON adding lights, camera, ground (docs/rig-format.md)");
   app.add_option("--report", reportPath, "write a JSON report");
   app.add_option("--depfile", depfilePath, "write a Make-style dependency file");
   app.add_flag("-q,--quiet", quiet, "print errors only");
@@ -111,11 +115,13 @@ int main(int argc, char** argv) {
       }
     } catch (...) {
       std::error_code ec;
-      for (const auto& p : written) std::filesystem::remove(p, ec);
+      for (const auto& p : written)
+        std::filesystem::remove(p, ec);
       throw;
     }
     if (!quiet) {
-      for (const std::string& w : result.warnings) std::cerr << "warning: " << w << "\n";
+      for (const std::string& w : result.warnings)
+        std::cerr << "warning: " << w << "\n";
       std::cout << "caustics-bake: " << options.input.string() << " -> " << output.string() << "\n"
                 << bake::reportSummary(result.report);
     }

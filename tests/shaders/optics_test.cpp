@@ -62,8 +62,8 @@ TEST(SolidAngle, PlaneCellsSumToTheAnalyticPyramid) {
 // angle), lands on the floor, and is splatted into camera pixels. Each pixel's estimate must equal
 // the direct radiance of the same light (the plane-mirror test's CPU twin).
 TEST(CausticSplat, FluxSplatsReproduceDirectLight) {
-  const float h = 2.0f;          // light height above the floor
-  const vec3 intensity(10.0f);   // W/sr
+  const float h = 2.0f;         // light height above the floor
+  const vec3 intensity(10.0f);  // W/sr
   const vec3 rho(0.5f);
   const float camHeight = 3.0f;  // camera above the floor, looking down (-y)
   const float tanHalf = 0.3f;    // camera: +-0.3 on its image plane at distance 1

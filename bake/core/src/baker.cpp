@@ -20,12 +20,15 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-formats::Vec3 toVec3(const glm::vec3& v) { return {v.x, v.y, v.z}; }
+formats::Vec3 toVec3(const glm::vec3& v) {
+  return {v.x, v.y, v.z};
+}
 
 formats::Mat4 toMat4(const glm::mat4& m) {
   formats::Mat4 out{};
   for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r) out[static_cast<size_t>(c * 4 + r)] = m[c][r];
+    for (int r = 0; r < 4; ++r)
+      out[static_cast<size_t>(c * 4 + r)] = m[c][r];
   return out;
 }
 
@@ -46,14 +49,22 @@ uint8_t instanceMask(const Scene& scene, const Instance& inst) {
 
 const char* reasonName(uint32_t bit) {
   switch (bit) {
-    case formats::kReasonRough: return "rough";
-    case formats::kReasonMetal: return "metal";
-    case formats::kReasonTransmissive: return "transmissive";
-    case formats::kReasonDielectricSpecular: return "dielectric_specular";
-    case formats::kReasonDiffuseBase: return "diffuse_base";
-    case formats::kReasonNoSpecular: return "no_specular";
-    case formats::kReasonTextureScaled: return "texture_scaled";
-    default: return "unknown";
+    case formats::kReasonRough:
+      return "rough";
+    case formats::kReasonMetal:
+      return "metal";
+    case formats::kReasonTransmissive:
+      return "transmissive";
+    case formats::kReasonDielectricSpecular:
+      return "dielectric_specular";
+    case formats::kReasonDiffuseBase:
+      return "diffuse_base";
+    case formats::kReasonNoSpecular:
+      return "no_specular";
+    case formats::kReasonTextureScaled:
+      return "texture_scaled";
+    default:
+      return "unknown";
   }
 }
 
@@ -75,8 +86,9 @@ formats::SourceIdentity sourceIdentity(const Scene& scene, const std::string& ba
   const std::filesystem::path base = std::filesystem::absolute(scene.gltfPath).parent_path();
   for (const std::filesystem::path& file : scene.sourceFiles) {
     formats::SourceFile sf;
-    std::filesystem::path rel = std::filesystem::absolute(file).lexically_normal().lexically_relative(
-        base.lexically_normal());
+    std::filesystem::path rel =
+        std::filesystem::absolute(file).lexically_normal().lexically_relative(
+            base.lexically_normal());
     sf.path = (rel.empty() ? file : rel).generic_string();
     sf.hash = formats::hashFile(file, &sf.size);
     id.files.push_back(std::move(sf));
@@ -116,8 +128,7 @@ formats::Package buildPackage(const Scene& scene, const VisibilityResult& visibi
   pkg.lightViews = layouts.views;
 
   for (const SpecularInstance& s : visibility.specularInstances)
-    pkg.specularInstances.push_back(
-        {s.instance, toVec3(s.boundsMin), toVec3(s.boundsMax), s.cls});
+    pkg.specularInstances.push_back({s.instance, toVec3(s.boundsMin), toVec3(s.boundsMax), s.cls});
 
   for (size_t i = 0; i < scene.instances.size(); ++i) {
     const Instance& inst = scene.instances[i];
@@ -125,7 +136,8 @@ formats::Package buildPackage(const Scene& scene, const VisibilityResult& visibi
     formats::AsInstanceRecord as{};
     // 3x4 row-major: row r holds the r-th row of the affine object -> world matrix.
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) as.transform[r][c] = inst.transform[c][r];
+      for (int c = 0; c < 4; ++c)
+        as.transform[r][c] = inst.transform[c][r];
     as.instanceCustomIndex = static_cast<uint32_t>(i) & 0xFFFFFFu;
     as.mask = instanceMask(scene, inst);
     as.instanceShaderBindingTableRecordOffset = 0;
@@ -177,7 +189,8 @@ nlohmann::json buildReport(const Scene& scene, const formats::Package& pkg,
   using nlohmann::json;
   uint64_t triangles = 0;
   for (const formats::MeshRecord& m : pkg.meshes)
-    for (const formats::GeometryRecord& g : m.geometries) triangles += g.indexCount / 3;
+    for (const formats::GeometryRecord& g : m.geometries)
+      triangles += g.indexCount / 3;
 
   json report;
   report["scene"] = {{"path", scene.gltfPath.generic_string()},
@@ -317,7 +330,8 @@ std::string depfileText(const std::filesystem::path& output,
     return out;
   };
   std::string text = escape(output.generic_string()) + ":";
-  for (const std::filesystem::path& d : dependencies) text += " \\\n  " + escape(d.generic_string());
+  for (const std::filesystem::path& d : dependencies)
+    text += " \\\n  " + escape(d.generic_string());
   text += "\n";
   return text;
 }
@@ -340,15 +354,16 @@ std::string reportSummary(const nlohmann::json& report) {
   for (const auto& l : report.at("lights")) {
     if (!l.at("culled").get<bool>()) continue;
     ++culled;
-    culledNames += (culledNames.empty() ? "" : ", ") + ("'" + l.at("name").get<std::string>() +
-                                                        "' (" + l.at("reason").get<std::string>() +
-                                                        ")");
+    culledNames +=
+        (culledNames.empty() ? "" : ", ") +
+        ("'" + l.at("name").get<std::string>() + "' (" + l.at("reason").get<std::string>() + ")");
   }
   os << "  lights     " << report.at("lights").size() << " (" << culled << " culled"
      << (culled ? ": " + culledNames : std::string()) << ")\n";
   const auto& layouts = report.at("layouts");
   uint64_t rays = 0;
-  for (const auto& v : layouts.at("views")) rays += v.at("ray_budget").get<uint64_t>();
+  for (const auto& v : layouts.at("views"))
+    rays += v.at("ray_budget").get<uint64_t>();
   os << "  layouts    " << layouts.at("views").size() << " views in "
      << layouts.at("texture_arrays").size() << " texture arrays (";
   bool first = true;
@@ -358,7 +373,8 @@ std::string reportSummary(const nlohmann::json& report) {
   }
   os << "), " << rays << " rays per frame\n";
   os << "  warnings   " << report.at("warnings").size() << "\n";
-  os << "  time       " << static_cast<int64_t>(std::lround(report.at("timings_ms").at("total").get<double>()))
+  os << "  time       "
+     << static_cast<int64_t>(std::lround(report.at("timings_ms").at("total").get<double>()))
      << " ms\n";
   return os.str();
 }

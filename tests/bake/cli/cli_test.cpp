@@ -27,7 +27,8 @@ BakeRun runBake(const std::string& args) {
   if (!pipe) return r;
   std::array<char, 4096> buf{};
   size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0)
+    r.output.append(buf.data(), n);
   int status = pclose(pipe);
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
@@ -42,7 +43,9 @@ std::string readText(const fs::path& p) {
   return text;
 }
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string q(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
 
 class BakeCli : public ::testing::Test {
  protected:
@@ -64,7 +67,7 @@ const fs::path kAssimp = "/usr/share/assimp/models/glTF2";
 TEST_F(BakeCli, BakesAShippedSceneWithReportAndDepfile) {
   fs::path gltf = kSource / "scenes/glass_sphere/glass_sphere.gltf";
   BakeRun r = runBake(q(gltf) + " -o " + q(m_dir / "a.cbk") + " --report " + q(m_dir / "a.json") +
-                  " --depfile " + q(m_dir / "a.d") + " --samples 4096");
+                      " --depfile " + q(m_dir / "a.d") + " --samples 4096");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("lights"), std::string::npos) << r.output;
   caustics::formats::Package p = caustics::formats::readPackage(m_dir / "a.cbk");

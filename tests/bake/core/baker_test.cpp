@@ -43,7 +43,8 @@ TEST(Baker, GlassSphereKeepsItsLightAndCoversTheSphere) {
     EXPECT_GT(v.rayBudget, 0u);
   }
   int specular = 0;
-  for (const auto& m : p.materials) specular += m.cls == formats::MaterialClass::Specular;
+  for (const auto& m : p.materials)
+    specular += m.cls == formats::MaterialClass::Specular;
   EXPECT_EQ(specular, 1);
 }
 
@@ -56,7 +57,8 @@ TEST(Baker, AtriumCullsTheLightThatSeesNoSpecularSurface) {
     if (l.culled) {
       ++culled;
       EXPECT_EQ(l.cullReason, formats::CullReason::NoSpecularVisible) << l.name;
-      for (const auto& v : p.lightViews) EXPECT_NE(p.lights[v.light].name, l.name);
+      for (const auto& v : p.lightViews)
+        EXPECT_NE(p.lights[v.light].name, l.name);
     }
   }
   EXPECT_EQ(culled, 1);
@@ -118,7 +120,8 @@ TEST(Baker, AsInstancesMatchInstances) {
     EXPECT_NE(as.mask, 0u);
     // Row-major 3x4 against column-major 4x4.
     for (int row = 0; row < 3; ++row)
-      for (int c = 0; c < 4; ++c) EXPECT_EQ(as.transform[row][c], m[static_cast<size_t>(c * 4 + row)]);
+      for (int c = 0; c < 4; ++c)
+        EXPECT_EQ(as.transform[row][c], m[static_cast<size_t>(c * 4 + row)]);
   }
 }
 
@@ -145,9 +148,10 @@ TEST(Baker, RelativeRigPathStaysCurrent) {
   BakeResult r = bakeScene(o);
   std::filesystem::current_path(cwd);
   ASSERT_EQ(r.package.source.files.back().path, "../rigs/LightsPunctualLamp.rig.json");
-  EXPECT_EQ(formats::checkSourceCurrent(
-                r.package.source, std::filesystem::path(CAUSTICS_SOURCE_DIR) / "scenes/glass_sphere"),
-            "");
+  EXPECT_EQ(
+      formats::checkSourceCurrent(
+          r.package.source, std::filesystem::path(CAUSTICS_SOURCE_DIR) / "scenes/glass_sphere"),
+      "");
 }
 
 }  // namespace

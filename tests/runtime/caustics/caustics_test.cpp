@@ -289,7 +289,8 @@ TEST_F(CausticsTest, ZeroRayBudgetDispatchesNothing) {
   const auto settings = baseSettings();
   formats::Package pkg = bake(gltf);
   ASSERT_FALSE(pkg.lightViews.empty());
-  for (auto& v : pkg.lightViews) v.rayBudget = 0;
+  for (auto& v : pkg.lightViews)
+    v.rayBudget = 0;
   CausticHarness h(device(), std::move(pkg), gltf, mirrorCamera(), settings);
   const auto img = h.frame(settings);
   const auto stats = h.stats();

@@ -27,18 +27,18 @@ namespace caustics::passes {
 
 // Well-known resource names shared by the passes.
 namespace res {
-inline constexpr const char* kCamera = "camera";                // buffer: GpuCamera
-inline constexpr const char* kDepth = "gbuffer.depth";          // D32
-inline constexpr const char* kPosition = "gbuffer.position";    // RGBA32F world pos, linear depth
-inline constexpr const char* kNormal = "gbuffer.normal";        // RGBA16F world normal, material
-inline constexpr const char* kAlbedo = "gbuffer.albedo";        // RGBA8 base colour
-inline constexpr const char* kMaterial = "gbuffer.material";    // RGBA16F metal, rough, trans, class
-inline constexpr const char* kDirect = "direct";                // RGBA32F
-inline constexpr const char* kObservation = "observation";      // RGBA32F
+inline constexpr const char* kCamera = "camera";              // buffer: GpuCamera
+inline constexpr const char* kDepth = "gbuffer.depth";        // D32
+inline constexpr const char* kPosition = "gbuffer.position";  // RGBA32F world pos, linear depth
+inline constexpr const char* kNormal = "gbuffer.normal";      // RGBA16F world normal, material
+inline constexpr const char* kAlbedo = "gbuffer.albedo";      // RGBA8 base colour
+inline constexpr const char* kMaterial = "gbuffer.material";  // RGBA16F metal, rough, trans, class
+inline constexpr const char* kDirect = "direct";              // RGBA32F
+inline constexpr const char* kObservation = "observation";    // RGBA32F
 // Caustic accumulation buffers: per pixel RGB, float or fixed-point (shaders/shared/caustics.h).
 inline constexpr const char* kCausticsIllumination = "caustics_illumination";  // buffer
 inline constexpr const char* kCausticsMixed = "caustics_mixed";                // buffer
-inline constexpr const char* kHdr = "hdr";                      // RGBA32F composite
+inline constexpr const char* kHdr = "hdr";                                     // RGBA32F composite
 }  // namespace res
 
 enum class ResourceKind { Image, Buffer };
