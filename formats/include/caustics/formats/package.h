@@ -59,8 +59,7 @@ enum MaterialReason : uint32_t {
   kReasonDielectricSpecular = 1u << 3,  // smooth dielectric with a visible specular layer
   kReasonDiffuseBase = 1u << 4,         // a non-negligible diffuse (base colour) part remains
   kReasonNoSpecular = 1u << 5,          // KHR_materials_specular turns the specular layer off
-  kReasonTextureScaled =
-      1u << 6,  // a parameter the decision read varies over the surface (texture)
+  kReasonTextureScaled = 1u << 6,       // a deciding parameter varies over a texture
 };
 // Every MaterialReason bit: the reader refuses any other (a new bit goes here too).
 inline constexpr uint32_t kAllMaterialReasons = kReasonRough | kReasonMetal | kReasonTransmissive |
