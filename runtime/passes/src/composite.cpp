@@ -23,13 +23,7 @@ void CompositePass::setScene(scene::GpuScene& scene, FrameResources& resources,
                              const FrameSettings& settings) {
   using namespace shader;
   vk::Device& device = scene.device();
-  vk::ImageDesc d;
-  d.format = VK_FORMAT_R32G32B32A32_SFLOAT;
-  d.width = settings.width;
-  d.height = settings.height;
-  d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  d.name = res::kHdr;
-  m_hdr = vk::Image(device, d);
+  m_hdr = makeFrameImage(device, settings.width, settings.height, res::kHdr);
   resources.set(res::kHdr, m_hdr);
   vk::BufferDesc b;
   b.size = 16;

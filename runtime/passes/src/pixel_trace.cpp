@@ -30,13 +30,7 @@ void PixelTracePass::setScene(scene::GpuScene& scene, FrameResources& resources,
                               const FrameSettings& settings) {
   using namespace shader;
   vk::Device& device = scene.device();
-  vk::ImageDesc d;
-  d.format = VK_FORMAT_R32G32B32A32_SFLOAT;
-  d.width = settings.width;
-  d.height = settings.height;
-  d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  d.name = m_output;
-  m_image = vk::Image(device, d);
+  m_image = makeFrameImage(device, settings.width, settings.height, m_output);
   resources.set(m_output, m_image);
 
   m_sceneSet = SceneSet(device, scene, resources.buffer(res::kCamera));

@@ -44,6 +44,17 @@ SceneSet::SceneSet(vk::Device& device, scene::GpuScene& scene, vk::Buffer& camer
   w.update(device, m_set);
 }
 
+vk::Image makeFrameImage(vk::Device& device, uint32_t width, uint32_t height,
+                         const std::string& name) {
+  vk::ImageDesc d;
+  d.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  d.width = width;
+  d.height = height;
+  d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  d.name = name;
+  return vk::Image(device, d);
+}
+
 std::filesystem::path spirvDir() {
   if (const char* env = std::getenv("CAUSTICS_SPIRV_DIR"); env && *env) return env;
   return CAUSTICS_SPIRV_DIR;

@@ -2,7 +2,9 @@
 // buffers, camera and the bindless texture array. One per pass pipeline layout that uses it.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <string>
 
 #include "caustics/vk/descriptors.h"
 #include "caustics/vk/resources.h"
@@ -25,6 +27,11 @@ class SceneSet {
   vk::DescriptorPool m_pool;
   VkDescriptorSet m_set = VK_NULL_HANDLE;
 };
+
+// A full-resolution RGBA32F storage image (a per-pixel pass output, read back by the app), created
+// and registered in `resources` under `name`.
+vk::Image makeFrameImage(vk::Device& device, uint32_t width, uint32_t height,
+                         const std::string& name);
 
 // Where the render passes' SPIR-V lives: $CAUSTICS_SPIRV_DIR, else the build's spirv/ folder.
 std::filesystem::path spirvDir();
