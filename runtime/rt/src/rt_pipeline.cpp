@@ -1,5 +1,6 @@
 #include "caustics/rt/rt_pipeline.h"
 
+#include <algorithm>
 #include <string>
 
 #include "caustics/vk/check.h"
@@ -14,11 +15,14 @@ RtPipeline::RtPipeline(vk::Pipeline pipeline, std::vector<SbtKind> groupKinds,
       m_handles(std::move(handles)),
       m_props(props) {}
 
+namespace {
+uint32_t countKind(const std::vector<SbtKind>& kinds, SbtKind kind) {
+  return static_cast<uint32_t>(std::count(kinds.begin(), kinds.end(), kind));
+}
+}  // namespace
+
 uint32_t RtPipeline::groupCount(SbtKind kind) const {
-  uint32_t n = 0;
-  for (SbtKind k : m_groupKinds)
-    n += k == kind ? 1 : 0;
-  return n;
+  return countKind(m_groupKinds, kind);
 }
 
 const uint8_t* RtPipeline::handle(SbtKind kind, uint32_t index) const {
@@ -45,10 +49,7 @@ uint32_t RtPipelineBuilder::addStage(VkShaderStageFlagBits stage, const vk::Shad
 }
 
 uint32_t RtPipelineBuilder::count(SbtKind kind) const {
-  uint32_t n = 0;
-  for (SbtKind k : m_groupKinds)
-    n += k == kind ? 1 : 0;
-  return n;
+  return countKind(m_groupKinds, kind);
 }
 
 namespace {
@@ -64,62 +65,65 @@ VkRayTracingShaderGroupCreateInfoKHR emptyGroup(VkRayTracingShaderGroupTypeKHR t
 }
 }  // namespace
 
+uint32_t RtPipelineBuilder::addGroup(const VkRayTracingShaderGroupCreateInfoKHR& group,
+                                     SbtKind kind) {
+  const uint32_t index = count(kind);  // the group's index within its SBT region
+  m_groups.push_back(group);
+  m_groupKinds.push_back(kind);
+  return index;
+}
+
+uint32_t RtPipelineBuilder::addGeneral(VkShaderStageFlagBits stage, SbtKind kind,
+                                       const vk::ShaderModule& module,
+                                       const vk::SpecializationConstants* constants) {
+  auto g = emptyGroup(VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR);
+  g.generalShader = addStage(stage, module, constants);
+  return addGroup(g, kind);
+}
+
 uint32_t RtPipelineBuilder::addRaygen(const vk::ShaderModule& module,
                                       const vk::SpecializationConstants* constants) {
-  auto g = emptyGroup(VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR);
-  g.generalShader = addStage(VK_SHADER_STAGE_RAYGEN_BIT_KHR, module, constants);
-  const uint32_t index = count(SbtKind::Raygen);
-  m_groups.push_back(g);
-  m_groupKinds.push_back(SbtKind::Raygen);
-  return index;
+  return addGeneral(VK_SHADER_STAGE_RAYGEN_BIT_KHR, SbtKind::Raygen, module, constants);
 }
 
 uint32_t RtPipelineBuilder::addMiss(const vk::ShaderModule& module,
                                     const vk::SpecializationConstants* constants) {
-  auto g = emptyGroup(VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR);
-  g.generalShader = addStage(VK_SHADER_STAGE_MISS_BIT_KHR, module, constants);
-  const uint32_t index = count(SbtKind::Miss);
-  m_groups.push_back(g);
-  m_groupKinds.push_back(SbtKind::Miss);
-  return index;
+  return addGeneral(VK_SHADER_STAGE_MISS_BIT_KHR, SbtKind::Miss, module, constants);
 }
 
 uint32_t RtPipelineBuilder::addCallable(const vk::ShaderModule& module,
                                         const vk::SpecializationConstants* constants) {
-  auto g = emptyGroup(VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR);
-  g.generalShader = addStage(VK_SHADER_STAGE_CALLABLE_BIT_KHR, module, constants);
-  const uint32_t index = count(SbtKind::Callable);
-  m_groups.push_back(g);
-  m_groupKinds.push_back(SbtKind::Callable);
-  return index;
+  return addGeneral(VK_SHADER_STAGE_CALLABLE_BIT_KHR, SbtKind::Callable, module, constants);
+}
+
+uint32_t RtPipelineBuilder::addHitGroup(VkRayTracingShaderGroupTypeKHR type,
+                                        const vk::ShaderModule* intersection,
+                                        const vk::ShaderModule* closestHit,
+                                        const vk::ShaderModule* anyHit,
+                                        const vk::SpecializationConstants* constants) {
+  auto g = emptyGroup(type);
+  if (intersection) {
+    g.intersectionShader = addStage(VK_SHADER_STAGE_INTERSECTION_BIT_KHR, *intersection, constants);
+  }
+  if (closestHit)
+    g.closestHitShader = addStage(VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, *closestHit, constants);
+  if (anyHit) g.anyHitShader = addStage(VK_SHADER_STAGE_ANY_HIT_BIT_KHR, *anyHit, constants);
+  return addGroup(g, SbtKind::Hit);
 }
 
 uint32_t RtPipelineBuilder::addTriangleHitGroup(const vk::ShaderModule* closestHit,
                                                 const vk::ShaderModule* anyHit,
                                                 const vk::SpecializationConstants* constants) {
-  auto g = emptyGroup(VK_RAY_TRACING_SHADER_GROUP_TYPE_TRIANGLES_HIT_GROUP_KHR);
-  if (closestHit)
-    g.closestHitShader = addStage(VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, *closestHit, constants);
-  if (anyHit) g.anyHitShader = addStage(VK_SHADER_STAGE_ANY_HIT_BIT_KHR, *anyHit, constants);
-  const uint32_t index = count(SbtKind::Hit);
-  m_groups.push_back(g);
-  m_groupKinds.push_back(SbtKind::Hit);
-  return index;
+  return addHitGroup(VK_RAY_TRACING_SHADER_GROUP_TYPE_TRIANGLES_HIT_GROUP_KHR, nullptr, closestHit,
+                     anyHit, constants);
 }
 
 uint32_t RtPipelineBuilder::addProceduralHitGroup(const vk::ShaderModule& intersection,
                                                   const vk::ShaderModule* closestHit,
                                                   const vk::ShaderModule* anyHit,
                                                   const vk::SpecializationConstants* constants) {
-  auto g = emptyGroup(VK_RAY_TRACING_SHADER_GROUP_TYPE_PROCEDURAL_HIT_GROUP_KHR);
-  g.intersectionShader = addStage(VK_SHADER_STAGE_INTERSECTION_BIT_KHR, intersection, constants);
-  if (closestHit)
-    g.closestHitShader = addStage(VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, *closestHit, constants);
-  if (anyHit) g.anyHitShader = addStage(VK_SHADER_STAGE_ANY_HIT_BIT_KHR, *anyHit, constants);
-  const uint32_t index = count(SbtKind::Hit);
-  m_groups.push_back(g);
-  m_groupKinds.push_back(SbtKind::Hit);
-  return index;
+  return addHitGroup(VK_RAY_TRACING_SHADER_GROUP_TYPE_PROCEDURAL_HIT_GROUP_KHR, &intersection,
+                     closestHit, anyHit, constants);
 }
 
 RtPipeline RtPipelineBuilder::build(const vk::Device& device, const vk::PipelineLayout& layout,

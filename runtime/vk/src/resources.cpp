@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "caustics/vk/check.h"
@@ -16,6 +17,39 @@ constexpr VkAccessFlags2 kWriteAccess =
     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
     VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_HOST_WRITE_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT |
     VK_ACCESS_2_ACCELERATION_STRUCTURE_WRITE_BIT_KHR;
+
+// The allocation request of a buffer or an image: its requirements, and whether the driver
+// prefers or requires a dedicated allocation (VK_KHR_dedicated_allocation, core in 1.1).
+template <typename Handle>
+MemoryRequest memoryRequest(const Device& device, Handle handle, MemoryUsage usage,
+                            std::string_view name) {
+  constexpr bool kBuffer = std::is_same_v<Handle, VkBuffer>;
+  VkMemoryDedicatedRequirements dedicated =
+      makeStruct<VkMemoryDedicatedRequirements>(VK_STRUCTURE_TYPE_MEMORY_DEDICATED_REQUIREMENTS);
+  VkMemoryRequirements2 req =
+      makeStruct<VkMemoryRequirements2>(VK_STRUCTURE_TYPE_MEMORY_REQUIREMENTS_2);
+  req.pNext = &dedicated;
+  MemoryRequest r;
+  if constexpr (kBuffer) {
+    auto info = makeStruct<VkBufferMemoryRequirementsInfo2>(
+        VK_STRUCTURE_TYPE_BUFFER_MEMORY_REQUIREMENTS_INFO_2);
+    info.buffer = handle;
+    vkGetBufferMemoryRequirements2(device.handle(), &info, &req);
+    r.dedicatedBuffer = handle;
+  } else {
+    auto info = makeStruct<VkImageMemoryRequirementsInfo2>(
+        VK_STRUCTURE_TYPE_IMAGE_MEMORY_REQUIREMENTS_INFO_2);
+    info.image = handle;
+    vkGetImageMemoryRequirements2(device.handle(), &info, &req);
+    r.dedicatedImage = handle;
+  }
+  r.requirements = req.memoryRequirements;
+  r.usage = usage;
+  r.linear = kBuffer;  // images are optimal tiling
+  r.dedicated = dedicated.prefersDedicatedAllocation || dedicated.requiresDedicatedAllocation;
+  r.name = name;
+  return r;
+}
 }  // namespace
 
 std::optional<BarrierSpec> planTransition(TrackedState& state, const ResourceState& to,
@@ -75,26 +109,10 @@ Buffer::Buffer(const Device& device, const BufferDesc& desc)
   info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   CAUSTICS_VK_CHECK(vkCreateBuffer(device.handle(), &info, nullptr, &m_buffer));
   try {
-    VkBufferMemoryRequirementsInfo2 reqInfo = makeStruct<VkBufferMemoryRequirementsInfo2>(
-        VK_STRUCTURE_TYPE_BUFFER_MEMORY_REQUIREMENTS_INFO_2);
-    reqInfo.buffer = m_buffer;
-    VkMemoryDedicatedRequirements dedicated =
-        makeStruct<VkMemoryDedicatedRequirements>(VK_STRUCTURE_TYPE_MEMORY_DEDICATED_REQUIREMENTS);
-    VkMemoryRequirements2 req =
-        makeStruct<VkMemoryRequirements2>(VK_STRUCTURE_TYPE_MEMORY_REQUIREMENTS_2);
-    req.pNext = &dedicated;
-    vkGetBufferMemoryRequirements2(device.handle(), &reqInfo, &req);
-    MemoryRequest request;
-    request.requirements = req.memoryRequirements;
+    MemoryRequest request = memoryRequest(device, m_buffer, desc.memory, m_name);
     if (desc.minAlignment > request.requirements.alignment) {
       request.requirements.alignment = desc.minAlignment;
     }
-    request.usage = desc.memory;
-    request.linear = true;
-    request.dedicated =
-        dedicated.prefersDedicatedAllocation || dedicated.requiresDedicatedAllocation;
-    request.dedicatedBuffer = m_buffer;
-    request.name = m_name;
     m_allocation = device.allocator().allocate(request);
     CAUSTICS_VK_CHECK(vkBindBufferMemory(device.handle(), m_buffer, m_allocation.memory(),
                                          m_allocation.offset()));
@@ -254,23 +272,7 @@ Image::Image(const Device& device, const ImageDesc& desc) : m_device(&device), m
   info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
   CAUSTICS_VK_CHECK(vkCreateImage(device.handle(), &info, nullptr, &m_image));
   try {
-    VkImageMemoryRequirementsInfo2 reqInfo = makeStruct<VkImageMemoryRequirementsInfo2>(
-        VK_STRUCTURE_TYPE_IMAGE_MEMORY_REQUIREMENTS_INFO_2);
-    reqInfo.image = m_image;
-    VkMemoryDedicatedRequirements dedicated =
-        makeStruct<VkMemoryDedicatedRequirements>(VK_STRUCTURE_TYPE_MEMORY_DEDICATED_REQUIREMENTS);
-    VkMemoryRequirements2 req =
-        makeStruct<VkMemoryRequirements2>(VK_STRUCTURE_TYPE_MEMORY_REQUIREMENTS_2);
-    req.pNext = &dedicated;
-    vkGetImageMemoryRequirements2(device.handle(), &reqInfo, &req);
-    MemoryRequest request;
-    request.requirements = req.memoryRequirements;
-    request.usage = MemoryUsage::GpuOnly;
-    request.linear = false;
-    request.dedicated =
-        dedicated.prefersDedicatedAllocation || dedicated.requiresDedicatedAllocation;
-    request.dedicatedImage = m_image;
-    request.name = m_desc.name;
+    MemoryRequest request = memoryRequest(device, m_image, MemoryUsage::GpuOnly, m_desc.name);
     m_allocation = device.allocator().allocate(request);
     CAUSTICS_VK_CHECK(
         vkBindImageMemory(device.handle(), m_image, m_allocation.memory(), m_allocation.offset()));

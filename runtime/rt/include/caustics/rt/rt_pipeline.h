@@ -68,6 +68,12 @@ class RtPipelineBuilder {
   uint32_t addStage(VkShaderStageFlagBits stage, const vk::ShaderModule& module,
                     const vk::SpecializationConstants* constants);
   uint32_t count(SbtKind kind) const;
+  uint32_t addGroup(const VkRayTracingShaderGroupCreateInfoKHR& group, SbtKind kind);
+  uint32_t addGeneral(VkShaderStageFlagBits stage, SbtKind kind, const vk::ShaderModule& module,
+                      const vk::SpecializationConstants* constants);
+  uint32_t addHitGroup(VkRayTracingShaderGroupTypeKHR type, const vk::ShaderModule* intersection,
+                       const vk::ShaderModule* closestHit, const vk::ShaderModule* anyHit,
+                       const vk::SpecializationConstants* constants);
   std::vector<VkPipelineShaderStageCreateInfo> m_stages;
   std::vector<VkRayTracingShaderGroupCreateInfoKHR> m_groups;
   std::vector<SbtKind> m_groupKinds;
