@@ -15,6 +15,7 @@ add_library(caustics_scenegen STATIC
   generator/src/scene_glass_sphere.cpp
   generator/src/scene_metal_ring.cpp
   generator/src/scene_pool.cpp
+  generator/src/scene_glass_sphere_mirror.cpp
   generator/src/scenes.cpp
   generator/src/water.cpp)
 target_include_directories(caustics_scenegen PUBLIC generator/include)

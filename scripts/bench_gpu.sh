@@ -1,35 +1,178 @@
 #!/usr/bin/env bash
-# Runs on the device machine (H100) over a working tree that carries .devicebin/ (made by
-# scripts/device_bundle.sh) and .gl/ (the Vulkan loader; docs/bench/README.md). Writes each
-# run's --timings JSON and PNG into $OUT and prints a summary table.
+# The GPU runtime benchmark of issue 3 §7 in one call. Runs on the device machine (H100) over a
+# working tree that carries .devicebin/ (scripts/device_bundle.sh) and .gl/ (the Vulkan loader;
+# docs/bench/README.md):
+#
+#   run(command="bash scripts/bench_gpu.sh", carry=[".gl", ".devicebin"])
+#
+# Configurations (1920x1080, 512^2 light maps, 1 ray per texel unless scaled down):
+#   atrium_d1, atrium_d3    atrium, camera 0, depth 1 / 3, with the trace-only baseline
+#   vis_k{4,8,12,16}        atrium with K lights (4 fixed + K-4 aisle lights), camera 0, depth 1
+#   oov_k{4,8,12,16}        the same scenes, a camera that sees none of the caustics (--look-at)
+#   atrium_nocaustics       atrium without the caustic passes
+#   pool_d3                 pool, depth 3, with the trace-only baseline
+# Each run: WARMUP frames (neither timed nor averaged), then FRAMES timed frames; pass ms in the
+# JSON are the mean per timed frame, every frame's value in passes_per_frame.
+#
+# Writes to $OUT (the device tool returns at most 8 files): summary.md (scripts/bench_report.py's
+# table), results.json (every run's timings and command, the card, the date), runs.tar.gz (the
+# per-run JSONs and logs), images*.tar (the PNGs), gpu.txt (nvidia-smi), log.txt.
+#
+# Locally (lavapipe; falls back to the system's Vulkan driver when NVIDIA's ICD is absent):
+#   FRAMES=1 WARMUP=0 BENCH_SIZE=160x90 BENCH_MAP=32 OUT=/tmp/bench bash scripts/bench_gpu.sh
+# BENCH_ONLY=REGEX runs only the configurations whose name matches.
 set -uo pipefail
-for f in .gl/*.deb; do dpkg -x "$f" /; done
-ldconfig
-icd=/usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json
-[ -f "$icd" ] && export VK_DRIVER_FILES=$icd
-export LD_LIBRARY_PATH=$PWD/.devicebin/lib CAUSTICS_SPIRV_DIR=$PWD/.devicebin/spirv
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
 out=${OUT:-/tmp/bench}
 mkdir -p "$out"
-nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm --format=csv | tee "$out/gpu.txt"
+work=$(mktemp -d)
+log="$out/log.txt"
+: >"$log"
+say() { echo "$*" | tee -a "$log"; }
+
+# Vulkan loader: the carried .gl/ only where the system has none (the device machine).
+if ! ldconfig -p 2>/dev/null | grep -q 'libvulkan\.so\.1'; then
+  for f in .gl/*.deb; do dpkg -x "$f" /; done
+  ldconfig
+fi
+# Driver: NVIDIA's ICD where present, else whatever the loader finds (lavapipe on CPU machines).
+for icd in /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json \
+  /usr/share/vulkan/icd.d/nvidia_icd.json /etc/vulkan/icd.d/nvidia_icd.json; do
+  if [ -f "$icd" ]; then
+    export VK_DRIVER_FILES=$icd
+    break
+  fi
+done
+say "bench_gpu: VK_DRIVER_FILES=${VK_DRIVER_FILES:-<loader default>}"
+if command -v nvidia-smi >/dev/null; then
+  nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,temperature.gpu,power.draw \
+    --format=csv >"$out/gpu.txt" 2>&1
+else
+  echo "no nvidia-smi" >"$out/gpu.txt"
+fi
+tee -a "$log" <"$out/gpu.txt"
+
 B=.devicebin/bin/caustics-render
 S=.devicebin/scenes
-run() {  # name scene extra-args...
-  local name=$1 scene=$2
-  shift 2
-  echo "== $name: $*"
-  "$B" "$S/$scene/$scene.gltf" --package "$S/$scene/$scene.cbk" --out "$out/$name.png" \
-    --timings "$out/$name.json" "$@" 2>&1 | tail -2
+if [ ! -x "$B" ]; then
+  say "bench_gpu: $B is missing: run scripts/device_bundle.sh first (and carry .devicebin)"
+  exit 1
+fi
+# The bundle's libraries only for the renderer (python3 keeps the system's libstdc++).
+export CAUSTICS_SPIRV_DIR=$PWD/.devicebin/spirv
+FRAMES=${FRAMES:-32}
+WARMUP=${WARMUP:-3}
+size=${BENCH_SIZE:-1920x1080}
+W=${size%x*}
+H=${size#*x}
+MAP=${BENCH_MAP:-512}
+RPT=${BENCH_RPT:-1}
+ONLY=${BENCH_ONLY:-.}
+# A camera that sees none of the atrium's caustics: in the court's west end, looking straight up
+# through the open roof at the sky (the G-buffer is empty, every deposit fails), so the caustic
+# passes trace every ray and deposit nothing. ex,ey,ez,tx,ty,tz,fov_degrees.
+OOV=${BENCH_OOV:--5,1.7,0,-5,50,0,20}
+# The device tool stops a command at 10 minutes and then returns only what is in $OUT: stop
+# starting runs after DEADLINE seconds and bound each run, so the collection below always happens.
+DEADLINE=${BENCH_DEADLINE:-420}
+RUN_LIMIT=${BENCH_RUN_LIMIT:-120}
+failed=0
+run() {  # name scene-dir gltf-stem extra-args...
+  local name=$1 dir=$2 stem=$3
+  shift 3
+  [[ $name =~ $ONLY ]] || return 0
+  local left=$((DEADLINE - SECONDS))
+  if [ "$left" -le 10 ]; then
+    say "bench_gpu: $name SKIPPED: past the ${DEADLINE} s deadline"
+    failed=$((failed + 1))
+    return 0
+  fi
+  [ "$left" -gt "$RUN_LIMIT" ] && left=$RUN_LIMIT
+  local cmd=("$B" "$S/$dir/$stem.gltf" --package "$S/$dir/$stem.cbk" --out "$work/$name.png"
+    --timings "$work/$name.json" --width "$W" --height "$H" --frames "$FRAMES" --warmup "$WARMUP"
+    "$@")
+  say "== $name: ${cmd[*]}"
+  echo "$name" >>"$work/order.txt"
+  local t0=$SECONDS
+  if ! LD_LIBRARY_PATH=$PWD/.devicebin/lib timeout "$left" "${cmd[@]}" >"$work/$name.log" 2>&1; then
+    say "bench_gpu: $name FAILED:"
+    tail -5 "$work/$name.log" | tee -a "$log"
+    failed=$((failed + 1))
+  fi
+  say "   $((SECONDS - t0)) s wall"
 }
-FRAMES=${FRAMES:-16}
-run atrium_d1 atrium --width 1920 --height 1080 --map-res 512 --rays-per-texel 1 --max-depth 1 --frames "$FRAMES"
-run atrium_d3 atrium --width 1920 --height 1080 --map-res 512 --rays-per-texel 1 --max-depth 3 --frames "$FRAMES"
-run atrium_nocaustics atrium --width 1920 --height 1080 --no-caustics --frames "$FRAMES"
-run pool_d3 pool --width 1920 --height 1080 --map-res 512 --rays-per-texel 1 --max-depth 3 --frames "$FRAMES"
-python3 - "$out" <<'PY'
-import json, sys, glob, os
-for f in sorted(glob.glob(os.path.join(sys.argv[1], "*.json"))):
-    t = json.load(open(f))
-    p = t.get("passes", {})
-    print(os.path.basename(f), t.get("device"), "frames", t.get("frames"),
-          " ".join(f"{k}={v:.3f}" for k, v in p.items()), "rays", t.get("rays_traced"))
+C=(--map-res "$MAP" --rays-per-texel "$RPT")
+run atrium_d1 atrium atrium "${C[@]}" --max-depth 1 --trace-only-baseline
+run atrium_d3 atrium atrium "${C[@]}" --max-depth 3 --trace-only-baseline
+for k in 4 8 12 16; do
+  d="atrium_k$k"
+  [ -d "$S/$d" ] || d=atrium  # device_bundle.sh: K = 4 is the shipped atrium
+  run "vis_k$k" "$d" atrium "${C[@]}" --max-depth 1
+  run "oov_k$k" "$d" atrium "${C[@]}" --max-depth 1 --look-at "$OOV"
+done
+run atrium_nocaustics atrium atrium --no-caustics
+run pool_d3 pool pool "${C[@]}" --max-depth 3 --trace-only-baseline
+
+# ---- Issue 4 §7: mixed caustics (photon_map + photon spheres; docs/runtime.md, "Mixed caustics").
+# BENCH_ONLY=mixed runs only these. mixed_*_nomixed repeat a run with --no-mixed: the difference
+# of their caustic_trace ms is the sphere test's extra cost (per light: divide by lights_traced);
+# photon_map / photon_spheres are their own passes; photon_records is in each JSON. mixed_atrium_oov
+# sees no specular pixel (the court's open roof): photon_map's cost with nothing to record, and
+# no sphere build or test.
+run mixed_atrium atrium atrium "${C[@]}" --max-depth 3
+run mixed_atrium_nomixed atrium atrium "${C[@]}" --max-depth 3 --no-mixed
+run mixed_atrium_oov atrium atrium "${C[@]}" --max-depth 3 --look-at "$OOV"
+run mixed_pool_top pool pool "${C[@]}" --max-depth 3 --camera 1
+run mixed_pool_top_nomixed pool pool "${C[@]}" --max-depth 3 --camera 1 --no-mixed
+run mixed_pool pool pool "${C[@]}" --max-depth 3
+# ---- end of issue 4 §7
+
+# Collect: results.json, summary.md, the per-run files and images (the device tool brings back at
+# most 8 files of at most 16 MiB each).
+python3 - "$work" "$out" <<'PY'
+import datetime, glob, json, os, sys, tarfile
+work, out = sys.argv[1], sys.argv[2]
+runs = []
+order = open(os.path.join(work, "order.txt")).read().split() if os.path.exists(
+    os.path.join(work, "order.txt")) else []
+for name in order:  # the order they ran in; a failed run has no JSON
+    f = os.path.join(work, name + ".json")
+    if os.path.exists(f):
+        with open(f) as fh:
+            runs.append({"name": name, "timings": json.load(fh)})
+gpu = open(os.path.join(out, "gpu.txt")).read().strip()
+res = {"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+       "nvidia_smi": gpu, "device_call":
+       'run(command="bash scripts/bench_gpu.sh", carry=[".gl", ".devicebin"])',
+       "env": {k: os.environ.get(k, "") for k in
+               ("FRAMES", "WARMUP", "BENCH_SIZE", "BENCH_MAP", "BENCH_RPT", "BENCH_OOV",
+                "BENCH_ONLY", "VK_DRIVER_FILES")},
+       "runs": runs}
+with open(os.path.join(out, "results.json"), "w") as fh:
+    json.dump(res, fh, indent=1)
+with tarfile.open(os.path.join(out, "runs.tar.gz"), "w:gz") as t:
+    for f in sorted(glob.glob(os.path.join(work, "*.json")) + glob.glob(os.path.join(work, "*.log"))):
+        t.add(f, arcname=os.path.basename(f))
+# PNGs into at most 3 tars of <= 15 MiB each; what does not fit stays out (named in log.txt).
+limit, tars, cur, size = 15 << 20, [], [], 0
+for f in sorted(glob.glob(os.path.join(work, "*.png")), key=os.path.getsize):
+    s = os.path.getsize(f)
+    if cur and size + s > limit:
+        tars.append(cur); cur, size = [], 0
+    if s <= limit:
+        cur.append(f); size += s
+if cur:
+    tars.append(cur)
+for i, group in enumerate(tars[:3]):
+    with tarfile.open(os.path.join(out, f"images{i}.tar"), "w") as t:
+        for f in group:
+            t.add(f, arcname=os.path.basename(f))
+left = [os.path.basename(f) for g in tars[3:] for f in g]
+if left:
+    print("bench_gpu: images left out (size):", " ".join(left))
 PY
+python3 scripts/bench_report.py "$out/results.json" | tee "$out/summary.md" | tee -a "$log"
+rm -rf "$work"
+say "bench_gpu: $failed failed run(s); files in $out: $(cd "$out" && echo *)"
+[ "$failed" -eq 0 ]

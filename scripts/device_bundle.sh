@@ -1,36 +1,85 @@
 #!/usr/bin/env bash
 # Stages what the GPU benchmark needs on the device machine (which has no Debian packages and no
-# network) into .devicebin/ (git-ignored via .git/info/exclude): the runtime binaries, their SPIR-V,
-# the non-libc shared libraries they link, and baked packages of the benchmark scenes.
-# Then, on the device: scripts/bench_gpu.sh (see docs/bench/README.md).
+# network) into .devicebin/ (git-ignored via .git/info/exclude): caustics-render (stripped), its
+# SPIR-V, the non-libc shared libraries it links, and baked packages of the benchmark scenes
+# (atrium, pool, and the atrium light sweep atrium_k{4,8,12,16}). Then checks that the working
+# tree plus the carried .gl/ and .devicebin/ fit the device tool's 64 MiB.
+# On the device: scripts/bench_gpu.sh (see docs/bench/README.md).
+#
+#   scripts/device_bundle.sh
+#   CAUSTICS_BUILD_DIR=build-me CAUSTICS_JOBS=2 scripts/device_bundle.sh   # another build dir
+# A build dir that does not exist yet is configured Release with the modules the bundle needs; an
+# existing one is used as configured (its build type is printed).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-build=${CAUSTICS_BUILD_DIR:-$root/build}
+build=${CAUSTICS_BUILD_DIR:-$root/build-device}
+jobs=${CAUSTICS_JOBS:-2}  # the shared 2-core machine: never more than -j2 there
 out="$root/.devicebin"
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j "$(nproc)" --target caustics-render caustics-bake caustics-scenegen
-rm -rf "$out"
-mkdir -p "$out/bin" "$out/lib" "$out/scenes"
-cp "$build/bin/caustics-render" "$out/bin/"
-[ -x "$build/bin/caustics-bench" ] && cp "$build/bin/caustics-bench" "$out/bin/"
-cp -r "$build/spirv" "$out/spirv"
+lightSweep=(4 8 12 16)
+modules="formats;bake/import;bake/mesh;bake/visibility;bake/core;bake/cli;scenes;runtime/image;runtime"
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCAUSTICS_MODULES="$modules" \
+    >/dev/null
+fi
+echo "device_bundle: build dir $build ($(grep -m1 '^CMAKE_BUILD_TYPE' "$build/CMakeCache.txt"))"
+cmake --build "$build" -j "$jobs" --target caustics-render caustics-bake caustics-scenegen
+
+stage="$out.tmp"
+rm -rf "$stage"
+mkdir -p "$stage/bin" "$stage/lib" "$stage/scenes" "$stage/spirv/passes"
+cp "$build/bin/caustics-render" "$stage/bin/"
+strip --strip-unneeded "$stage/bin/caustics-render"
+cp "$build"/spirv/passes/*.spv "$stage/spirv/passes/"
 # Shared libraries except the C runtime and the Vulkan loader (carried separately as .gl/).
-for exe in "$out"/bin/*; do
-  ldd "$exe" | awk '/=> \// {print $3}' | while read -r lib; do
-    case "$(basename "$lib")" in
-      libc.so*|libm.so*|libdl.so*|libpthread.so*|librt.so*|ld-linux*|libvulkan.so*) ;;
-      *) cp -n "$lib" "$out/lib/" ;;
-    esac
-  done
+ldd "$stage/bin/caustics-render" | awk '/=> \// {print $3}' | while read -r lib; do
+  case "$(basename "$lib")" in
+    libc.so*|libm.so*|libdl.so*|libpthread.so*|librt.so*|ld-linux*|libvulkan.so*) ;;
+    *) cp -L "$lib" "$stage/lib/" && strip --strip-unneeded "$stage/lib/$(basename "$lib")" ;;
+  esac
 done
-# Benchmark scenes and their packages (baked here: the device has no Embree).
-for s in atrium pool glass_sphere; do
-  mkdir -p "$out/scenes/$s"
-  cp "$root/scenes/$s/"* "$out/scenes/$s/"
-  "$build/bin/caustics-bake" "$out/scenes/$s/$s.gltf" -o "$out/scenes/$s/$s.cbk" --quiet
+if ldd "$stage/bin/caustics-render" | grep -q 'not found'; then
+  echo "device_bundle: caustics-render has unresolved libraries:" >&2
+  ldd "$stage/bin/caustics-render" | grep 'not found' >&2
+  exit 1
+fi
+
+# Scenes and their packages, baked here (the device has no Embree).
+bake() {  # dir/name.gltf -> dir/name.cbk
+  "$build/bin/caustics-bake" "$1" -o "${1%.gltf}.cbk" --quiet
+}
+for s in atrium pool; do
+  mkdir -p "$stage/scenes/$s"
+  cp "$root/scenes/$s/$s.gltf" "$root/scenes/$s/$s.bin" "$stage/scenes/$s/"
+  bake "$stage/scenes/$s/$s.gltf"
 done
-"$build/bin/caustics-scenegen" --out "$out/scenes/gen" --scene atrium --atrium-lights 16 >/dev/null
-for g in "$out"/scenes/gen/atrium/*.gltf; do
-  "$build/bin/caustics-bake" "$g" -o "${g%.gltf}.cbk" --quiet
+gen="$stage/gen.tmp"
+for k in "${lightSweep[@]}"; do
+  "$build/bin/caustics-scenegen" --out "$gen" --scene atrium --atrium-lights "$k" >/dev/null
+  # K = 4 is the shipped atrium: bench_gpu.sh then uses scenes/atrium (saves 8 MB of carry).
+  if cmp -s "$gen/atrium/atrium.gltf" "$stage/scenes/atrium/atrium.gltf" &&
+    cmp -s "$gen/atrium/atrium.bin" "$stage/scenes/atrium/atrium.bin"; then
+    rm -rf "$gen/atrium"
+    continue
+  fi
+  mv "$gen/atrium" "$stage/scenes/atrium_k$k"
+  bake "$stage/scenes/atrium_k$k/atrium.gltf"
 done
-du -sh "$out"
+rm -rf "$gen"
+rm -rf "$out"
+mv "$stage" "$out"
+
+# What travels: tracked + untracked-not-ignored files, plus the carried .gl/ and .devicebin/.
+limit=$((64 * 1024 * 1024))
+# (du skips files git lists that another engineer deleted meanwhile: its status is ignored.)
+tree=$(cd "$root" && git ls-files -co --exclude-standard -z |
+  { du --files0-from=- -cb 2>/dev/null || true; } | tail -1 | cut -f1)
+carried=$(du -sbc "$out" "$root/.gl" 2>/dev/null | tail -1 | cut -f1)
+total=$((tree + carried))
+echo "device_bundle: .devicebin $(du -sh "$out" | cut -f1); tree $((tree / 1024)) KiB + carried" \
+  "$((carried / 1024)) KiB = $((total / 1024)) KiB of the 65536 KiB limit"
+if [ "$total" -gt "$limit" ]; then
+  echo "device_bundle: $total bytes exceed the device tool's 64 MiB carry limit" >&2
+  exit 1
+fi
+[ -d "$root/.gl" ] || echo "device_bundle: note: .gl/ (the Vulkan loader) is missing;" \
+  "docs/bench/README.md step 1 fetches it" >&2

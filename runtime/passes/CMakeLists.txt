@@ -20,9 +20,9 @@ set(CAUSTICS_PASS_SOURCES
   src/composite.cpp
   src/renderer.cpp)
 if(CAUSTICS_CAUSTIC_PASSES)
-  file(GLOB causticSources CONFIGURE_DEPENDS src/light_maps*.cpp src/caustic_*.cpp)
+  file(GLOB causticSources CONFIGURE_DEPENDS src/light_maps*.cpp src/caustic_*.cpp src/photon_*.cpp)
   file(GLOB causticShaders CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/passes/light_maps*.glsl
-       ${CMAKE_SOURCE_DIR}/shaders/passes/caustic*.glsl)
+       ${CMAKE_SOURCE_DIR}/shaders/passes/caustic*.glsl ${CMAKE_SOURCE_DIR}/shaders/passes/photon*.glsl)
   list(FILTER causticShaders INCLUDE REGEX "\\.(rgen|rmiss|rchit|rahit|rint|rcall|comp|vert|frag)\\.glsl$")
   list(APPEND CAUSTICS_PASS_SOURCES ${causticSources})
   list(APPEND CAUSTICS_PASS_SHADERS ${causticShaders})

@@ -1,14 +1,19 @@
 #version 460
-// Closest hit of the caustic rays (light_maps and caustic_trace): the hit's world position,
-// interpolated shading normal, geometric normal and material, from the scene buffers via the
-// instance custom index (GpuInstance), gl_GeometryIndexEXT and gl_PrimitiveID.
-// Host binds: set 0 as passes/caustic_scene.glsl; no specialization constants.
+// Closest hit of the caustic rays (caustic_trace): the hit's world position, interpolated shading
+// normal, geometric normal, material and base colour (factor times the base-colour texture at the
+// interpolated uv), from the scene buffers via the instance custom index (GpuInstance),
+// gl_GeometryIndexEXT and gl_PrimitiveID.
+// Host binds: set 0 as passes/caustic_scene.glsl plus the scene's textures (binding 17,
+// kCausticBindingTextures); no specialization constants.
 #extension GL_EXT_ray_tracing : require
+#extension GL_EXT_nonuniform_qualifier : require
 #extension GL_GOOGLE_include_directive : require
 
 #include "shared/scene_types.h"
 #include "shared/caustics.h"
 #include "passes/caustic_scene.glsl"
+
+layout(set = 0, binding = 17) uniform sampler2D textures[];
 
 layout(location = 0) rayPayloadInEXT CausticHit hit;
 hitAttributeEXT vec2 bary;
@@ -30,4 +35,13 @@ void main() {
   hit.normal = dot(ns, ns) > 0.0 ? normalize(ns) : hit.geoNormal;
   hit.material = g.material;
   hit.instance = gl_InstanceCustomIndexEXT;
+  // glTF: baseColor = factor * texture (the texture is sRGB, decoded by the sampler). Explicit
+  // LOD 0: ray-tracing stages have no derivatives (textures have one mip).
+  GpuMaterial m = materials[g.material];
+  vec3 baseColor = m.baseColor.rgb;
+  if (m.baseColorTexture >= 0) {
+    vec2 uv = w.x * vec2(v0.u, v0.v) + w.y * vec2(v1.u, v1.v) + w.z * vec2(v2.u, v2.v);
+    baseColor *= textureLod(textures[nonuniformEXT(m.baseColorTexture)], uv, 0.0).rgb;
+  }
+  hit.baseColor = baseColor;
 }

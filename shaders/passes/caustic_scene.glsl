@@ -1,4 +1,4 @@
-// Scene bindings of the caustic passes (light_maps, caustic_trace): set 0, bindings from
+// Scene bindings of caustic_trace (and the passes sharing its layout): set 0, bindings from
 // shared/caustics.h. Include after shared/scene_types.h and shared/caustics.h.
 #ifndef CAUSTICS_SHADERS_PASSES_CAUSTIC_SCENE_GLSL
 #define CAUSTICS_SHADERS_PASSES_CAUSTIC_SCENE_GLSL
@@ -21,7 +21,9 @@ layout(set = 0, binding = 14, r32ui) uniform uimage2DArray mapMaterial;   // mat
 
 layout(push_constant, scalar) uniform Push { CausticPush pc; };
 
-// Texel (x, y) of a light view -> NDC of its centre (the same grid in both passes).
+// Texel (x, y) of a light view -> NDC of its centre. light_maps rasterizes the same grid: with
+// the viewport (0, 0, res, res), pixel (x, y) covers NDC [x, x + 1] * 2 / res - 1 (Vulkan: row 0
+// at NDC y = -1), and a triangle covers the pixel iff it contains this centre.
 vec2 texelNdc(uvec2 texel, uint resolution) {
   return (vec2(texel) + 0.5) / float(resolution) * 2.0 - 1.0;
 }

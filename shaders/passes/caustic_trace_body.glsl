@@ -7,9 +7,8 @@
 // G-buffer position (binding 9, rgba32f storage image, GENERAL; w = linear view depth, <= 0: no
 // surface), the accumulation buffer (binding 10), stats (binding 11, CausticStats); push constants
 // CausticPush. Defines: CAUSTICS_FIXED_POINT (0/1), set by the entry point.
-// Photon-sphere hook (next issue): hit group 1 of the same SBT is reserved for a procedural
-// sphere group; sphere BLASes go into the scene TLAS under their own mask bit (or a second TLAS
-// with this SBT), and the diffuse deposit below is where a sphere hit would hand its flux on.
+// Mixed caustics: set 1 (passes/photon_set.glsl), hit group 1 (photon_sphere.rint + .rahit) and
+// miss 1 test the photon spheres at every diffuse deposit (passes/photon_gather.glsl).
 
 #include "shared/scene_types.h"
 #include "shared/optics.h"
@@ -24,6 +23,10 @@ layout(set = 0, binding = 11, scalar) buffer Stats { CausticStats stats; };
 #include "common/caustics.glsl"
 
 layout(location = 0) rayPayloadEXT CausticHit hit;
+
+// Mixed caustics: the photon-sphere test (set 1; docs/runtime.md, "Mixed caustics").
+#include "shared/photon.h"
+#include "passes/photon_gather.glsl"
 
 const uint kNoMedium = 0xFFFFFFFFu;
 
@@ -72,7 +75,9 @@ vec3 offsetOrigin(vec3 p, vec3 ng, vec3 dir) {
   return p + (dot(dir, ng) >= 0.0 ? ng : -ng) * scale;
 }
 
-void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 d, vec3 phi) {
+// albedo: the surface's textured base colour (CausticHit::baseColor), used for every baseColor
+// term of the glTF material below.
+void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 albedo, vec3 d, vec3 phi) {
   vec3 phi0 = phi;
   uint medium = kNoMedium;
   uint events = 0u;
@@ -83,15 +88,16 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 d, vec3 phi) {
     float cosIn = max(dot(-d, nf), 0.0);
     // glTF specular layer of a dielectric: F0 = 0.04 * specularColor * specularFactor (Schlick);
     // metals: F0 = baseColor.
-    vec3 f0 = mix(vec3(0.04) * m.specularColor * m.specularFactor, m.baseColor.rgb, m.metallic);
+    vec3 f0 = mix(vec3(0.04) * m.specularColor * m.specularFactor, albedo, m.metallic);
     // 1. diffuse receiver (diffuse class, or the diffuse part of a mixed surface), only after at
     //    least one specular event: a first diffuse hit is direct light, shaded elsewhere.
     if (m.materialClass != kMaterialSpecular && events > 0u) {
-      vec3 rho = m.baseColor.rgb;
+      vec3 rho = albedo;
       if (m.materialClass == kMaterialMixed)
         rho *= (1.0 - m.metallic) * (1.0 - m.transmission) *
                (vec3(1.0) - fresnelSchlick(f0, cosIn));
       deposit(pos, nf, phi, rho);
+      gatherPhotonSpheres(pos, nf, d, phi);  // mixed caustics: spheres this segment ends in
     }
     if (m.materialClass == kMaterialDiffuse || events >= pc.maxDepth) break;
 
@@ -116,11 +122,11 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 d, vec3 phi) {
         d = reflectDirection(d, mn);
       } else {
         d = normalize(t);
-        phi *= m.baseColor.rgb;  // glTF: transmitted light is tinted by the base colour
+        phi *= albedo;  // glTF: transmitted light is tinted by the base colour
         medium = front ? mat : kNoMedium;
       }
     } else if (m.metallic >= 0.5) {
-      phi *= fresnelSchlick(m.baseColor.rgb, cosI);  // conductor: always reflects
+      phi *= fresnelSchlick(albedo, cosI);  // conductor: always reflects
       d = reflectDirection(d, mn);
     } else {
       // Specular layer of a dielectric (the rest is diffuse/absorbed): reflect with probability
@@ -153,6 +159,7 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 d, vec3 phi) {
     n = hit.normal;
     ng = hit.geoNormal;
     mat = hit.material;
+    albedo = hit.baseColor;
   }
 }
 
@@ -214,6 +221,6 @@ void main() {
         materials[hit.material].materialClass == kMaterialDiffuse)
       continue;
     vec3 phi = texelFlux(v, light, ndcJ, size, dir, hit.t) / nRays;
-    tracePath(hit.position, hit.normal, hit.geoNormal, hit.material, dir, phi);
+    tracePath(hit.position, hit.normal, hit.geoNormal, hit.material, hit.baseColor, dir, phi);
   }
 }

@@ -27,7 +27,8 @@ CAUSTICS_CONST(uint, kCausticFixedSaturated, 0xFFFFFFFFu);
 // readers of the buffer (common/caustics.glsl).
 CAUSTICS_CONST(uint, kCausticsFixedPointConstantId, 0u);
 
-// Descriptor bindings of the caustic passes (set 0; one set per light-map texture array).
+// Descriptor bindings of caustic_trace (set 0; one set per light-map texture array). The
+// light_maps raster pipeline has its own set 0 with only the vertex-pulling bindings 1..4.
 CAUSTICS_CONST(uint, kCausticBindingTlas, 0u);
 CAUSTICS_CONST(uint, kCausticBindingVertices, 1u);
 CAUSTICS_CONST(uint, kCausticBindingIndices, 2u);
@@ -45,6 +46,7 @@ CAUSTICS_CONST(uint, kCausticBindingMapNormal, 13u);
 CAUSTICS_CONST(uint, kCausticBindingMapMaterial, 14u);
 CAUSTICS_CONST(uint, kCausticBindingLayerViews, 15u);     // uint per layer: light view, ~0u none
 CAUSTICS_CONST(uint, kCausticBindingViewInstances, 16u);  // bitset per view over instances
+CAUSTICS_CONST(uint, kCausticBindingTextures, 17u);       // the scene's sampler2D[] (bindless)
 
 CAUSTICS_CONST(uint, kCausticNoView, 0xFFFFFFFFu);
 
@@ -54,10 +56,16 @@ struct CausticStats {
   uint deposits;    // splats that passed the camera depth test
   uint saturated;   // fixed point: adds that saturated a word
   uint invalid;     // NaN/Inf splats dropped (should stay 0)
+  // caustic_trace_only (the trace-only baseline, run after caustic_trace in the same frame): its
+  // rays, which are caustic_trace's first segments (shaders/passes/caustic_trace_only.rgen.glsl).
+  uint traceOnlyRays;
+  uint _pad0;
+  uint _pad1;
+  uint _pad2;
 };
-CAUSTICS_ASSERT_SIZE(CausticStats, 16);
+CAUSTICS_ASSERT_SIZE(CausticStats, 32);
 
-// Push constants of light_maps and caustic_trace (one texture array per dispatch).
+// Push constants of caustic_trace (one texture array per dispatch).
 struct CausticPush {
   uint resolution;  // texels per side of this array's layers
   uint layers;
@@ -74,6 +82,18 @@ struct CausticPush {
 };
 CAUSTICS_ASSERT_SIZE(CausticPush, 48);
 
+// Push constants of one light_maps draw (one geometry of one instance into one view's layer).
+// viewProj is the view's projection times its view matrix with the depth row replaced
+// (lightMapRasterMatrix): x, y and w, hence the texel grid, are the baked view's.
+struct LightMapPush {
+  mat4 viewProj;
+  uint instance;  // GpuInstance index
+  uint geometry;  // global geometry index: instances[instance].firstGeometry + g
+  uint material;  // the geometry's material (stored + 1 in lm_material)
+  uint _pad0;
+};
+CAUSTICS_ASSERT_SIZE(LightMapPush, 80);
+
 // Payload of the caustic rays (closest hit / miss).
 struct CausticHit {
   vec3 position;   // world
@@ -82,8 +102,10 @@ struct CausticHit {
   uint material;   // index into materials
   vec3 geoNormal;  // world geometric normal, unit, cross(v1 - v0, v2 - v0) order
   uint instance;   // custom index (GpuInstance)
+  vec3 baseColor;  // base colour factor times the base-colour texture at the hit (linear)
+  uint _pad0;
 };
-CAUSTICS_ASSERT_SIZE(CausticHit, 48);
+CAUSTICS_ASSERT_SIZE(CausticHit, 64);
 
 CAUSTICS_SHADER_END
 

@@ -71,7 +71,7 @@ struct GpuMaterial {
   int transmissionTexture;
   uint materialClass;  // kMaterialDiffuse / kMaterialSpecular / kMaterialMixed
   uint doubleSided;
-  uint _pad0;
+  float normalScale;  // glTF normalTexture.scale (not in the package: read from the glTF)
   uint _pad1;
 };
 CAUSTICS_ASSERT_SIZE(GpuMaterial, 112);

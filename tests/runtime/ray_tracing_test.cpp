@@ -507,6 +507,109 @@ TEST_F(RayTracingTest, ProceduralSpheresMatchTheReference) {
   EXPECT_LT(s.ambiguous, kGrid * kGrid / 10);
 }
 
+// One BLAS of three geometries sharing one vertex buffer (the scene upload's layout): geometry 0
+// at firstVertex 0, geometry 1 indexed at firstVertex 4, geometry 2 non-indexed at firstVertex 8.
+// Each is an axis-aligned quad (two triangles, split along its (x0, y0)-(x1, y1) diagonal) at its
+// own depth and quarter of the grid, so a builder that dropped firstVertex would put geometry 1 on
+// top of geometry 0 (the right half would miss) and geometry 2 on geometry 0 too.
+TEST_F(RayTracingTest, SharedVertexBufferWithFirstVertex) {
+  struct Quad {
+    float x0, y0, z;  // the quad spans [x0, x0 + w] x [y0, y0 + h] at depth z
+    float w, h;
+  };
+  const Quad quads[3] = {{-2, -2, 0, 2, 4}, {0, 0, -1, 2, 2}, {0, -2, -2, 2, 2}};
+  std::vector<glm::vec3> positions;
+  auto corners = [](const Quad& q) {
+    return std::vector<glm::vec3>{{q.x0, q.y0, q.z},
+                                  {q.x0 + q.w, q.y0, q.z},
+                                  {q.x0 + q.w, q.y0 + q.h, q.z},
+                                  {q.x0, q.y0 + q.h, q.z}};
+  };
+  for (int g = 0; g < 2; ++g) {
+    const auto c = corners(quads[g]);
+    positions.insert(positions.end(), c.begin(), c.end());
+  }
+  const auto c2 = corners(quads[2]);
+  positions.insert(positions.end(), {c2[0], c2[1], c2[2], c2[0], c2[2], c2[3]});
+  ASSERT_EQ(positions.size(), 14u);
+  const std::vector<uint32_t> indices = {0, 1, 2, 0, 2, 3};  // relative to firstVertex
+
+  Mesh shared{positions, indices};
+  GpuMesh gpu = upload(shared, "shared");
+  rt::BlasDesc d;
+  d.name = "shared vertices";
+  for (uint32_t g = 0; g < 3; ++g) {
+    rt::TriangleGeometry t;
+    t.vertexAddress = gpu.vertices.address();
+    t.vertexStride = sizeof(glm::vec3);
+    t.firstVertex = g * 4;
+    t.vertexCount = g < 2 ? t.firstVertex + 4 : 14;  // readable from vertexAddress
+    if (g < 2) {
+      t.indexAddress = gpu.indices.address();
+      t.indexCount = gpu.indexCount;
+    }
+    d.triangles.push_back(t);
+  }
+  rt::BlasBuilder blases(device());
+  blases.add(d);
+  blases.finalize();
+  device().submitOnce([&](vk::CommandBuffer& cmd) {
+    cmd.transition(gpu.vertices, vk::state::kAsBuildInput);
+    cmd.transition(gpu.indices, vk::state::kAsBuildInput);
+    blases.cmdBuild(cmd);
+  });
+  EXPECT_EQ(blases.stats().primitives, 6u);
+  rt::TlasBuilder tlas(device(), "shared vertices");
+  tlas.addInstance(rt::makeInstance(glm::mat4(1.0f), blases.address(0), 5, 0xff, 0));
+  tlas.finalize();
+  device().submitOnce([&](vk::CommandBuffer& cmd) { tlas.cmdBuild(cmd); });
+
+  const TraceParams params = gridParams(0xff);
+  const std::vector<TraceHit> hits = trace(tlas.tlas(), params);
+  uint32_t checked[3] = {0, 0, 0};
+  for (uint32_t y = 0; y < kGrid; ++y) {
+    for (uint32_t x = 0; x < kGrid; ++x) {
+      const float px = params.origin.x + (x + 0.5f) * params.cellSize;
+      const float py = params.origin.y + (y + 0.5f) * params.cellSize;
+      const uint32_t g = px < 0 ? 0 : (py >= 0 ? 1 : 2);
+      const Quad& q = quads[g];
+      // Local coordinates in [0, 1]^2; triangle 0 = (0,0),(1,0),(1,1) lies below the diagonal.
+      const float u = (px - q.x0) / q.w, v = (py - q.y0) / q.h;
+      if (std::abs(u - v) < 1e-3f) continue;  // on the shared diagonal: either triangle
+      const uint32_t primitive = v < u ? 0 : 1;
+      const TraceHit& h = hits[y * kGrid + x];
+      SCOPED_TRACE("ray (" + std::to_string(x) + ", " + std::to_string(y) + "), geometry " +
+                   std::to_string(g));
+      ASSERT_NE(h.customIndex, shader::kTraceMissed) << "the ray missed every geometry";
+      EXPECT_EQ(h.geometryIndex, g);
+      EXPECT_EQ(h.primitiveId, primitive);
+      EXPECT_NEAR(h.t, params.origin.z - q.z, 1e-4f);
+      EXPECT_EQ(h.customIndex, 5u);
+      ++checked[g];
+    }
+  }
+  // 32 x 32 rays: 512 on geometry 0, 256 on each other, minus the diagonals.
+  EXPECT_GT(checked[0], 450u);
+  EXPECT_GT(checked[1], 200u);
+  EXPECT_GT(checked[2], 200u);
+
+  // firstVertex must leave vertices to read.
+  rt::BlasBuilder bad(device());
+  rt::BlasDesc past = d;
+  past.name = "past the end";
+  past.triangles[1].firstVertex = 8;
+  try {
+    bad.add(past);
+    FAIL() << "must throw";
+  } catch (const vk::VulkanError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "BLAS 'past the end' triangle geometry 1: firstVertex 8 is not below the vertex "
+                  "count 8"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // Baked instances referencing a BLAS that does not exist are refused, naming the instance.
 TEST_F(RayTracingTest, InstanceReferencesAreChecked) {
   rt::TlasBuilder tlas(device(), "bad");

@@ -138,6 +138,7 @@ const std::vector<Expectation>& expectations() {
       {"cornell_box", {{"point", 1}}, 5'000, 1, 1},
       {"atrium", {{"directional", 1}, {"point", 2}, {"spot", 1}}, 100'000, 4, 2},
       {"pool", {{"directional", 1}}, 40'000, 1, 0},
+      {"glass_sphere_mirror", {{"point", 1}}, 10'000, 1, 1},
   };
   return e;
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -35,11 +36,17 @@ struct Options {
   int camera = -1;
   std::string lookAt;
   uint32_t frames = 1;
+  uint32_t warmup = 0;
+  bool traceOnlyBaseline = false;
+  std::string command;  // the command line, for --timings
   float raysPerTexel = 1.0f;
   uint32_t maxDepth = 3;
   uint32_t mapRes = 0;
   bool noCaustics = false;
+  bool noMixed = false;            // mixed caustics (photon spheres) off
+  float photonRadiusScale = 1.0f;  // k of the sphere-radius rule (docs/runtime.md)
   uint32_t seed = 0;
+  bool deterministic = false;
   int device = -1;
   float exposure = 1.0f;
   bool validation = false;
@@ -108,6 +115,18 @@ shader::GpuCamera chooseCamera(const Options& o, const scene::GpuScene& s) {
   return passes::makeCamera(toWorld, yfov, o.width, o.height, znear, zfar);
 }
 
+std::map<std::string, double> medians(const std::map<std::string, std::vector<double>>& perFrame) {
+  std::map<std::string, double> out;
+  for (const auto& [name, values] : perFrame) {
+    std::vector<double> v = values;
+    if (v.empty()) continue;
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    out[name] = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  }
+  return out;
+}
+
 void accumulate(std::vector<float>& sum, const std::vector<float>& v) {
   if (sum.empty()) sum.assign(v.size(), 0.0f);
   for (size_t i = 0; i < v.size(); ++i)
@@ -138,7 +157,11 @@ int run(const Options& o) {
     throw UsageError("--width/--height must be in [1, 16384]");
   }
   if (o.maxDepth == 0 || o.maxDepth > 16) throw UsageError("--max-depth must be in [1, 16]");
+  if (!(o.photonRadiusScale > 0.0f) || o.photonRadiusScale > 100.0f) {
+    throw UsageError("--photon-radius-scale must be in (0, 100]");
+  }
   if (o.frames == 0 || o.frames > 4096) throw UsageError("--frames must be in [1, 4096]");
+  if (o.warmup > 64) throw UsageError("--warmup must be in [0, 64]");
   if (!(o.raysPerTexel > 0.0f) || o.raysPerTexel > 64.0f) {
     throw UsageError("--rays-per-texel must be in (0, 64]");
   }
@@ -169,25 +192,43 @@ int run(const Options& o) {
   settings.maxDepth = o.maxDepth;
   settings.mapResolution = o.mapRes;
   settings.caustics = !o.noCaustics;
+  settings.mixedCaustics = !o.noMixed;
+  settings.photonRadiusScale = o.photonRadiusScale;
   settings.seed = o.seed;
+  settings.deterministic = o.deterministic;
+  settings.traceOnlyBaseline = o.traceOnlyBaseline;
   passes::Renderer renderer(device, gpuScene, settings);
   const shader::GpuCamera camera = chooseCamera(o, gpuScene);
 
+  // Warm-up frames (pipeline caches, clocks): rendered as frame 0, neither timed nor averaged, so
+  // the measured frames are the same work with or without them.
+  for (uint32_t f = 0; f < o.warmup; ++f) {
+    shader::GpuCamera c = camera;
+    c.frame = 0;
+    renderer.renderFrame(c, 0);
+  }
+
   std::vector<float> hdr, direct, observation, illum, mixed, position, normal;
   std::map<std::string, double> passMs;
+  std::map<std::string, std::vector<double>> passMsPerFrame;
   std::map<std::string, double> stats;
+  std::map<std::string, std::vector<double>> statsPerFrame;
   for (uint32_t f = 0; f < o.frames; ++f) {
     shader::GpuCamera c = camera;
     c.frame = f;
-    for (const auto& t : renderer.renderFrame(c, f))
+    for (const auto& t : renderer.renderFrame(c, f)) {
       passMs[t.name] += t.ms / o.frames;
+      passMsPerFrame[t.name].push_back(t.ms);
+    }
     accumulate(hdr, renderer.readImage(passes::res::kHdr));
     accumulate(direct, renderer.readImage(passes::res::kDirect));
     accumulate(observation, renderer.readImage(passes::res::kObservation));
     accumulate(illum, renderer.readCaustics(passes::res::kCausticsIllumination));
     accumulate(mixed, renderer.readCaustics(passes::res::kCausticsMixed));
-    for (const auto& [k, v] : renderer.stats())
+    for (const auto& [k, v] : renderer.stats()) {
       stats[k] += v;
+      statsPerFrame[k].push_back(v);
+    }
   }
   // Geometry layers do not change between frames.
   position = renderer.readImage(passes::res::kPosition);
@@ -218,8 +259,50 @@ int run(const Options& o) {
     written.push_back(o.out);
     if (!o.timings.empty()) {
       nlohmann::json j;
+      // Pass GPU ms: the mean per measured frame (warm-up frames excluded); every frame's value in
+      // passes_per_frame, in frame order.
       j["passes"] = passMs;
-      j["rays_traced"] = stats.count("rays_traced") ? stats["rays_traced"] : 0.0;
+      j["passes_ms_is"] = "mean GPU ms per measured frame (warm-up frames excluded)";
+      j["passes_per_frame"] = passMsPerFrame;
+      j["passes_median"] = medians(passMsPerFrame);
+      j["rays_traced"] = stats.count("rays_traced") ? stats["rays_traced"] : 0.0;  // all frames
+      j["rays_traced_per_frame"] = statsPerFrame["rays_traced"];
+      // Rays per second of a pass: its rays per frame over its mean ms per frame.
+      nlohmann::json rps = nlohmann::json::object();
+      const auto raysPerSecond = [&](const char* pass, const char* counter) {
+        if (!passMs.count(pass) || !stats.count(counter) || !(passMs[pass] > 0.0)) return;
+        rps[pass] = stats[counter] / o.frames / (passMs[pass] * 1e-3);
+      };
+      raysPerSecond("caustic_trace", "rays_traced");
+      raysPerSecond("caustic_trace_only", "trace_only_rays");
+      j["rays_per_second"] = rps;
+      if (o.traceOnlyBaseline) {
+        j["trace_only_rays"] = stats.count("trace_only_rays") ? stats["trace_only_rays"] : 0.0;
+        j["trace_only_rays_per_frame"] = statsPerFrame["trace_only_rays"];
+      }
+      // The caustic layer's mean radiance (all pixels, RGB, averaged frames): ~0 where the camera
+      // sees none of the caustics.
+      double illumSum = 0.0;
+      for (float v : illum)
+        illumSum += double(v);
+      j["caustics_illumination_mean"] =
+          illum.empty() ? 0.0 : illumSum / double(illum.size()) / o.frames;
+      // Mixed caustics: inverse-photon-map records per frame (mean over the measured frames).
+      j["photon_records"] =
+          stats.count("photon_records") ? stats["photon_records"] / o.frames : 0.0;
+      j["warmup_frames"] = o.warmup;
+      j["settings"] = {{"map_res", o.mapRes},
+                       {"rays_per_texel", o.raysPerTexel},
+                       {"max_depth", o.maxDepth},
+                       {"caustics", !o.noCaustics},
+                       {"mixed_caustics", !o.noMixed},
+                       {"photon_radius_scale", o.photonRadiusScale},
+                       {"trace_only_baseline", o.traceOnlyBaseline},
+                       {"seed", o.seed},
+                       {"deterministic", o.deterministic},
+                       {"camera", o.camera},
+                       {"look_at", o.lookAt}};
+      j["command"] = o.command;
       j["lights_traced"] = stats.count("lights_traced") ? stats["lights_traced"] / o.frames : 0.0;
       j["lights_skipped"] =
           stats.count("lights_skipped") ? stats["lights_skipped"] / o.frames : 0.0;
@@ -259,16 +342,26 @@ int main(int argc, char** argv) {
   app.add_option("--height", o.height, "image height");
   auto* cam = app.add_option("--camera", o.camera, "package camera index (default 0)");
   app.add_option("--look-at", o.lookAt, "ex,ey,ez,tx,ty,tz,fov_degrees")->excludes(cam);
-  app.add_option("--frames", o.frames, "frames averaged");
+  app.add_option("--frames", o.frames, "frames averaged (and timed)");
+  app.add_option("--warmup", o.warmup, "frames rendered first, neither timed nor averaged");
+  app.add_flag("--trace-only-baseline", o.traceOnlyBaseline,
+               "also run caustic_trace_only (caustic_trace's first-segment rays, trace only)");
   app.add_option("--rays-per-texel", o.raysPerTexel, "caustic rays per light-map texel");
   app.add_option("--max-depth", o.maxDepth, "specular events per path");
   app.add_option("--map-res", o.mapRes, "light-map resolution (0: the package's)");
   app.add_flag("--no-caustics", o.noCaustics, "skip the caustic passes");
-  app.add_option("--seed", o.seed, "random seed (same seed: identical image)");
+  app.add_flag("--no-mixed", o.noMixed, "skip mixed caustics (photon_map, photon spheres)");
+  app.add_option("--photon-radius-scale", o.photonRadiusScale,
+                 "photon-sphere radius scale k (r = k * pixel cone width / sqrt(pi))");
+  app.add_option("--seed", o.seed, "random seed (same seed: identical image with --deterministic)");
+  app.add_flag("--deterministic", o.deterministic,
+               "fixed-point caustic accumulation: bit-identical output for a seed");
   app.add_option("--timings", o.timings, "write pass timings and counters (JSON)");
   app.add_option("--device", o.device, "Vulkan physical device index");
   app.add_option("--exposure", o.exposure, "PNG exposure (linear scale before tone mapping)");
   app.add_flag("--validation", o.validation, "enable the Vulkan validation layer");
+  for (int i = 0; i < argc; ++i)
+    o.command += (i ? " " : "") + std::string(argv[i]);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

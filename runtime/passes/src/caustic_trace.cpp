@@ -4,6 +4,7 @@
 #include <string>
 
 #include "caustics/passes/caustic_passes.h"
+#include "caustics/passes/photon_passes.h"
 #include "caustics/scene/gpu_scene.h"
 #include "caustics/vk/device.h"
 #include "caustics/vk/transfer.h"
@@ -24,6 +25,14 @@ PassIo CausticTracePass::io() const {
       {res::kCausticsIllumination, ResourceKind::Buffer, vk::state::kRayTracingReadWrite, false});
   io.outputs.push_back(
       {kCausticStatsBuffer, ResourceKind::Buffer, vk::state::kRayTracingReadWrite, false});
+  // Mixed caustics: the photon spheres (photon_passes.h) are tested and deposit into
+  // caustics_mixed.
+  for (const char* buffer : {kPhotonRecords, kPhotonSlots}) {
+    io.inputs.push_back({buffer, ResourceKind::Buffer, vk::state::kRayTracingRead, true});
+  }
+  for (const char* buffer : {res::kCausticsMixed, kPhotonStats}) {
+    io.outputs.push_back({buffer, ResourceKind::Buffer, vk::state::kRayTracingReadWrite, true});
+  }
   return io;
 }
 
@@ -69,6 +78,8 @@ void CausticTracePass::execute(FrameContext& ctx) {
     if (!a.anyBudget) continue;  // zero ray budget: dispatch nothing
     ctx.cmd.bindPipeline(m_state->tracePipeline.pipeline());
     ctx.cmd.bindDescriptorSet(m_state->tracePipeline.pipeline(), 0, a.set);
+    ctx.cmd.bindDescriptorSet(m_state->tracePipeline.pipeline(), shader::kPhotonSet,
+                              m_state->photonSet);
     ctx.cmd.pushConstants(m_state->layout(),
                           VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
                               VK_SHADER_STAGE_MISS_BIT_KHR,
@@ -102,7 +113,12 @@ void addCausticPasses(FrameGraph& graph) {
 void addCausticPasses(FrameGraph& graph, const CausticOptions& options) {
   auto state = std::make_shared<CausticState>(options);
   graph.add(std::make_unique<LightMapsPass>(state));
+  // Mixed caustics: the inverse photon map, the host step, the sphere structures.
+  auto photon = std::make_shared<PhotonState>(state);
+  graph.add(std::make_unique<PhotonMapPass>(photon));
+  graph.add(std::make_unique<PhotonSpheresPass>(photon));
   graph.add(std::make_unique<CausticTracePass>(state));
+  graph.add(std::make_unique<CausticTraceOnlyPass>(state));  // enabled by traceOnlyBaseline only
 }
 
 std::vector<glm::vec3> decodeCaustics(std::span<const uint32_t> words, bool fixedPoint) {

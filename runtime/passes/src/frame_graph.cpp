@@ -1,7 +1,9 @@
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "caustics/passes/pass.h"
+#include "caustics/vk/device.h"
 
 namespace caustics::passes {
 
@@ -69,12 +71,23 @@ std::vector<std::string> FrameGraph::execute(FrameContext& ctx, vk::GpuTimer* ti
       transitionUse(*p, use, ctx);
     for (const auto& use : io.outputs)
       transitionUse(*p, use, ctx);
-    std::optional<vk::GpuTimer::Scope> scope;
-    if (timer) scope.emplace(*timer, ctx.cmd, p->name());
-    // The scope's begin timestamp must follow the barriers.
-    ctx.cmd.flushBarriers();
-    p->execute(ctx);
+    {
+      std::optional<vk::GpuTimer::Scope> scope;
+      if (timer) scope.emplace(*timer, ctx.cmd, p->name());
+      // The scope's begin timestamp must follow the barriers.
+      ctx.cmd.flushBarriers();
+      p->execute(ctx);
+    }
     ran.emplace_back(p->name());
+    if (p->hostStepAfter()) {
+      // Submit what is recorded, wait, let the pass read its results, go on in a fresh command
+      // buffer (ctx.cmd now holds it; the caller submits it as before).
+      ctx.cmd.flushBarriers();
+      vk::CommandBuffer next = ctx.device.beginCommands("frame (after host step)");
+      std::swap(ctx.cmd, next);
+      ctx.device.submit(std::move(next)).wait();
+      p->hostStep(ctx);
+    }
   }
   return ran;
 }

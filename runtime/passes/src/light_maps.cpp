@@ -1,10 +1,14 @@
 // light_maps pass and the state shared with caustic_trace (docs/runtime.md, "Caustic tracing").
 #include "caustics/passes/light_maps.h"
 
+#include <algorithm>
 #include <cstdlib>
+#include <glm/gtc/type_ptr.hpp>
 #include <stdexcept>
 #include <string>
 
+#include "caustics/formats/package.h"
+#include "caustics/passes/photon_passes.h"
 #include "caustics/scene/gpu_scene.h"
 #include "caustics/vk/device.h"
 #include "caustics/vk/transfer.h"
@@ -42,7 +46,8 @@ vk::Image makeMap(vk::Device& device, VkFormat format, uint32_t res, uint32_t la
   d.height = res;
   d.layers = layers;
   d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
-            VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+            VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+            VK_IMAGE_USAGE_TRANSFER_DST_BIT;
   d.name = name;
   return vk::Image(device, d);
 }
@@ -60,6 +65,46 @@ std::filesystem::path defaultSpirvDir() {
 
 bool causticsFixedPoint(const vk::Device& device, const CausticOptions& options) {
   return options.forceFixedPoint || !device.caps().bufferFloat32AtomicAdd;
+}
+
+glm::mat4 lightMapRasterMatrix(const formats::LightViewRecord& v, uint32_t viewIndex) {
+  const glm::dmat4 view = glm::dmat4(glm::make_mat4(v.view.data()));
+  glm::dmat4 proj = glm::dmat4(glm::make_mat4(v.proj.data()));
+  auto fail = [&](const std::string& what) {
+    throw std::invalid_argument("light_maps: light view " + std::to_string(viewIndex) + " " + what);
+  };
+  // Column-major: proj[c][r]. The depth row (r = 2) maps view-space z to clip z.
+  const double a = proj[2][2], b = proj[3][2];
+  if (!(a != 0.0)) fail("has a projection without depth (proj[2][2] = 0)");
+  if (v.projection == formats::Projection::Perspective) {
+    if (proj[2][3] != -1.0 || proj[3][3] != 0.0) {
+      fail("is perspective but its projection's w row is not (0, 0, -1, 0) (proj[2][3] = " +
+           std::to_string(proj[2][3]) + ", proj[3][3] = " + std::to_string(proj[3][3]) + ")");
+    }
+    // z_ndc = (a z + b) / -z is 0 at z = -near: near = b / a.
+    const double near = b / a;
+    if (!(near > 0.0)) fail("has near distance " + std::to_string(near) + " (must be > 0)");
+    // Reversed depth without far plane: z_clip = n', w = -z, so z_ndc = n' / depth, in (0, 1]
+    // for depth >= n'; affine in screen space (1 / w is), so the depth test stays exact.
+    proj[0][2] = proj[1][2] = proj[2][2] = 0.0;
+    proj[3][2] = 1e-3 * near;
+  } else {
+    if (proj[0][3] != 0.0 || proj[1][3] != 0.0 || proj[2][3] != 0.0 || proj[3][3] != 1.0) {
+      fail("is orthographic but its projection's w row is not (0, 0, 0, 1)");
+    }
+    // z_ndc = a z + b: near at z_ndc = 0, far at 1 (depth d = -z).
+    const double near = b / a, far = (b - 1.0) / a;
+    if (!(far > near)) {
+      fail("has depth range [" + std::to_string(near) + ", " + std::to_string(far) + "]");
+    }
+    // Reversed: z_ndc = 1 - (d - near) / (1000 (far - near)): 1 at the near plane (where the
+    // trace's rays start), 0 a thousand box depths away.
+    const double range = 1000.0 * (far - near);
+    proj[0][2] = proj[1][2] = 0.0;
+    proj[2][2] = 1.0 / range;
+    proj[3][2] = 1.0 - near / range;
+  }
+  return glm::mat4(proj * view);
 }
 
 std::string lightMapName(const char* kind, uint32_t array) {
@@ -147,7 +192,7 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
        binding(shader::kCausticBindingMaterials, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "materials"),
        binding(shader::kCausticBindingLights, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "lights"),
        binding(shader::kCausticBindingLightViews, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "light views"),
-       // Camera and G-buffer are bound per frame by caustic_trace (light_maps never reads them).
+       // Camera and G-buffer are bound per frame by caustic_trace (light_maps has its own set).
        binding(shader::kCausticBindingCamera, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "camera", true),
        binding(shader::kCausticBindingGbufferPosition, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,
                "gbuffer position", true),
@@ -159,31 +204,40 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
        binding(shader::kCausticBindingMapMaterial, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, "lm material"),
        binding(shader::kCausticBindingLayerViews, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "layer views"),
        binding(shader::kCausticBindingViewInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-               "view instances")},
+               "view instances"),
+       // Base-colour textures of the caustic paths' hits (caustic.rchit.glsl).
+       {shader::kCausticBindingTextures, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+        scene.textureCount(), kRtStages, true, false, "textures"}},
       "caustics");
   const VkPushConstantRange range{kRtStages, 0, sizeof(shader::CausticPush)};
-  const VkDescriptorSetLayout setHandle = m_setLayout.handle();
-  m_layout = vk::PipelineLayout(device, std::span(&setHandle, 1), std::span(&range, 1), "caustics");
+  // Set 1: the photon spheres of mixed caustics (photon_passes.h owns its contents).
+  m_photonSetLayout = makePhotonSetLayout(device);
+  const VkDescriptorSetLayout setHandles[] = {m_setLayout.handle(), m_photonSetLayout.handle()};
+  m_layout = vk::PipelineLayout(device, setHandles, std::span(&range, 1), "caustics");
 
   const std::filesystem::path dir =
       (m_options.spirvDir.empty() ? defaultSpirvDir() : m_options.spirvDir) / "passes";
   const auto chit = vk::ShaderModule::fromFile(device, dir / "caustic.rchit.spv");
   const auto miss = vk::ShaderModule::fromFile(device, dir / "caustic.rmiss.spv");
-  const auto mapGen = vk::ShaderModule::fromFile(device, dir / "light_maps.rgen.spv");
   const auto traceGen = vk::ShaderModule::fromFile(
       device, dir / (m_fixedPoint ? "caustic_trace_fixed.rgen.spv" : "caustic_trace.rgen.spv"));
-  // Hit group 0: scene triangles (every package instance has SBT offset 0). Hook for the photon
-  // spheres (next issue): add their procedural hit group after it, as group / record 1.
-  for (int which = 0; which < 2; ++which) {
+  // Hit group 0: scene triangles (every package instance has SBT offset 0); caustic_trace adds the
+  // photon spheres' procedural hit group 1 and miss 1 (shared/photon.h).
+  const auto sphereInt = vk::ShaderModule::fromFile(device, dir / "photon_sphere.rint.spv");
+  const auto sphereHit = vk::ShaderModule::fromFile(
+      device, dir / (m_fixedPoint ? "photon_sphere_fixed.rahit.spv" : "photon_sphere.rahit.spv"));
+  const auto sphereMiss = vk::ShaderModule::fromFile(device, dir / "photon_sphere.rmiss.spv");
+  {
     rt::RtPipelineBuilder b;
-    b.addRaygen(which == 0 ? mapGen : traceGen);
+    b.addRaygen(traceGen);
     b.addMiss(miss);
     b.addTriangleHitGroup(&chit);
+    b.addMiss(sphereMiss);
+    b.addProceduralHitGroup(sphereInt, nullptr, &sphereHit);
     b.setMaxRecursionDepth(1);
-    rt::RtPipeline& p = which == 0 ? mapPipeline : tracePipeline;
-    p = b.build(device, m_layout, which == 0 ? "light_maps" : "caustic_trace");
-    (which == 0 ? mapSbt : traceSbt) = rt::ShaderBindingTable(
-        device, p, rt::SbtRecords::onePerGroup(p), which == 0 ? "light_maps" : "caustic_trace");
+    tracePipeline = b.build(device, m_layout, "caustic_trace");
+    traceSbt = rt::ShaderBindingTable(device, tracePipeline,
+                                      rt::SbtRecords::onePerGroup(tracePipeline), "caustic_trace");
   }
 
   // Which instances each view covers: a bitset per view over package instances.
@@ -252,6 +306,10 @@ void CausticState::writeSet(MapArray& m, vk::Buffer* camera, vk::Image* gbufferP
       .image(shader::kCausticBindingMapMaterial, m.material, VK_IMAGE_LAYOUT_GENERAL)
       .buffer(shader::kCausticBindingLayerViews, m.layerViews)
       .buffer(shader::kCausticBindingViewInstances, m_viewInstances);
+  for (uint32_t i = 0; i < scene.textureCount(); ++i) {
+    w.image(shader::kCausticBindingTextures, scene.texture(i),
+            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, scene.sampler(), i);
+  }
   // Camera and G-buffer are partially bound: only caustic_trace reads them (bindFrame).
   if (camera) w.buffer(shader::kCausticBindingCamera, *camera);
   if (gbufferPosition) {
@@ -273,7 +331,7 @@ PassIo LightMapsPass::io() const {
   for (uint32_t a = 0; a < m_state->arrays().size(); ++a) {
     for (const char* kind : {"lm_position", "lm_normal", "lm_material"}) {
       io.outputs.push_back(
-          {lightMapName(kind, a), ResourceKind::Image, vk::state::kRayTracingReadWrite, false});
+          {lightMapName(kind, a), ResourceKind::Image, vk::state::kColorAttachment, false});
     }
   }
   return io;
@@ -281,7 +339,100 @@ PassIo LightMapsPass::io() const {
 
 void LightMapsPass::setScene(scene::GpuScene& scene, FrameResources& resources,
                              const FrameSettings& settings) {
+  m_layers.clear();  // its image views go before the images setScene replaces
+  m_drawsRecorded = 0;
   m_state->setScene(scene, resources, settings);
+  if (!m_state->needed()) return;
+  vk::Device& device = scene.device();
+  const formats::Package& pkg = scene.package();
+
+  // Set 0: what the vertex shader pulls (bindings 1-4 as in caustic_scene.glsl).
+  constexpr VkShaderStageFlags kStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  auto storage = [&](uint32_t b, const char* name) {
+    return vk::DescriptorBinding{
+        b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, false, false, name};
+  };
+  m_setLayout = vk::DescriptorSetLayout(device,
+                                        {storage(shader::kCausticBindingVertices, "vertices"),
+                                         storage(shader::kCausticBindingIndices, "indices"),
+                                         storage(shader::kCausticBindingGeometries, "geometries"),
+                                         storage(shader::kCausticBindingInstances, "instances")},
+                                        "light_maps");
+  const VkPushConstantRange range{kStages, 0, sizeof(shader::LightMapPush)};
+  const VkDescriptorSetLayout setHandle = m_setLayout.handle();
+  m_layout =
+      vk::PipelineLayout(device, std::span(&setHandle, 1), std::span(&range, 1), "light_maps");
+  const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {{&m_setLayout, 1}};
+  m_pool = vk::DescriptorPool(device, sets, "light_maps");
+  m_set = m_pool.allocate(m_setLayout, 0, "light_maps");
+  vk::DescriptorWriter(m_setLayout)
+      .buffer(shader::kCausticBindingVertices, scene.vertices())
+      .buffer(shader::kCausticBindingIndices, scene.indices())
+      .buffer(shader::kCausticBindingGeometries, scene.geometries())
+      .buffer(shader::kCausticBindingInstances, scene.instances())
+      .update(device, m_set);
+
+  const std::filesystem::path dir =
+      (m_state->options().spirvDir.empty() ? defaultSpirvDir() : m_state->options().spirvDir) /
+      "passes";
+  const auto vert = vk::ShaderModule::fromFile(device, dir / "light_maps.vert.spv");
+  const auto frag = vk::ShaderModule::fromFile(device, dir / "light_maps.frag.spv");
+  vk::GraphicsPipelineDesc desc;
+  desc.colorFormats = {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
+                       VK_FORMAT_R32_UINT};
+  desc.depthFormat = VK_FORMAT_D32_SFLOAT;
+  desc.cullMode = VK_CULL_MODE_NONE;          // rays from the light hit either side
+  desc.depthCompare = VK_COMPARE_OP_GREATER;  // reversed depth (lightMapRasterMatrix)
+  m_pipeline = vk::createGraphicsPipeline(device, m_layout, vert, frag, desc, "light_maps");
+
+  // Global geometry index of (mesh, 0), as GpuScene uploads them (mesh by mesh).
+  std::vector<uint32_t> meshFirstGeometry;
+  uint32_t firstGeometry = 0;
+  for (const auto& m : pkg.meshes) {
+    meshFirstGeometry.push_back(firstGeometry);
+    firstGeometry += static_cast<uint32_t>(m.geometries.size());
+  }
+  uint32_t maxResolution = 0;
+  for (uint32_t v = 0; v < pkg.lightViews.size(); ++v) {
+    const formats::LightViewRecord& view = pkg.lightViews[v];
+    if (view.rayBudget == 0) continue;  // caustic_trace never reads its layer
+    CausticState::MapArray& a = m_state->arrays().at(view.textureArray);
+    LayerRaster l;
+    l.resolution = a.resolution;
+    const std::string name = "light_maps view " + std::to_string(v);
+    l.position = vk::ImageView(device, a.position, view.layer, name + " position");
+    l.normal = vk::ImageView(device, a.normal, view.layer, name + " normal");
+    l.material = vk::ImageView(device, a.material, view.layer, name + " material");
+    const glm::mat4 viewProj = lightMapRasterMatrix(view, v);
+    // Only the specular/mixed geometries of the view's instances: the trace's rays start only on
+    // those, and check the hit themselves.
+    for (uint32_t s : view.instances) {
+      const uint32_t inst = pkg.specularInstances.at(s).instance;
+      const uint32_t mesh = pkg.instances.at(inst).mesh;
+      const auto& geometries = pkg.meshes.at(mesh).geometries;
+      for (uint32_t g = 0; g < geometries.size(); ++g) {
+        const uint32_t material = geometries[g].material;
+        if (pkg.materials.at(material).cls == formats::MaterialClass::Diffuse) continue;
+        shader::LightMapPush push{};
+        push.viewProj = viewProj;
+        push.instance = inst;
+        push.geometry = meshFirstGeometry[mesh] + g;
+        push.material = material;
+        l.draws.push_back({push, geometries[g].indexCount});
+      }
+    }
+    maxResolution = std::max(maxResolution, l.resolution);
+    m_layers.push_back(std::move(l));
+  }
+  if (maxResolution > 0) {
+    vk::ImageDesc d;
+    d.format = VK_FORMAT_D32_SFLOAT;
+    d.width = maxResolution;
+    d.height = maxResolution;
+    d.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+    d.name = "light_maps depth";
+    m_depth = vk::Image(device, d);
+  }
 }
 
 bool LightMapsPass::enabled(const FrameContext& ctx) const {
@@ -289,15 +440,31 @@ bool LightMapsPass::enabled(const FrameContext& ctx) const {
 }
 
 void LightMapsPass::execute(FrameContext& ctx) {
-  for (CausticState::MapArray& a : m_state->arrays()) {
-    if (!a.anyBudget) continue;  // no view of this array gets rays: nothing to map
-    ctx.cmd.bindPipeline(m_state->mapPipeline.pipeline());
-    ctx.cmd.bindDescriptorSet(m_state->mapPipeline.pipeline(), 0, a.set);
-    ctx.cmd.pushConstants(m_state->layout(),
-                          VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
-                              VK_SHADER_STAGE_MISS_BIT_KHR,
-                          m_state->push(a, ctx.settings));
-    m_state->mapSbt.cmdTraceRays(ctx.cmd, a.resolution, a.resolution, a.layers);
+  // The frame graph moved the arrays to COLOR_ATTACHMENT_OPTIMAL; layers of views without rays
+  // are not written (caustic_trace skips them).
+  m_drawsRecorded = 0;
+  VkClearValue zero{};  // position / normal 0 (w = 0: no surface), material 0, depth 0 (far)
+  for (const LayerRaster& l : m_layers) {
+    // The depth image is reused by every layer: order this layer's clear after the last one's
+    // depth writes.
+    ctx.cmd.transition(m_depth, vk::state::kDepthAttachment);
+    const VkImageLayout colour = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    const vk::RenderingAttachment colours[] = {{l.position.handle(), colour, true, zero},
+                                               {l.normal.handle(), colour, true, zero},
+                                               {l.material.handle(), colour, true, zero}};
+    const vk::RenderingAttachment depth = vk::attachment(m_depth, zero);
+    const VkExtent2D extent{l.resolution, l.resolution};
+    vk::cmdBeginRendering(ctx.cmd, colours, &depth, extent);
+    ctx.cmd.bindPipeline(m_pipeline);
+    ctx.cmd.bindDescriptorSet(m_pipeline, 0, m_set);
+    vk::cmdSetViewport(ctx.cmd, extent);
+    for (const Draw& d : l.draws) {
+      ctx.cmd.pushConstants(m_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+                            d.push);
+      vk::cmdDraw(ctx.cmd, d.indexCount);
+    }
+    vk::cmdEndRendering(ctx.cmd);
+    m_drawsRecorded += static_cast<uint32_t>(l.draws.size());
   }
 }
 

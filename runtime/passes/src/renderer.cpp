@@ -79,8 +79,10 @@ Renderer::Renderer(vk::Device& device, scene::GpuScene& scene, const FrameSettin
   bool fixedPoint = false;
 #if CAUSTICS_WITH_CAUSTIC_PASSES
   if (settings.caustics) {
-    addCausticPasses(m_graph);
-    fixedPoint = causticsFixedPoint(device);
+    CausticOptions options;
+    options.forceFixedPoint = settings.deterministic;
+    addCausticPasses(m_graph, options);
+    fixedPoint = causticsFixedPoint(device, options);
     m_fixedPoint = fixedPoint;
     m_causticPasses = true;
   }

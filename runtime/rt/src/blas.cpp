@@ -95,6 +95,12 @@ uint32_t BlasBuilder::add(BlasDesc desc) {
                " (address " + std::to_string(t.vertexAddress) + ", stride " +
                std::to_string(t.vertexStride) + ")");
     }
+    if (t.firstVertex >= t.vertexCount) {
+      vk::fail(where + ": firstVertex " + std::to_string(t.firstVertex) +
+               " is not below the vertex count " + std::to_string(t.vertexCount));
+    }
+    // Vertices the build sees once the address is moved to firstVertex (below).
+    const uint32_t vertices = t.vertexCount - t.firstVertex;
     uint32_t triangles = 0;
     if (t.indexAddress) {
       const uint32_t isz = indexSize(t.indexType);
@@ -109,11 +115,12 @@ uint32_t BlasBuilder::add(BlasDesc desc) {
       }
       triangles = t.indexCount / 3;
     } else {
-      if (t.vertexCount % 3 != 0) {
-        vk::fail(where + ": non-indexed vertex count " + std::to_string(t.vertexCount) +
-                 " is not a multiple of 3");
+      if (vertices % 3 != 0) {
+        vk::fail(where + ": non-indexed vertex count " + std::to_string(vertices) +
+                 " (from firstVertex " + std::to_string(t.firstVertex) +
+                 ") is not a multiple of 3");
       }
-      triangles = t.vertexCount / 3;
+      triangles = vertices / 3;
     }
     if (t.transformAddress % 16 != 0) {
       vk::fail(where + ": transform address " + std::to_string(t.transformAddress) +
@@ -127,15 +134,22 @@ uint32_t BlasBuilder::add(BlasDesc desc) {
     tri = vk::makeStruct<VkAccelerationStructureGeometryTrianglesDataKHR>(
         VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_TRIANGLES_DATA_KHR);
     tri.vertexFormat = t.vertexFormat;
-    tri.vertexData.deviceAddress = t.vertexAddress;
+    // firstVertex is applied here, not in the build range: the spec reads indexed vertex i at
+    // vertexData + (firstVertex + i) * stride and non-indexed ones from vertexData + firstVertex *
+    // stride, so moving the address by firstVertex * stride and passing firstVertex = 0 reads the
+    // same bytes on a conforming driver, and is also right on lavapipe (Mesa 25.0), which ignores
+    // the range's firstVertex for indexed triangles. The address stays aligned: the stride is a
+    // multiple of the component size (checked above).
+    tri.vertexData.deviceAddress =
+        t.vertexAddress + VkDeviceAddress(t.firstVertex) * t.vertexStride;
     tri.vertexStride = t.vertexStride;
-    // maxVertex: the highest vertex index the build may read, after firstVertex is added.
-    tri.maxVertex = t.vertexCount - 1;
+    // maxVertex: the highest vertex index the build may read, relative to the moved address.
+    tri.maxVertex = vertices - 1;
     tri.indexType = t.indexAddress ? t.indexType : VK_INDEX_TYPE_NONE_KHR;
     tri.indexData.deviceAddress = t.indexAddress;
     tri.transformData.deviceAddress = t.transformAddress;
     item->geometries.push_back(geometry);
-    item->ranges.push_back({triangles, 0, t.firstVertex, 0});
+    item->ranges.push_back({triangles, 0, 0, 0});  // firstVertex: folded into the address
     item->primitiveCounts.push_back(triangles);
     primitives += triangles;
   }
@@ -152,7 +166,9 @@ uint32_t BlasBuilder::add(BlasDesc desc) {
     auto geometry = vk::makeStruct<VkAccelerationStructureGeometryKHR>(
         VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR);
     geometry.geometryType = VK_GEOMETRY_TYPE_AABBS_KHR;
-    geometry.flags = a.opaque ? VK_GEOMETRY_OPAQUE_BIT_KHR : 0;
+    geometry.flags =
+        (a.opaque ? VK_GEOMETRY_OPAQUE_BIT_KHR : 0) |
+        (a.noDuplicateAnyHit ? VK_GEOMETRY_NO_DUPLICATE_ANY_HIT_INVOCATION_BIT_KHR : 0);
     geometry.geometry.aabbs = vk::makeStruct<VkAccelerationStructureGeometryAabbsDataKHR>(
         VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_AABBS_DATA_KHR);
     geometry.geometry.aabbs.data.deviceAddress = a.address;
@@ -218,6 +234,23 @@ void BlasBuilder::finalize(VkDeviceSize scratchBudget) {
                       static_cast<uint32_t>(m_items.size()), "BLAS compacted sizes");
   }
   m_finalized = true;
+}
+
+void BlasBuilder::setPrimitiveCount(uint32_t index, uint32_t geometry, uint32_t count) {
+  if (index >= m_items.size()) {
+    vk::fail("BlasBuilder::setPrimitiveCount: BLAS " + std::to_string(index) + " of " +
+             std::to_string(m_items.size()));
+  }
+  Item& item = *m_items[index];
+  if (geometry >= item.ranges.size() || count > item.primitiveCounts[geometry]) {
+    vk::fail("BLAS '" + item.desc.name + "': geometry " + std::to_string(geometry) + " of " +
+             std::to_string(item.ranges.size()) + ", count " + std::to_string(count) +
+             " (sized for " +
+             std::to_string(geometry < item.primitiveCounts.size() ? item.primitiveCounts[geometry]
+                                                                   : 0u) +
+             ")");
+  }
+  item.ranges[geometry].primitiveCount = count;
 }
 
 void BlasBuilder::cmdBuild(vk::CommandBuffer& cmd, BuildMode mode) {

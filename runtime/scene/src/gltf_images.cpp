@@ -134,6 +134,30 @@ DecodedImage GltfImageSource::decode(int index) const {
   }
 }
 
+float GltfImageSource::normalScale(size_t index, const std::string& name) const {
+  const auto& materials = m_impl->file.json.value("materials", nlohmann::json::array());
+  if (!materials.is_array()) return 1.0f;
+  auto nameOf = [&](size_t i) {
+    const auto& m = materials[i];
+    return m.is_object() && m.contains("name") && m["name"].is_string()
+               ? m["name"].get<std::string>()
+               : "material " + std::to_string(i);
+  };
+  auto scaleOf = [&](size_t i) {
+    const auto& m = materials[i];
+    if (!m.is_object() || !m.contains("normalTexture") || !m["normalTexture"].is_object()) {
+      return 1.0f;
+    }
+    const auto& t = m["normalTexture"];
+    return t.contains("scale") && t["scale"].is_number() ? t["scale"].get<float>() : 1.0f;
+  };
+  if (index < materials.size() && nameOf(index) == name) return scaleOf(index);
+  for (size_t i = 0; i < materials.size(); ++i) {
+    if (nameOf(i) == name) return scaleOf(i);
+  }
+  return 1.0f;
+}
+
 DecodedImage GltfImageSource::decodeImpl(int index) const {
   const std::filesystem::path& gltfPath = m_path;
   const std::string what = gltfPath.string() + ": image " + std::to_string(index);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -24,6 +25,11 @@ class GltfImageSource {
   explicit GltfImageSource(const std::filesystem::path& gltfPath);
   ~GltfImageSource();
   DecodedImage decode(int index) const;
+  // glTF material `index`'s normalTexture.scale (glTF default 1). The package keeps the glTF's
+  // material order but not this factor; `name` (the package material's name) must match the glTF
+  // material's name (or "material <index>" for an unnamed one), else the material is looked up by
+  // name, else 1 (the package's own materials, e.g. rig_ground, have no normal map).
+  float normalScale(size_t index, const std::string& name) const;
 
  private:
   DecodedImage decodeImpl(int index) const;

@@ -102,6 +102,7 @@ shader::GpuMaterial toGpuMaterial(const formats::MaterialRecord& m,
   g.transmissionTexture = texture(p.transmissionImage);
   g.materialClass = static_cast<uint32_t>(m.cls);
   g.doubleSided = p.doubleSided ? 1u : 0u;
+  g.normalScale = 1.0f;  // the glTF's factor is applied by the caller (not in the package)
   return g;
 }
 
@@ -248,6 +249,9 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
     shader::GpuMaterial g = toGpuMaterial(m, linearMap);
     g.baseColorTexture =
         m.params.baseColorImage >= 0 ? srgbMap[static_cast<size_t>(m.params.baseColorImage)] : -1;
+    if (images && m.params.normalImage >= 0) {
+      g.normalScale = images->normalScale(materials.size(), m.name);
+    }
     materials.push_back(g);
   }
 
@@ -283,14 +287,13 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
     d.name = "mesh " + std::to_string(m) + " '" + p.meshes[m].name + "'";
     for (const auto& g : p.meshes[m].geometries) {
       rt::TriangleGeometry t;
-      // The vertex address points at the geometry's first vertex (indices are relative to it).
-      t.vertexAddress =
-          m_vertices.address() + VkDeviceAddress(g.firstVertex) * sizeof(shader::GpuVertex);
+      // Indices are relative to the geometry's first vertex of the shared vertex buffer.
+      t.vertexAddress = m_vertices.address();
       t.vertexStride = sizeof(shader::GpuVertex);
-      t.vertexCount = g.vertexCount;
+      t.vertexCount = g.firstVertex + g.vertexCount;
       t.indexAddress = m_indices.address() + VkDeviceAddress(g.firstIndex) * sizeof(uint32_t);
       t.indexCount = g.indexCount;
-      t.firstVertex = 0;
+      t.firstVertex = g.firstVertex;
       t.opaque = true;  // no any-hit: every surface blocks shadow rays (docs/runtime.md)
       d.triangles.push_back(t);
     }

@@ -7,6 +7,7 @@
 namespace caustics::scenes::detail {
 
 GeneratedScene buildGlassSphere();
+GeneratedScene buildGlassSphereMirror();
 GeneratedScene buildMetalRing();
 GeneratedScene buildCornellBox();
 GeneratedScene buildAtrium(const GeneratorOptions& options);

@@ -55,8 +55,8 @@ GeneratedScene finishScene(const std::string& name, GltfBuilder&& builder) {
 
 namespace {
 
-constexpr std::array<std::string_view, 5> kSceneNames = {"glass_sphere", "metal_ring",
-                                                         "cornell_box", "atrium", "pool"};
+constexpr std::array<std::string_view, 6> kSceneNames = {
+    "glass_sphere", "metal_ring", "cornell_box", "atrium", "pool", "glass_sphere_mirror"};
 
 }  // namespace
 
@@ -83,6 +83,7 @@ GeneratedScene generateScene(std::string_view name, const GeneratorOptions& opti
   if (name == "cornell_box") return detail::buildCornellBox();
   if (name == "atrium") return detail::buildAtrium(options);
   if (name == "pool") return detail::buildPool();
+  if (name == "glass_sphere_mirror") return detail::buildGlassSphereMirror();
   std::string known;
   for (std::string_view n : kSceneNames)
     known += (known.empty() ? "" : ", ") + std::string(n);

@@ -35,7 +35,8 @@ TestMesh makeQuad(glm::vec3 corner, glm::vec3 edgeU, glm::vec3 edgeV, glm::vec3 
 std::filesystem::path writeGltf(const std::filesystem::path& dir, const std::string& name,
                                 const std::vector<TestMesh>& meshes,
                                 const std::vector<TestMaterial>& materials,
-                                const std::vector<TestPointLight>& lights) {
+                                const std::vector<TestPointLight>& lights,
+                                const std::vector<TestDirectionalLight>& directional) {
   using nlohmann::json;
   std::filesystem::create_directories(dir);
   std::vector<uint8_t> bin;
@@ -54,7 +55,8 @@ std::filesystem::path writeGltf(const std::filesystem::path& dir, const std::str
       lo = glm::min(lo, p);
       hi = glm::max(hi, p);
     }
-    std::vector<float> uv(m.positions.size() * 2, 0.0f);
+    std::vector<glm::vec2> uv = m.uvs;
+    uv.resize(m.positions.size(), glm::vec2(0.0f));
     const size_t n = m.positions.size();
     accessors.push_back({{"bufferView", addView(m.positions.data(), n * 12)},
                          {"componentType", 5126},
@@ -92,13 +94,29 @@ std::filesystem::path writeGltf(const std::filesystem::path& dir, const std::str
     nodes.push_back({{"translation", {p.x, p.y, p.z}},
                      {"extensions", {{"KHR_lights_punctual", {{"light", i}}}}}});
   }
-  json jmaterials = json::array();
+  for (const TestDirectionalLight& l : directional) {
+    // glTF directional lights shine along the node's local -z: rotate -z onto the direction
+    // (half-way quaternion; the direction must not be +z).
+    const glm::vec3 from(0.0f, 0.0f, -1.0f), to = glm::normalize(l.direction);
+    const glm::vec3 axis = glm::cross(from, to);
+    const glm::vec4 q = glm::normalize(glm::vec4(axis, 1.0f + glm::dot(from, to)));
+    sceneNodes.push_back(nodes.size());
+    nodes.push_back({{"rotation", {q.x, q.y, q.z, q.w}},
+                     {"extensions", {{"KHR_lights_punctual", {{"light", jlights.size()}}}}}});
+    jlights.push_back(
+        {{"type", "directional"}, {"color", {1.0, 1.0, 1.0}}, {"intensity", l.intensity}});
+  }
+  json jmaterials = json::array(), images = json::array(), textures = json::array();
   for (const TestMaterial& m : materials) {
-    jmaterials.push_back(
-        {{"pbrMetallicRoughness",
-          {{"baseColorFactor", {m.baseColor.r, m.baseColor.g, m.baseColor.b, m.baseColor.a}},
-           {"metallicFactor", m.metallic},
-           {"roughnessFactor", m.roughness}}}});
+    json pbr = {{"baseColorFactor", {m.baseColor.r, m.baseColor.g, m.baseColor.b, m.baseColor.a}},
+                {"metallicFactor", m.metallic},
+                {"roughnessFactor", m.roughness}};
+    if (!m.baseColorTexture.empty()) {
+      pbr["baseColorTexture"] = {{"index", textures.size()}};
+      textures.push_back({{"source", images.size()}});
+      images.push_back({{"uri", m.baseColorTexture}});
+    }
+    jmaterials.push_back({{"pbrMetallicRoughness", pbr}});
   }
   json doc = {{"asset", {{"version", "2.0"}}},
               {"extensionsUsed", {"KHR_lights_punctual"}},
@@ -111,6 +129,10 @@ std::filesystem::path writeGltf(const std::filesystem::path& dir, const std::str
               {"buffers", {{{"uri", name + ".bin"}, {"byteLength", bin.size()}}}},
               {"bufferViews", views},
               {"accessors", accessors}};
+  if (!images.empty()) {
+    doc["images"] = images;
+    doc["textures"] = textures;
+  }
   const auto gltf = dir / (name + ".gltf");
   std::ofstream(dir / (name + ".bin"), std::ios::binary)
       .write(reinterpret_cast<const char*>(bin.data()), std::streamsize(bin.size()));
@@ -182,16 +204,19 @@ CausticHarness::CausticHarness(vk::Device& device, formats::Package package,
     auto b = [&](uint32_t i, VkDescriptorType t, const char* n) {
       return vk::DescriptorBinding{i, t, 1, kStages, false, false, n};
     };
-    g.setLayout =
-        vk::DescriptorSetLayout(device,
-                                {b(0, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, "tlas"),
-                                 b(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "vertices"),
-                                 b(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "indices"),
-                                 b(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "geometries"),
-                                 b(4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "instances"),
-                                 b(8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "camera"),
-                                 b(9, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, "position")},
-                                "test gbuffer");
+    g.setLayout = vk::DescriptorSetLayout(
+        device,
+        {b(0, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, "tlas"),
+         b(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "vertices"),
+         b(2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "indices"),
+         b(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "geometries"),
+         b(4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "instances"),
+         b(5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "materials"),
+         b(8, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "camera"),
+         b(9, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, "position"),
+         {shader::kCausticBindingTextures, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+          m_scene->textureCount(), kStages, true, false, "textures"}},
+        "test gbuffer");
     const VkPushConstantRange range{kStages, 0, sizeof(shader::CausticPush)};
     const VkDescriptorSetLayout h = g.setLayout.handle();
     g.layout = vk::PipelineLayout(device, std::span(&h, 1), std::span(&range, 1), "test gbuffer");
@@ -209,15 +234,20 @@ CausticHarness::CausticHarness(vk::Device& device, formats::Package package,
     const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {{&g.setLayout, 1}};
     g.pool = vk::DescriptorPool(device, sets, "test gbuffer");
     VkDescriptorSet set = g.pool.allocate(g.setLayout, 0, "test gbuffer");
-    vk::DescriptorWriter(g.setLayout)
-        .accelerationStructure(0, m_scene->tlas())
+    vk::DescriptorWriter w(g.setLayout);
+    w.accelerationStructure(0, m_scene->tlas())
         .buffer(1, m_scene->vertices())
         .buffer(2, m_scene->indices())
         .buffer(3, m_scene->geometries())
         .buffer(4, m_scene->instances())
+        .buffer(5, m_scene->materials())
         .buffer(8, m_cameraBuffer)
-        .image(9, m_position, VK_IMAGE_LAYOUT_GENERAL)
-        .update(device, set);
+        .image(9, m_position, VK_IMAGE_LAYOUT_GENERAL);
+    for (uint32_t i = 0; i < m_scene->textureCount(); ++i) {
+      w.image(shader::kCausticBindingTextures, m_scene->texture(i),
+              VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, m_scene->sampler(), i);
+    }
+    w.update(device, set);
     device.submitOnce([&](vk::CommandBuffer& cmd) {
       cmd.transition(m_cameraBuffer, vk::state::kRayTracingRead);
       cmd.transition(m_position, vk::state::kRayTracingReadWrite);
@@ -270,8 +300,16 @@ std::map<std::string, double> CausticHarness::stats() const {
   throw std::runtime_error("no caustic_trace pass in the graph");
 }
 
-std::vector<glm::vec4> CausticHarness::lightMapPositions(uint32_t layer) {
-  vk::Image& img = m_resources.image(passes::lightMapName("lm_position", 0));
+uint32_t CausticHarness::lightMapDraws() const {
+  for (const auto& p : m_graph.passes()) {
+    if (auto* maps = dynamic_cast<const passes::LightMapsPass*>(p.get()))
+      return maps->drawsRecorded();
+  }
+  throw std::runtime_error("no light_maps pass in the graph");
+}
+
+std::vector<glm::vec4> CausticHarness::lightMapPositions(uint32_t layer, uint32_t array) {
+  vk::Image& img = m_resources.image(passes::lightMapName("lm_position", array));
   vk::StagingBatch batch(*m_device);
   const size_t idx = batch.download(img);
   batch.submitAndWait();

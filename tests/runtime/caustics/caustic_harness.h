@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "caustics/formats/package.h"
@@ -18,29 +19,41 @@
 namespace caustics::test {
 
 struct TestMaterial {
-  glm::vec4 baseColor{0.8f, 0.8f, 0.8f, 1.0f};
-  float metallic = 0.0f;
-  float roughness = 1.0f;
+  // A constructor, not an aggregate: materials written {colour, metallic, roughness} leave the
+  // texture empty without a missing-initializer warning.
+  TestMaterial(glm::vec4 base = {0.8f, 0.8f, 0.8f, 1.0f}, float metal = 0.0f, float rough = 1.0f,
+               std::string texture = {})
+      : baseColor(base), metallic(metal), roughness(rough), baseColorTexture(std::move(texture)) {}
+  glm::vec4 baseColor;
+  float metallic;
+  float roughness;
+  std::string baseColorTexture;  // image file in the glTF's folder (sRGB), empty: none
 };
 struct TestMesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
   std::vector<uint32_t> indices;
   uint32_t material = 0;
+  std::vector<glm::vec2> uvs;  // TEXCOORD_0, empty: all (0, 0)
 };
 struct TestPointLight {
   glm::vec3 position{0.0f};
   float intensity = 1.0f;  // cd, taken as W/sr
 };
+struct TestDirectionalLight {
+  glm::vec3 direction{0.0f, -1.0f, 0.0f};  // where the light travels
+  float intensity = 1.0f;                  // lux, taken as W/m^2
+};
 
 // An axis-aligned quad (4 vertices, 2 triangles, counter-clockwise seen from `normal`).
 TestMesh makeQuad(glm::vec3 corner, glm::vec3 edgeU, glm::vec3 edgeV, glm::vec3 normal,
                   uint32_t material);
-// Writes `dir`/`name`.gltf + .bin (KHR_lights_punctual point lights).
+// Writes `dir`/`name`.gltf + .bin (KHR_lights_punctual point lights, then directional ones).
 std::filesystem::path writeGltf(const std::filesystem::path& dir, const std::string& name,
                                 const std::vector<TestMesh>& meshes,
                                 const std::vector<TestMaterial>& materials,
-                                const std::vector<TestPointLight>& lights);
+                                const std::vector<TestPointLight>& lights,
+                                const std::vector<TestDirectionalLight>& directional = {});
 formats::Package bake(const std::filesystem::path& gltf);
 
 shader::GpuCamera makeCamera(glm::vec3 position, glm::vec3 target, glm::vec3 up, float yfov,
@@ -64,8 +77,10 @@ class CausticHarness {
   bool fixedPoint() const { return m_fixedPoint; }
   // gbuffer.position read back: xyz world, w linear depth (0: background).
   const std::vector<glm::vec4>& positions() const { return m_positions; }
-  // Layer `layer` of a light map of texture array 0 (RGBA32F position) read back.
-  std::vector<glm::vec4> lightMapPositions(uint32_t layer);
+  // Layer `layer` of a light map of texture array `array` (RGBA32F position) read back.
+  std::vector<glm::vec4> lightMapPositions(uint32_t layer, uint32_t array = 0);
+  // Draws the light_maps pass recorded in the last frame.
+  uint32_t lightMapDraws() const;
   const passes::FrameGraph& graph() const { return m_graph; }
   scene::GpuScene& scene() { return *m_scene; }
 

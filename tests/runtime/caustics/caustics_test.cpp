@@ -2,9 +2,11 @@
 // against analytic answers (docs/runtime.md, "Caustic tracing").
 #include <gtest/gtest.h>
 
+#include <stb_image_write.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <glm/gtc/type_ptr.hpp>
 #include <iostream>
 #include <numeric>
 
@@ -362,6 +364,291 @@ TEST_F(CausticsTest, MetalRingCusp) {
   }
   ASSERT_NE(best, SIZE_MAX);
   EXPECT_NEAR(pos[best].x, 0.141f, 0.02f) << "cusp radiance " << img[best].x;
+}
+
+// --- light maps: the rasterized mask against the trace's texel rays ------------------------------
+
+// A mirror rectangle (corner + s U + r V, s, r in [0, 1]) for the CPU ray test.
+struct Rect {
+  glm::dvec3 corner, u, v;
+};
+
+// The texel-centre ray of caustic_scene.glsl's texelNdc / texelRay, in double, and whether it
+// hits `r` (either side, t > 0); `hit` gets the point.
+bool texelRayHits(const formats::LightViewRecord& view, uint32_t x, uint32_t y, uint32_t res,
+                  const Rect& r, glm::dvec3& hit) {
+  const glm::dmat4 proj = glm::dmat4(glm::make_mat4(view.proj.data()));
+  const glm::dmat4 viewInv = glm::inverse(glm::dmat4(glm::make_mat4(view.view.data())));
+  const glm::dvec2 ndc = (glm::dvec2(x, y) + 0.5) / double(res) * 2.0 - 1.0;
+  const glm::dmat4 invProj = glm::inverse(proj);
+  const glm::dvec4 n4 = invProj * glm::dvec4(ndc, 0.0, 1.0);
+  const glm::dvec4 f4 = invProj * glm::dvec4(ndc, 1.0, 1.0);
+  const glm::dvec3 a = glm::dvec3(n4) / n4.w, b = glm::dvec3(f4) / f4.w;
+  glm::dvec3 origin, dir;
+  if (view.projection == formats::Projection::Perspective) {
+    origin = glm::dvec3(viewInv * glm::dvec4(0, 0, 0, 1));
+    dir = glm::normalize(glm::dmat3(viewInv) * a);
+  } else {
+    origin = glm::dvec3(viewInv * glm::dvec4(a, 1.0));
+    dir = glm::normalize(glm::dmat3(viewInv) * (b - a));
+  }
+  const glm::dvec3 n = glm::cross(r.u, r.v);
+  const double denom = glm::dot(dir, n);
+  if (denom == 0.0) return false;
+  const double t = glm::dot(r.corner - origin, n) / denom;
+  if (!(t > 1e-4)) return false;
+  hit = origin + t * dir;
+  // hit - corner = s u + q v (u, v need not be orthogonal): the 2x2 normal equations.
+  const glm::dvec3 e = hit - r.corner;
+  const double uu = glm::dot(r.u, r.u), uv = glm::dot(r.u, r.v), vv = glm::dot(r.v, r.v);
+  const double eu = glm::dot(e, r.u), ev = glm::dot(e, r.v), det = uu * vv - uv * uv;
+  const double s = (eu * vv - ev * uv) / det, q = (ev * uu - eu * uv) / det;
+  return s >= 0.0 && s <= 1.0 && q >= 0.0 && q <= 1.0;
+}
+
+struct MaskResult {
+  size_t views = 0, covered = 0, boundary = 0, mismatches = 0;
+  size_t behindOccluder = 0;  // covered texels whose centre ray meets `occluder` first
+};
+
+// Compares every traced view's lm_position layer with the CPU texel rays on `mirror`: w = 1
+// exactly where the centre ray hits it, except on the 1-texel border of the hit region (a centre
+// within rounding of an edge); covered texels hold the hit point.
+MaskResult checkMask(CausticHarness& h, const formats::Package& pkg, const Rect& mirror,
+                     uint32_t res, double positionTolerance, const Rect* occluder = nullptr) {
+  MaskResult out;
+  for (uint32_t vi = 0; vi < pkg.lightViews.size(); ++vi) {
+    const formats::LightViewRecord& view = pkg.lightViews[vi];
+    if (view.rayBudget == 0) continue;
+    ++out.views;
+    const std::vector<glm::vec4> map = h.lightMapPositions(view.layer, view.textureArray);
+    EXPECT_EQ(map.size(), size_t(res) * res);
+    std::vector<uint8_t> expected(size_t(res) * res, 0);
+    std::vector<glm::dvec3> points(expected.size());
+    for (uint32_t y = 0; y < res; ++y) {
+      for (uint32_t x = 0; x < res; ++x)
+        expected[y * res + x] = texelRayHits(view, x, y, res, mirror, points[y * res + x]) ? 1 : 0;
+    }
+    for (uint32_t y = 0; y < res; ++y) {
+      for (uint32_t x = 0; x < res; ++x) {
+        const size_t i = size_t(y) * res + x;
+        bool onBorder = false;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = int(x) + dx, ny = int(y) + dy;
+            if (nx < 0 || ny < 0 || nx >= int(res) || ny >= int(res)) continue;
+            onBorder = onBorder || expected[size_t(ny) * res + size_t(nx)] != expected[i];
+          }
+        }
+        out.boundary += onBorder ? 1 : 0;
+        const bool got = map[i].w == 1.0f;
+        EXPECT_TRUE(map[i].w == 0.0f || map[i].w == 1.0f)
+            << "view " << vi << " texel (" << x << ", " << y << "): w = " << map[i].w;
+        if (got != bool(expected[i])) {
+          ++out.mismatches;
+          EXPECT_TRUE(onBorder) << "view " << vi << " texel (" << x << ", " << y << "): raster "
+                                << got << ", texel-centre ray " << int(expected[i])
+                                << ", inside the hit region (not its border)";
+        } else if (got) {
+          ++out.covered;
+          // The view's eye (the light, for perspective views): which surface its ray meets first.
+          const glm::dvec3 eye(glm::inverse(glm::dmat4(glm::make_mat4(view.view.data()))) *
+                               glm::dvec4(0, 0, 0, 1));
+          glm::dvec3 o;
+          if (occluder && texelRayHits(view, x, y, res, *occluder, o) &&
+              glm::length(o - eye) < glm::length(points[i] - eye))
+            ++out.behindOccluder;
+          const double err = glm::length(glm::dvec3(map[i]) - points[i]);
+          EXPECT_LT(err, positionTolerance)
+              << "view " << vi << " texel (" << x << ", " << y << "): position (" << map[i].x
+              << ", " << map[i].y << ", " << map[i].z << ") vs ray hit (" << points[i].x << ", "
+              << points[i].y << ", " << points[i].z << ")";
+        }
+      }
+    }
+  }
+  return out;
+}
+
+TestMesh meshOf(const Rect& r, glm::vec3 normal, uint32_t material) {
+  return makeQuad(glm::vec3(r.corner), glm::vec3(r.u), glm::vec3(r.v), normal, material);
+}
+
+const std::vector<TestMaterial> kFloorAndMirror = {{{0.8f, 0.8f, 0.8f, 1.0f}, 0.0f, 1.0f},
+                                                   {{1.0f, 1.0f, 1.0f, 1.0f}, 1.0f, 0.0f}};
+
+// A point light above a tilted square mirror (one perspective view), a diffuse quad between them
+// covering part of it (not drawn: only specular surfaces are rasterized), a diffuse floor.
+TEST_F(CausticsTest, LightMapMaskMatchesTexelRaysPerspective) {
+  const Rect mirror{{-0.3, 0.5, -0.35}, {0.6, 0.1, 0.0}, {0.0, 0.05, 0.7}};
+  const Rect occluder{{-0.1, 1.2, -0.1}, {0.2, 0.0, 0.0}, {0.0, 0.0, 0.2}};
+  const glm::vec3 n = glm::normalize(glm::cross(glm::vec3(mirror.u), glm::vec3(mirror.v)));
+  const std::vector<TestMesh> meshes = {makeQuad({-2, 0, -2}, {4, 0, 0}, {0, 0, 4}, {0, 1, 0}, 0),
+                                        meshOf(mirror, n, 1), meshOf(occluder, {0, 1, 0}, 0)};
+  const auto gltf = writeGltf(tempDir("map_perspective"), "map_perspective", meshes,
+                              kFloorAndMirror, {{{0.1f, 2.0f, 0.05f}, 2.0f}});
+  formats::Package pkg = bake(gltf);
+  ASSERT_EQ(pkg.lightViews.size(), 1u);
+  ASSERT_EQ(pkg.lightViews[0].projection, formats::Projection::Perspective);
+  const auto settings = baseSettings();
+  CausticHarness h(device(), pkg, gltf, mirrorCamera(), settings);
+  h.frame(settings);
+  EXPECT_EQ(h.ran(), (std::vector<std::string>{"light_maps", "caustic_trace"}));
+  EXPECT_EQ(h.lightMapDraws(), 1u) << "one specular geometry in one view";
+  const MaskResult r = checkMask(h, pkg, mirror, settings.mapResolution, 2e-3, &occluder);
+  EXPECT_GT(r.covered, 1000u) << "the fitted view must see the mirror over most of its texels";
+  EXPECT_GT(r.behindOccluder, 20u) << "the mirror behind the diffuse quad must stay in the map";
+  EXPECT_LE(r.mismatches, std::max<size_t>(2, r.boundary / 20));
+  std::cout << "perspective map: " << r.covered << " texels covered (" << r.behindOccluder
+            << " behind the diffuse quad), " << r.mismatches << " border mismatches of "
+            << r.boundary << " border texels\n";
+}
+
+// A point light just above a wide floor mirror: too wide for one view, so cube-face views.
+TEST_F(CausticsTest, LightMapMaskMatchesTexelRaysCubeFaces) {
+  const Rect mirror{{-3.0, 0.0, -3.0}, {6.0, 0.0, 0.0}, {0.0, 0.0, 6.0}};
+  const std::vector<TestMesh> meshes = {meshOf(mirror, {0, 1, 0}, 1)};
+  const auto gltf = writeGltf(tempDir("map_cube"), "map_cube", meshes, kFloorAndMirror,
+                              {{{0.2f, 0.5f, -0.1f}, 2.0f}});
+  formats::Package pkg = bake(gltf);
+  ASSERT_GE(pkg.lightViews.size(), 3u) << "expected cube-face views";
+  const auto settings = baseSettings();
+  CausticHarness h(device(), pkg, gltf, mirrorCamera(), settings);
+  h.frame(settings);
+  const MaskResult r = checkMask(h, pkg, mirror, settings.mapResolution, 2e-3);
+  EXPECT_GE(r.views, 3u);
+  EXPECT_EQ(h.lightMapDraws(), r.views) << "one draw (the mirror) per traced view";
+  EXPECT_GT(r.covered, 3000u);
+  EXPECT_LE(r.mismatches, std::max<size_t>(2, r.boundary / 20));
+  std::cout << "cube-face maps: " << r.views << " views, " << r.covered << " texels covered, "
+            << r.mismatches << " border mismatches of " << r.boundary << " border texels\n";
+}
+
+// A directional light on a tilted mirror: an orthographic view.
+TEST_F(CausticsTest, LightMapMaskMatchesTexelRaysOrthographic) {
+  const Rect mirror{{-0.4, 0.3, -0.3}, {0.8, 0.2, 0.0}, {0.0, -0.1, 0.6}};
+  const glm::vec3 n = glm::normalize(glm::cross(glm::vec3(mirror.u), glm::vec3(mirror.v)));
+  const std::vector<TestMesh> meshes = {makeQuad({-2, 0, -2}, {4, 0, 0}, {0, 0, 4}, {0, 1, 0}, 0),
+                                        meshOf(mirror, n, 1)};
+  const auto gltf = writeGltf(tempDir("map_ortho"), "map_ortho", meshes, kFloorAndMirror, {},
+                              {{{0.3f, -1.0f, 0.2f}, 3.0f}});
+  formats::Package pkg = bake(gltf);
+  ASSERT_EQ(pkg.lightViews.size(), 1u);
+  ASSERT_EQ(pkg.lightViews[0].projection, formats::Projection::Orthographic);
+  const auto settings = baseSettings();
+  CausticHarness h(device(), pkg, gltf, mirrorCamera(), settings);
+  h.frame(settings);
+  EXPECT_EQ(h.lightMapDraws(), 1u);
+  const MaskResult r = checkMask(h, pkg, mirror, settings.mapResolution, 2e-3);
+  EXPECT_GT(r.covered, 1000u);
+  EXPECT_LE(r.mismatches, std::max<size_t>(2, r.boundary / 20));
+  std::cout << "orthographic map: " << r.covered << " texels covered, " << r.mismatches
+            << " border mismatches of " << r.boundary << " border texels\n";
+}
+
+// The raster transform keeps the baked x, y, w (the texel grid) and orders depth front to back
+// (reversed: larger is nearer), also past the baked far plane; malformed projections are refused.
+TEST(LightMapRasterMatrix, KeepsTheTexelGridAndReversesDepth) {
+  formats::LightViewRecord v;
+  const glm::mat4 view = glm::lookAtRH(glm::vec3(0, 2, 0), glm::vec3(0, 0, 0), glm::vec3(1, 0, 0));
+  const glm::mat4 proj = glm::frustumRH_ZO(-0.3f, 0.5f, -0.4f, 0.2f, 1.0f, 2.5f);
+  std::copy_n(glm::value_ptr(view), 16, v.view.begin());
+  std::copy_n(glm::value_ptr(proj), 16, v.proj.begin());
+  const glm::mat4 m = passes::lightMapRasterMatrix(v, 7);
+  float lastDepth = 2.0f;
+  for (float y : {1.5f, 1.0f, 0.0f, -3.0f}) {  // depth 0.5 .. 5 from the light (far is 2.5)
+    const glm::vec4 p(0.1f, y, -0.05f, 1.0f);
+    const glm::vec4 a = proj * view * p, b = m * p;
+    EXPECT_NEAR(a.x / a.w, b.x / b.w, 1e-6f);
+    EXPECT_NEAR(a.y / a.w, b.y / b.w, 1e-6f);
+    const float depth = b.z / b.w;
+    EXPECT_GT(depth, 0.0f);
+    EXPECT_LE(depth, 1.0f);
+    EXPECT_LT(depth, lastDepth) << "depth must fall with the distance from the light";
+    lastDepth = depth;
+  }
+  v.projection = formats::Projection::Orthographic;  // a perspective matrix: refused
+  EXPECT_THROW(passes::lightMapRasterMatrix(v, 7), std::invalid_argument);
+}
+
+// --- base-colour textures on caustic paths
+// --------------------------------------------------------
+
+// The mirror scene with a textured floor: u runs along x, the 8x1 texture's left half is
+// kColourA, the right half kColourB (sRGB), so the caustic's channel ratios on either side are
+// the decoded texture colours' (a grey light and a white mirror leave them unchanged).
+TEST_F(CausticsTest, TexturedReceiverShowsTheTextureColour) {
+  const auto dir = tempDir("mirror_textured");
+  const uint8_t kColourA[3] = {255, 128, 64}, kColourB[3] = {64, 128, 255};
+  std::vector<uint8_t> png(8 * 3);
+  for (size_t i = 0; i < 8; ++i) {
+    for (size_t c = 0; c < 3; ++c)
+      png[3 * i + c] = i < 4 ? kColourA[c] : kColourB[c];
+  }
+  ASSERT_NE(stbi_write_png((dir / "floor.png").c_str(), 8, 1, 3, png.data(), 8 * 3), 0);
+  auto srgb = [](uint8_t v) {
+    const double c = v / 255.0;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  };
+  const glm::dvec3 a(srgb(kColourA[0]), srgb(kColourA[1]), srgb(kColourA[2]));
+  const glm::dvec3 b(srgb(kColourB[0]), srgb(kColourB[1]), srgb(kColourB[2]));
+
+  const std::vector<TestMaterial> materials = {
+      {{kAlbedo, kAlbedo, kAlbedo, 1.0f}, 0.0f, 1.0f, "floor.png"},
+      {{1.0f, 1.0f, 1.0f, 1.0f}, 1.0f, 0.0f}};
+  TestMesh floor = makeQuad({-2, 0, -2}, {4, 0, 0}, {0, 0, 4}, {0, 1, 0}, 0);
+  for (const glm::vec3& p : floor.positions)
+    floor.uvs.emplace_back((p.x + 2.4f) / 4.0f, 0.5f);  // u = 0.5 (the colour edge) at x = -0.4
+  const std::vector<TestMesh> meshes = {
+      floor, makeQuad({1, 0.05f, -0.8f}, {0, 1.15f, 0}, {0, 0, 1.6f}, {-1, 0, 0}, 1)};
+  const auto gltf = writeGltf(dir, "mirror_textured", meshes, materials, {{kLight, kLightI}});
+  auto settings = baseSettings();
+  settings.raysPerTexel = 16.0f;
+  CausticHarness h(device(), bake(gltf), gltf, mirrorCamera(), settings);
+  const auto img = h.accumulate(settings, 8);  // 128 rays per texel, as the mirror test
+  ASSERT_TRUE(allFinite(img));
+  writePng(dir / "caustics.png", kW, kH, img, 20.0f);
+  const auto& pos = h.positions();
+  // Texels are pure A for u in [1/16, 7/16] and pure B for u in [9/16, 15/16] (bilinear filter):
+  // x in [-2.15, -0.65] and [-0.15, 1.35]; 5 cm margins.
+  // Every splat of a pixel carries the same colour ratio, so it holds per pixel, noise or not
+  // (pixels no ray reached are counted, not compared).
+  glm::dvec3 sumA(0.0), sumB(0.0);
+  double directA = 0.0;
+  size_t nA = 0, nB = 0, empty = 0;
+  for (size_t i = 0; i < img.size(); ++i) {
+    const glm::vec3 p(pos[i]);
+    if (!isFloor(pos[i]) || !inReflection(p, 0.03f)) continue;
+    const glm::dvec3 c(img[i]);
+    const bool inA = p.x >= -2.1f && p.x <= -0.7f, inB = p.x >= -0.1f && p.x <= 0.9f;
+    if (inA) {
+      sumA += c;
+      directA += double(mirroredDirect(p));
+    }
+    if (c == glm::dvec3(0.0)) {
+      empty += inA || inB ? 1 : 0;
+      continue;
+    }
+    if (inA) {
+      ++nA;
+      EXPECT_NEAR(c.y / c.x, a.y / a.x, 0.01 * a.y / a.x) << "pixel " << i << " (x " << p.x << ")";
+      EXPECT_NEAR(c.z / c.x, a.z / a.x, 0.01 * a.z / a.x) << "pixel " << i << " (x " << p.x << ")";
+    } else if (inB) {
+      sumB += c;
+      ++nB;
+      EXPECT_NEAR(c.y / c.z, b.y / b.z, 0.01 * b.y / b.z) << "pixel " << i << " (x " << p.x << ")";
+      EXPECT_NEAR(c.x / c.z, b.x / b.z, 0.01 * b.x / b.z) << "pixel " << i << " (x " << p.x << ")";
+    }
+  }
+  ASSERT_GT(nA, 300u);
+  ASSERT_GT(nB, 300u);
+  EXPECT_LT(empty, (nA + nB) / 50) << "pixels of the reflection without caustic";
+  // Colour A's red is 1: the red channel is the untextured mirror test's answer.
+  EXPECT_NEAR(sumA.x / directA, 1.0, 0.05);
+  std::cout << "textured receiver: A ratios G/R " << sumA.y / sumA.x << " (texture " << a.y / a.x
+            << "), B/R " << sumA.z / sumA.x << " (" << a.z / a.x << "); B ratios G/B "
+            << sumB.y / sumB.z << " (" << b.y / b.z << "), R/B " << sumB.x / sumB.z << " ("
+            << b.x / b.z << "); red vs mirrored direct " << sumA.x / directA << "\n";
 }
 
 }  // namespace

@@ -15,4 +15,16 @@ if(TARGET caustics_bake_core)
   target_compile_definitions(render_device_test PRIVATE CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}"
     CAUSTICS_RENDER_EXE="$<TARGET_FILE:caustics-render>")
   add_dependencies(render_device_test caustics-render caustics_pass_shaders)
+
+  # Normal maps, a camera inside glass, caustics-render --deterministic.
+  pkg_check_modules(CAUSTICS_RENDER_TEST_STB REQUIRED IMPORTED_TARGET stb)
+  caustics_add_test(render_features_test
+    SOURCES ${CMAKE_SOURCE_DIR}/tests/runtime/vk_test_env.cpp render_features_test.cpp
+            render_test_scenes.cpp
+    LIBS caustics_passes caustics_scene caustics_image caustics_bake_core
+         PkgConfig::CAUSTICS_RENDER_TEST_STB nlohmann_json::nlohmann_json)
+  target_include_directories(render_features_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/runtime)
+  target_compile_definitions(render_features_test PRIVATE
+    CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}" CAUSTICS_RENDER_EXE="$<TARGET_FILE:caustics-render>")
+  add_dependencies(render_features_test caustics-render caustics_pass_shaders)
 endif()

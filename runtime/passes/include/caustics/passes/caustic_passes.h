@@ -36,6 +36,31 @@ class CausticTracePass : public Pass {
   bool m_ran = false;
 };
 
+// caustic_trace_only: the trace-only baseline (issue 3 §7), run after caustic_trace only when
+// FrameSettings::traceOnlyBaseline is set (its pipeline is built only then). It traces exactly
+// caustic_trace's first-segment rays with a t-only payload and no shading or deposit
+// (shaders/passes/caustic_trace_only.rgen.glsl); its own timer scope, same frame, same TLAS.
+// Stats: trace_only_rays (CausticStats::traceOnlyRays).
+class CausticTraceOnlyPass : public Pass {
+ public:
+  explicit CausticTraceOnlyPass(std::shared_ptr<CausticState> state) : m_state(std::move(state)) {}
+  std::string_view name() const override { return "caustic_trace_only"; }
+  PassIo io() const override;
+  void setScene(scene::GpuScene& scene, FrameResources& resources,
+                const FrameSettings& settings) override;
+  bool enabled(const FrameContext& ctx) const override;
+  void execute(FrameContext& ctx) override;
+  std::map<std::string, double> stats() const override;
+
+ private:
+  std::shared_ptr<CausticState> m_state;
+  vk::Device* m_device = nullptr;
+  rt::RtPipeline m_pipeline;
+  rt::ShaderBindingTable m_sbt;
+  bool m_built = false;
+  bool m_ran = false;
+};
+
 void addCausticPasses(FrameGraph& graph);
 void addCausticPasses(FrameGraph& graph, const CausticOptions& options);
 

@@ -2,13 +2,15 @@
 // caustics"; docs/runtime.md, "Caustic tracing"), and the state it shares with caustic_trace.
 //
 // Per package texture array (views grouped by resolution), three 2D-array images, one layer per
-// view: `lm_position.<a>` (RGBA32F world position, w = 1 where a specular/mixed surface of the
-// view's instances is the first surface the light sees, 0 elsewhere), `lm_normal.<a>` (RGBA16F
-// world shading normal), `lm_material.<a>` (R32UI material index + 1, 0 = none).
+// view: `lm_position.<a>` (RGBA32F world position, w = 1 where the texel centre sees a
+// specular/mixed surface of the view's instances, 0 elsewhere), `lm_normal.<a>` (RGBA16F world
+// shading normal), `lm_material.<a>` (R32UI material index + 1, 0 = none).
 //
-// DEVIATION: the maps are ray traced from the light through each texel centre (first hit kept
-// only if it is one of the view's specular instances), not rasterized: same texels, plus occlusion
-// by diffuse geometry in front of the specular surfaces.
+// The maps are rasterized, as the method does: per view (layer) with a non-zero ray budget, the
+// specular/mixed geometries of the view's instances are drawn with a depth test into that layer
+// (single-layer views of the arrays as attachments). Only specular surfaces are drawn: diffuse
+// occluders are left to caustic_trace, whose rays start from the light and are traced through the
+// whole scene.
 #pragma once
 
 #include <cstdint>
@@ -22,7 +24,12 @@
 #include "caustics/rt/sbt.h"
 #include "caustics/vk/descriptors.h"
 #include "caustics/vk/pipeline.h"
+#include "caustics/vk/raster.h"
 #include "shared/caustics.h"
+
+namespace caustics::formats {
+struct LightViewRecord;
+}
 
 namespace caustics::passes {
 
@@ -41,6 +48,15 @@ std::filesystem::path defaultSpirvDir();
 // Whether the accumulation buffers are fixed point on this device (composite: set the
 // specialization constant kCausticsFixedPointConstantId to this).
 bool causticsFixedPoint(const vk::Device& device, const CausticOptions& options = {});
+
+// The clip transform light_maps rasterizes view `v` with: the baked projection's x, y and w rows
+// (so the texel grid is exactly that of caustic_trace's texelNdc / texelRay) times the view
+// matrix, with the depth row replaced by a reversed depth without a far plane: perspective
+// z_ndc = n' / w with n' = 1e-3 x the baked near distance, orthographic z_ndc = 1 - (d - n) /
+// (1000 (f - n)) for depth d along the view. A surface beyond the baked near/far range (not in
+// the fit, but in front of the light) is still drawn, as the ray from the light would hit it.
+// Throws std::invalid_argument naming the view when the projection has neither form.
+glm::mat4 lightMapRasterMatrix(const formats::LightViewRecord& v, uint32_t viewIndex);
 
 // Names of the light-map images of texture array `a`.
 std::string lightMapName(const char* kind, uint32_t array);  // kind: "lm_position", ...
@@ -66,10 +82,12 @@ class CausticState {
   bool needed() const { return m_needed; }
   std::vector<MapArray>& arrays() { return m_arrays; }
   vk::Buffer& accumulation() { return m_accumulation; }
+  vk::Buffer& mixed() { return m_mixed; }  // caustics_mixed (photon spheres, photon_passes.h)
   vk::Buffer& stats() { return m_stats; }
   uint32_t lightsTraced() const { return m_lightsTraced; }
   uint32_t lightsSkipped() const { return m_lightsSkipped; }
   const vk::DescriptorSetLayout& setLayout() const { return m_setLayout; }
+  const vk::DescriptorSetLayout& photonSetLayout() const { return m_photonSetLayout; }
   const vk::PipelineLayout& layout() const { return m_layout; }
   shader::CausticPush push(const MapArray& a, const FrameSettings& s) const;
   // (Re)writes every set with the camera and G-buffer position (at setScene: never while a
@@ -79,8 +97,10 @@ class CausticState {
     return camera.handle() == m_boundCamera && gbufferPosition.view() == m_boundPosition;
   }
 
-  rt::RtPipeline mapPipeline, tracePipeline;
-  rt::ShaderBindingTable mapSbt, traceSbt;
+  rt::RtPipeline tracePipeline;
+  rt::ShaderBindingTable traceSbt;
+  // Set 1 of the trace pipeline (photon spheres), written by PhotonState::setScene.
+  VkDescriptorSet photonSet = VK_NULL_HANDLE;
 
  private:
   void writeSet(MapArray& m, vk::Buffer* camera, vk::Image* gbufferPosition);
@@ -91,6 +111,7 @@ class CausticState {
   uint32_t m_instanceWords = 1;
   uint32_t m_lightsTraced = 0, m_lightsSkipped = 0;
   vk::DescriptorSetLayout m_setLayout;
+  vk::DescriptorSetLayout m_photonSetLayout;  // set 1 (photon_passes.h)
   vk::PipelineLayout m_layout;
   vk::DescriptorPool m_pool;
   std::vector<MapArray> m_arrays;
@@ -109,9 +130,29 @@ class LightMapsPass : public Pass {
                 const FrameSettings& settings) override;
   bool enabled(const FrameContext& ctx) const override;
   void execute(FrameContext& ctx) override;
+  // Draws recorded by the last execute() (tests: only the views' specular geometries are drawn).
+  uint32_t drawsRecorded() const { return m_drawsRecorded; }
 
  private:
+  struct Draw {
+    shader::LightMapPush push;
+    uint32_t indexCount;
+  };
+  // One view's layer: its attachments (single-layer views of the arrays) and draws.
+  struct LayerRaster {
+    uint32_t resolution = 0;
+    vk::ImageView position, normal, material;
+    std::vector<Draw> draws;
+  };
   std::shared_ptr<CausticState> m_state;
+  vk::DescriptorSetLayout m_setLayout;
+  vk::PipelineLayout m_layout;
+  vk::Pipeline m_pipeline;
+  vk::DescriptorPool m_pool;
+  VkDescriptorSet m_set = VK_NULL_HANDLE;
+  vk::Image m_depth;  // D32, the largest array's resolution, cleared per layer
+  std::vector<LayerRaster> m_layers;
+  uint32_t m_drawsRecorded = 0;
 };
 
 }  // namespace caustics::passes

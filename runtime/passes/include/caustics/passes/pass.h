@@ -79,6 +79,16 @@ struct FrameSettings {
   bool caustics = true;
   uint32_t seed = 0;
   uint32_t frame = 0;  // index of the frame in an accumulation
+  // Mixed caustics (photon_passes.h): photon spheres on/off and the radius scale k of the
+  // sphere-radius rule (docs/runtime.md, "Mixed caustics").
+  bool mixedCaustics = true;
+  float photonRadiusScale = 1.0f;
+  // Benchmarks: also run caustic_trace_only (caustic_trace's first segments, trace only) after
+  // caustic_trace, timed as its own pass (caustic_passes.h).
+  bool traceOnlyBaseline = false;
+  // Bit-identical output for a seed: the caustic buffers use the fixed-point accumulation even
+  // where float atomics exist (float atomicAdd order, hence rounding, varies between runs).
+  bool deterministic = false;
 };
 
 struct FrameContext {
@@ -102,6 +112,11 @@ class Pass {
   virtual void execute(FrameContext& ctx) = 0;
   // Counters for --timings (e.g. rays_traced); read after the frame completed.
   virtual std::map<std::string, double> stats() const { return {}; }
+  // A host step after this pass: the graph submits what was recorded so far, waits for it, calls
+  // hostStep() (e.g. read back GPU-written counts) and records the later passes into a fresh
+  // command buffer (one CPU-GPU sync per frame; photon_map uses it).
+  virtual bool hostStepAfter() const { return false; }
+  virtual void hostStep(FrameContext&) {}
 };
 
 class FrameGraph {

@@ -46,7 +46,9 @@ struct TriangleGeometry {
   VkDeviceAddress indexAddress = 0;  // 0: non-indexed, vertexCount / 3 triangles
   uint32_t indexCount = 0;           // a multiple of 3
   VkIndexType indexType = VK_INDEX_TYPE_UINT32;
-  uint32_t firstVertex = 0;              // added to every index
+  // Added to every index (or the first vertex of non-indexed triangles). The builder folds it into
+  // the vertex address and builds with a range firstVertex of 0 (lavapipe ignores the range's).
+  uint32_t firstVertex = 0;
   VkDeviceAddress transformAddress = 0;  // optional VkTransformMatrixKHR (16-byte aligned)
   bool opaque = true;                    // no any-hit shader invocations
 };
@@ -56,6 +58,7 @@ struct AabbGeometry {
   uint32_t count = 0;
   VkDeviceSize stride = sizeof(VkAabbPositionsKHR);
   bool opaque = true;
+  bool noDuplicateAnyHit = false;  // any-hit at most once per primitive (photon-sphere deposits)
 };
 
 struct BlasDesc {
@@ -93,6 +96,10 @@ class BlasBuilder {
   void finalize(VkDeviceSize scratchBudget = VkDeviceSize(256) << 20);
   // Phase 3.
   void cmdBuild(vk::CommandBuffer& cmd, BuildMode mode = BuildMode::Build);
+  // Between builds: the primitive count of geometry `geometry` of BLAS `index` for the next
+  // cmdBuild, at most the count it was described (and sized) with; 0 builds it empty. The photon
+  // spheres build each object's exact count from its capacity-sized AABB slice.
+  void setPrimitiveCount(uint32_t index, uint32_t geometry, uint32_t count);
   // Phase 4 (optional): after cmdBuild's commands completed. Creates compacted copies of the BLASes
   // that allow compaction and records the copies; the originals stay alive until releaseRetired().
   void cmdCompact(vk::CommandBuffer& cmd);

@@ -1,0 +1,384 @@
+// Mixed caustics: photon_map, the host step and photon_spheres (photon_passes.h; docs/runtime.md,
+// "Mixed caustics").
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "caustics/passes/photon_passes.h"
+#include "caustics/scene/gpu_scene.h"
+#include "caustics/vk/device.h"
+#include "caustics/vk/transfer.h"
+
+namespace caustics::passes {
+
+namespace {
+
+constexpr VkShaderStageFlags kPhotonStages =
+    VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
+    VK_SHADER_STAGE_MISS_BIT_KHR | VK_SHADER_STAGE_INTERSECTION_BIT_KHR |
+    VK_SHADER_STAGE_ANY_HIT_BIT_KHR | VK_SHADER_STAGE_COMPUTE_BIT;
+
+vk::DescriptorBinding binding(uint32_t b, VkDescriptorType type, const char* name,
+                              bool partiallyBound = false) {
+  return {b, type, 1, kPhotonStages, partiallyBound, false, name};
+}
+
+vk::Buffer makeBuffer(vk::Device& device, VkDeviceSize size, VkBufferUsageFlags usage,
+                      vk::MemoryUsage memory, const std::string& name) {
+  vk::BufferDesc d;
+  d.size = std::max<VkDeviceSize>(size, 16);
+  d.usage = usage;
+  d.memory = memory;
+  d.name = name;
+  return vk::Buffer(device, d);
+}
+
+constexpr VkBufferUsageFlags kStorage =
+    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+
+}  // namespace
+
+vk::DescriptorSetLayout makePhotonSetLayout(const vk::Device& device) {
+  constexpr VkDescriptorType kBuf = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  constexpr VkDescriptorType kImg = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+  return vk::DescriptorSetLayout(
+      device,
+      {binding(shader::kPhotonBindingTlas, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR,
+               "photon tlas", true),  // absent until a frame has records
+       binding(shader::kPhotonBindingRecords, kBuf, "photon records"),
+       binding(shader::kPhotonBindingCounters, kBuf, "photon counters"),
+       binding(shader::kPhotonBindingSlots, kBuf, "photon slots"),
+       binding(shader::kPhotonBindingAabbs, kBuf, "photon aabbs"),
+       binding(shader::kPhotonBindingSlices, kBuf, "photon slices"),
+       binding(shader::kPhotonBindingFrame, kBuf, "photon frame"),
+       binding(shader::kPhotonBindingMixed, kBuf, "caustics mixed"),
+       // Camera and G-buffer: photon_map only (absent in graphs without a full G-buffer).
+       binding(shader::kPhotonBindingCamera, kBuf, "camera", true),
+       binding(shader::kPhotonBindingPosition, kImg, "gbuffer position", true),
+       binding(shader::kPhotonBindingNormal, kImg, "gbuffer normal", true),
+       binding(shader::kPhotonBindingMaterial, kImg, "gbuffer material", true),
+       binding(shader::kPhotonBindingStats, kBuf, "photon stats")},
+      "photon spheres");
+}
+
+float photonPixelSpread(float tanHalfFovY, uint32_t height) {
+  return 2.0f * tanHalfFovY / float(std::max<uint32_t>(height, 1));
+}
+
+bool PhotonSliceLayout::grow(const std::vector<uint32_t>& counts) {
+  bool changed = capacities.size() != counts.size();
+  capacities.resize(counts.size(), 0);
+  for (size_t o = 0; o < counts.size(); ++o) {
+    if (counts[o] <= capacities[o]) continue;
+    capacities[o] = std::max(kMinCapacity, std::bit_ceil(counts[o]));
+    changed = true;
+  }
+  if (!changed) return false;
+  offsets.assign(counts.size(), 0);
+  uint64_t total = 0;
+  for (size_t o = 0; o < counts.size(); ++o) {
+    offsets[o] = static_cast<uint32_t>(total);
+    total += capacities[o];
+  }
+  if (total >= (uint64_t(1) << 24)) {
+    // The slice offset is the TLAS instance's 24-bit custom index.
+    throw std::runtime_error("photon spheres: " + std::to_string(total) +
+                             " AABB slots exceed the 2^24 an instance custom index addresses");
+  }
+  totalSlots = static_cast<uint32_t>(total);
+  return true;
+}
+
+void PhotonState::setScene(scene::GpuScene& scene, FrameResources& resources,
+                           const FrameSettings& settings) {
+  m_scene = &scene;
+  m_device = &scene.device();
+  m_settings = settings;
+  m_needed = m_caustics->needed();
+  m_ranMap = false;
+  m_built = false;
+  m_recordCount = m_requested = m_specularPixels = m_builtObjects = 0;
+  if (!(settings.photonRadiusScale > 0.0f) || settings.photonRadiusScale > 100.0f) {
+    throw std::invalid_argument("photon spheres: radius scale " +
+                                std::to_string(settings.photonRadiusScale) +
+                                " is outside (0, 100]");
+  }
+  if (!m_needed) return;
+  vk::Device& device = *m_device;
+  m_objects = std::max<uint32_t>(1, static_cast<uint32_t>(scene.package().instances.size()));
+  // One record per pixel: a camera path records at every diffuse/mixed hit, but only mixed hits
+  // continue, so almost every path writes at most one; overflow is counted (photon_requested).
+  m_capacity = settings.width * settings.height;
+  m_records = makeBuffer(device, VkDeviceSize(m_capacity) * sizeof(shader::PhotonRecord), kStorage,
+                         vk::MemoryUsage::GpuOnly, kPhotonRecords);
+  m_counters = makeBuffer(device, sizeof(shader::PhotonCounters) + 4 * VkDeviceSize(m_objects),
+                          kStorage, vk::MemoryUsage::Readback, kPhotonCounters);
+  // Written by caustic_trace's any-hit shaders: read back with a staging copy (vk::readBuffer).
+  m_stats =
+      makeBuffer(device, sizeof(shader::PhotonStats), kStorage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                 vk::MemoryUsage::GpuOnly, kPhotonStats);
+  m_slices = makeBuffer(device, 4 * VkDeviceSize(m_objects), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                        vk::MemoryUsage::Dynamic, "photon slices");
+  m_frame = makeBuffer(device, sizeof(shader::PhotonFrame), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                       vk::MemoryUsage::Dynamic, "photon frame");
+  m_layout = PhotonSliceLayout{};
+  m_blases.reset();
+  m_tlas.reset();
+  m_blasObjects.clear();
+  createStructures();  // placeholder slot buffers so every binding is valid
+  writeFrame(0);
+
+  const std::filesystem::path dir =
+      (m_caustics->options().spirvDir.empty() ? defaultSpirvDir()
+                                              : m_caustics->options().spirvDir) /
+      "passes";
+  const auto gen = vk::ShaderModule::fromFile(device, dir / "photon_map.rgen.spv");
+  const auto miss = vk::ShaderModule::fromFile(device, dir / "photon_map.rmiss.spv");
+  const auto chit = vk::ShaderModule::fromFile(device, dir / "photon_map.rchit.spv");
+  rt::RtPipelineBuilder b;
+  b.addRaygen(gen);
+  b.addMiss(miss);
+  b.addTriangleHitGroup(&chit);
+  b.setMaxRecursionDepth(1);
+  m_mapPipeline = b.build(device, m_caustics->layout(), "photon_map");
+  m_mapSbt = rt::ShaderBindingTable(device, m_mapPipeline,
+                                    rt::SbtRecords::onePerGroup(m_mapPipeline), "photon_map");
+  const auto sort = vk::ShaderModule::fromFile(device, dir / "photon_sort.comp.spv");
+  m_sortPipeline = vk::createComputePipeline(device, m_caustics->layout(), sort, "photon_sort");
+
+  const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {
+      {&m_caustics->photonSetLayout(), 1}};
+  m_pool = vk::DescriptorPool(device, sets, "photon spheres");
+  m_set = m_pool.allocate(m_caustics->photonSetLayout(), 0, "photon spheres");
+  m_caustics->photonSet = m_set;
+  // Without the full G-buffer (e.g. the caustic test harness) nothing can start camera paths:
+  // the set stays valid for caustic_trace, photon_map never runs.
+  m_hasGbuffer = resources.has(res::kCamera) && resources.has(res::kPosition) &&
+                 resources.has(res::kNormal) && resources.has(res::kMaterial);
+  m_camera = m_hasGbuffer ? &resources.buffer(res::kCamera) : nullptr;
+  m_position = m_hasGbuffer ? &resources.image(res::kPosition) : nullptr;
+  m_normal = m_hasGbuffer ? &resources.image(res::kNormal) : nullptr;
+  m_material = m_hasGbuffer ? &resources.image(res::kMaterial) : nullptr;
+  writeSet();
+  resources.set(kPhotonRecords, m_records);
+  resources.set(kPhotonCounters, m_counters);
+  resources.set(kPhotonSlots, m_slots);
+  resources.set(kPhotonAabbs, m_aabbs);
+  resources.set(kPhotonStats, m_stats);
+}
+
+void PhotonState::writeSet() {
+  vk::DescriptorWriter w(m_caustics->photonSetLayout());
+  if (m_tlas) w.accelerationStructure(shader::kPhotonBindingTlas, m_tlas->tlas());
+  w.buffer(shader::kPhotonBindingRecords, m_records)
+      .buffer(shader::kPhotonBindingCounters, m_counters)
+      .buffer(shader::kPhotonBindingSlots, m_slots)
+      .buffer(shader::kPhotonBindingAabbs, m_aabbs)
+      .buffer(shader::kPhotonBindingSlices, m_slices)
+      .buffer(shader::kPhotonBindingFrame, m_frame)
+      .buffer(shader::kPhotonBindingMixed, m_caustics->mixed())
+      .buffer(shader::kPhotonBindingStats, m_stats);
+  if (m_hasGbuffer) {
+    w.buffer(shader::kPhotonBindingCamera, *m_camera)
+        .image(shader::kPhotonBindingPosition, *m_position, VK_IMAGE_LAYOUT_GENERAL)
+        .image(shader::kPhotonBindingNormal, *m_normal, VK_IMAGE_LAYOUT_GENERAL)
+        .image(shader::kPhotonBindingMaterial, *m_material, VK_IMAGE_LAYOUT_GENERAL);
+  }
+  w.update(*m_device, m_set);
+}
+
+void PhotonState::createStructures() {
+  vk::Device& device = *m_device;
+  const uint32_t slots = std::max<uint32_t>(m_layout.totalSlots, PhotonSliceLayout::kMinCapacity);
+  m_slots =
+      makeBuffer(device, 4 * VkDeviceSize(slots), kStorage, vk::MemoryUsage::GpuOnly, kPhotonSlots);
+  m_aabbs = makeBuffer(device, sizeof(VkAabbPositionsKHR) * VkDeviceSize(slots),
+                       kStorage | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT |
+                           VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR,
+                       vk::MemoryUsage::GpuOnly, kPhotonAabbs);
+  m_blases.reset();
+  m_tlas.reset();
+  m_blasObjects.clear();
+  if (m_layout.totalSlots == 0) return;
+  // One BLAS of procedural AABBs per object (the paper's grouping), sized for the object's slice
+  // and built each frame with the frame's count (setPrimitiveCount), so a slice serves every count
+  // up to its capacity without re-creating the structures.
+  m_blases.emplace(device);
+  for (uint32_t o = 0; o < m_layout.capacities.size(); ++o) {
+    if (m_layout.capacities[o] == 0) continue;
+    rt::BlasDesc d;
+    d.name = "photon spheres " + std::to_string(o);
+    rt::AabbGeometry a;
+    a.address = m_aabbs.address() + sizeof(VkAabbPositionsKHR) * VkDeviceSize(m_layout.offsets[o]);
+    a.count = m_layout.capacities[o];
+    a.opaque = false;            // the any-hit shader deposits
+    a.noDuplicateAnyHit = true;  // ... once per sphere
+    d.aabbs.push_back(a);
+    m_blases->add(std::move(d));
+    m_blasObjects.push_back(o);
+  }
+  m_blases->finalize();
+  // The TLAS: one instance per object BLAS; the records are in world space, so the 3x4 transform
+  // is the identity; the custom index is the object's first slot.
+  m_tlas.emplace(device, "photon spheres");
+  for (uint32_t i = 0; i < m_blasObjects.size(); ++i) {
+    m_tlas->addInstance(rt::makeInstance(glm::mat4(1.0f), m_blases->address(i),
+                                         m_layout.offsets[m_blasObjects[i]], 0xFF, 0));
+  }
+  m_tlas->finalize();
+}
+
+void PhotonState::writeFrame(uint32_t sphereCount) {
+  shader::PhotonFrame f{};
+  f.sphereCount = sphereCount;
+  f.objects = m_objects;
+  f.width = m_settings.width;
+  f.capacity = m_capacity;
+  f.pixelSpread = m_pixelSpread;
+  f.radiusScale = m_settings.photonRadiusScale;
+  m_frame.write(&f, sizeof(f));
+}
+
+void PhotonState::cmdMap(FrameContext& ctx) {
+  m_settings = ctx.settings;
+  m_pixelSpread = photonPixelSpread(ctx.camera.tanHalfFovY, ctx.settings.height);
+  writeFrame(0);  // no spheres until the host step found records
+  m_ranMap = true;
+  m_built = false;
+  vk::CommandBuffer& cmd = ctx.cmd;
+  for (vk::Buffer* b : {&m_counters, &m_stats, &m_caustics->mixed()}) {
+    cmd.transition(*b, vk::state::kTransferDst);
+    cmd.fillBuffer(*b, 0);
+    cmd.transition(*b, vk::state::kRayTracingReadWrite);
+  }
+  CausticState::MapArray& a = m_caustics->arrays().front();
+  cmd.bindPipeline(m_mapPipeline.pipeline());
+  cmd.bindDescriptorSet(m_mapPipeline.pipeline(), 0, a.set);
+  cmd.bindDescriptorSet(m_mapPipeline.pipeline(), shader::kPhotonSet, m_set);
+  cmd.pushConstants(m_caustics->layout(),
+                    VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
+                        VK_SHADER_STAGE_MISS_BIT_KHR,
+                    m_caustics->push(a, ctx.settings));
+  m_mapSbt.cmdTraceRays(cmd, ctx.settings.width, ctx.settings.height, 1);
+  cmd.transition(m_counters, vk::state::kHostRead);
+}
+
+void PhotonState::readCounts() {
+  std::vector<uint32_t> words(4 + m_objects);
+  m_counters.read(words.data(), words.size() * 4);
+  m_recordCount = std::min(words[0], m_capacity);
+  m_requested = words[1];
+  m_specularPixels = words[2];
+  m_counts.assign(words.begin() + 4, words.end());
+  if (m_recordCount == 0) {
+    writeFrame(0);  // empty map: nothing to build, nothing to test
+    return;
+  }
+  if (m_layout.grow(m_counts)) {
+    // The first command buffer completed and the next is not recorded yet: the set may change.
+    createStructures();
+    writeSet();
+  }
+  m_slices.write(m_layout.offsets.data(), m_layout.offsets.size() * 4);
+  writeFrame(m_recordCount);
+}
+
+void PhotonState::cmdBuildSpheres(FrameContext& ctx) {
+  vk::CommandBuffer& cmd = ctx.cmd;
+  // The per-object counts become the scatter's cursors.
+  cmd.transition(m_counters, vk::state::kTransferDst);
+  cmd.fillBuffer(m_counters, 0, sizeof(shader::PhotonCounters), 4 * VkDeviceSize(m_objects));
+  cmd.transition(m_counters, vk::state::kComputeReadWrite);
+  cmd.transition(m_aabbs, vk::state::kComputeReadWrite);
+  cmd.transition(m_slots, vk::state::kComputeReadWrite);
+  cmd.transition(m_records, vk::state::kComputeRead);
+  cmd.bindPipeline(m_sortPipeline);
+  cmd.bindDescriptorSet(m_sortPipeline, shader::kPhotonSet, m_set);
+  cmd.dispatch((m_recordCount + 63) / 64);
+  cmd.transition(m_aabbs, vk::state::kAsBuildInput);
+  cmd.transition(m_slots, vk::state::kRayTracingRead);
+  cmd.transition(m_records, vk::state::kRayTracingRead);
+  // Each object's BLAS builds exactly its count of its slice (0: empty). Not NaN-inactive tails:
+  // lavapipe's BVH builder lets a NaN AABB poison its nodes' bounds (no sphere was ever hit).
+  for (uint32_t i = 0; i < m_blasObjects.size(); ++i) {
+    m_blases->setPrimitiveCount(i, 0, m_counts.at(m_blasObjects[i]));
+  }
+  m_blases->cmdBuild(cmd);
+  m_tlas->cmdBuild(cmd);
+  cmd.memoryBarrier(vk::state::kAsBuildWrite, vk::state::kAsTrace);
+  m_built = true;
+  m_builtObjects = static_cast<uint32_t>(m_blasObjects.size());
+}
+
+std::map<std::string, double> PhotonState::stats() const {
+  std::map<std::string, double> out;
+  shader::PhotonStats s{};
+  if (m_ranMap && m_needed) {
+    const std::vector<std::byte> bytes = vk::readBuffer(*m_device, m_stats);
+    std::memcpy(&s, bytes.data(), sizeof(s));
+  }
+  const bool ran = m_ranMap && m_needed;
+  out["photon_records"] = ran ? m_recordCount : 0.0;
+  out["photon_requested"] = ran ? m_requested : 0.0;
+  out["photon_specular_pixels"] = ran ? m_specularPixels : 0.0;
+  out["photon_builds"] = m_built ? 1.0 : 0.0;
+  out["photon_objects"] = m_built ? m_builtObjects : 0.0;
+  out["photon_sphere_tests"] = s.sphereTests;
+  out["photon_sphere_hits"] = s.sphereHits;
+  out["photon_invalid"] = s.invalid;
+  out["photon_saturated"] = s.saturated;
+  return out;
+}
+
+PassIo PhotonMapPass::io() const {
+  PassIo io;
+  io.inputs.push_back({res::kCamera, ResourceKind::Buffer, vk::state::kRayTracingRead, false});
+  for (const char* image : {res::kPosition, res::kNormal, res::kMaterial}) {
+    io.inputs.push_back({image, ResourceKind::Image, vk::state::kRayTracingRead, false});
+  }
+  for (const char* buffer : {kPhotonRecords, kPhotonCounters, kPhotonStats, res::kCausticsMixed}) {
+    io.outputs.push_back({buffer, ResourceKind::Buffer, vk::state::kRayTracingReadWrite, false});
+  }
+  return io;
+}
+
+void PhotonMapPass::setScene(scene::GpuScene& scene, FrameResources& resources,
+                             const FrameSettings& settings) {
+  m_state->setScene(scene, resources, settings);
+}
+
+bool PhotonMapPass::enabled(const FrameContext& ctx) const {
+  return ctx.settings.caustics && ctx.settings.mixedCaustics && m_state->mapAvailable();
+}
+
+void PhotonMapPass::execute(FrameContext& ctx) {
+  m_state->cmdMap(ctx);
+}
+
+void PhotonMapPass::hostStep(FrameContext&) {
+  m_state->readCounts();
+}
+
+PassIo PhotonSpheresPass::io() const {
+  PassIo io;
+  io.inputs.push_back({kPhotonRecords, ResourceKind::Buffer, vk::state::kComputeRead, false});
+  for (const char* buffer : {kPhotonCounters, kPhotonSlots, kPhotonAabbs}) {
+    io.outputs.push_back({buffer, ResourceKind::Buffer, vk::state::kComputeReadWrite, false});
+  }
+  return io;
+}
+
+bool PhotonSpheresPass::enabled(const FrameContext& ctx) const {
+  // Empty maps skip the build (and caustic_trace skips the test: PhotonFrame::sphereCount 0).
+  return ctx.settings.caustics && ctx.settings.mixedCaustics && m_state->mapAvailable() &&
+         m_state->records() > 0;
+}
+
+void PhotonSpheresPass::execute(FrameContext& ctx) {
+  m_state->cmdBuildSpheres(ctx);
+}
+
+}  // namespace caustics::passes

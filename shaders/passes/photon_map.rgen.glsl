@@ -1,0 +1,199 @@
+#version 460
+// photon_map: the inverse photon map of mixed caustics (method.md, "Mixed caustics"; docs/runtime.md,
+// "Mixed caustics"). One invocation per camera pixel; only pixels whose G-buffer material has a
+// specular part (class Specular or Mixed) start a camera path, at the G-buffer point (no primary
+// ray). The path follows the light-ray rules of caustic_trace (Fresnel importance sampling, GGX VNDF
+// for rough-specular lobes, Russian roulette from the second event, at most maxDepth events); from
+// the second surface on, every diffuse or mixed hit writes a PhotonRecord (position, normal, the
+// weight T_cam (n_r/n_s)^2 (rho/pi) / (pi r^2), the pixel, the object) with the radius from a ray
+// cone carried through the specular events (Akenine-Moeller et al. 2019, Ray Tracing Gems ch. 20):
+//   width w0 = alpha * d1 at the G-buffer point (alpha = the pixel's angle), spread gamma0 = alpha;
+//   reflection:  gamma' = gamma + 2 kappa w;  refraction: gamma' = eta gamma + (eta - 1) kappa w
+//   (kappa: surface curvature seen from the incoming side, > 0 convex; eta = n_i / n_t);
+//   w += gamma' t along each segment;  r = radiusScale * max(|w|, 0.1 alpha L) / sqrt(pi)
+// (a disc of the pixel footprint's area; L the path length). Curvature: screen-space normal
+// differences at the G-buffer point, the hit triangle's vertex normals after (photon_map.rchit).
+// Host: set 0 = passes/caustic_scene.glsl (any texture array's set), set 1 = passes/photon_set.glsl
+// with PHOTON_SET_GBUFFER; push constants CausticPush (maxDepth, seed, frame, specularRoughness);
+// miss 0 = photon_map.rmiss, hit group 0 = photon_map.rchit. No specialization constants.
+#extension GL_EXT_ray_tracing : require
+#extension GL_GOOGLE_include_directive : require
+
+#include "shared/scene_types.h"
+#include "shared/optics.h"
+#include "shared/caustics.h"
+#include "shared/photon.h"
+#include "passes/caustic_scene.glsl"
+#define PHOTON_SET_GBUFFER
+#include "passes/photon_set.glsl"
+
+layout(location = 0) rayPayloadEXT PhotonHit hit;
+
+const uint kNoMedium = 0xFFFFFFFFu;
+
+uint rngState;
+float rnd() {
+  rngState = pcgHash(rngState);
+  return uintToUnitFloat(rngState);
+}
+
+float maxComponent(vec3 v) { return max(v.x, max(v.y, v.z)); }
+
+vec3 offsetOrigin(vec3 p, vec3 ng, vec3 dir) {
+  float scale = 1e-4 * (1.0 + maxComponent(abs(p)));
+  return p + (dot(dir, ng) >= 0.0 ? ng : -ng) * scale;
+}
+
+// Screen-space curvature at a G-buffer pixel: dot(dn, dp) / |dp|^2 toward the 4 neighbours of the
+// same material (1/R on a sphere of radius R with normals facing the camera; 0 on a plane).
+float screenCurvature(ivec2 pixel, vec3 p, vec3 n, float matId) {
+  ivec2 size = imageSize(gPosition);
+  float sum = 0.0;
+  float count = 0.0;
+  const ivec2 offsets[4] = ivec2[4](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
+  for (int k = 0; k < 4; ++k) {
+    ivec2 q = pixel + offsets[k];
+    if (any(lessThan(q, ivec2(0))) || any(greaterThanEqual(q, size))) continue;
+    vec4 pq = imageLoad(gPosition, q);
+    vec4 nq = imageLoad(gNormal, q);
+    if (pq.w <= 0.0 || abs(nq.w - matId) > 0.25) continue;
+    vec3 dp = pq.xyz - p;
+    float dp2 = dot(dp, dp);
+    if (dp2 <= 1e-12) continue;
+    sum += dot(normalize(nq.xyz) - n, dp) / dp2;
+    count += 1.0;
+  }
+  return count > 0.0 ? sum / count : 0.0;
+}
+
+void writeRecord(vec3 p, vec3 n, vec3 weightNoArea, float radius, uint pixel, uint object) {
+  atomicAdd(photonCounters.requested, 1u);
+  vec3 w = weightNoArea / (CAUSTICS_PI * radius * radius);
+  if (any(isnan(w)) || any(isinf(w)) || maxComponent(w) <= 0.0) return;
+  uint index = atomicAdd(photonCounters.records, 1u);
+  if (index >= photonFrame.capacity) {
+    atomicAdd(photonCounters.records, 0xFFFFFFFFu);  // undo: records stays <= capacity
+    return;
+  }
+  PhotonRecord r;
+  r.position = p;
+  r.radius = radius;
+  r.normal = n;
+  r.pixel = pixel;
+  r.weight = w;
+  r.object = object;
+  photonRecords[index] = r;
+  atomicAdd(photonObjectCounts[object], 1u);
+}
+
+void main() {
+  ivec2 pixel = ivec2(gl_LaunchIDEXT.xy);
+  vec4 gp = imageLoad(gPosition, pixel);
+  vec4 gm = imageLoad(gMaterial, pixel);
+  if (gp.w <= 0.0 || gm.w < 0.0) return;
+  uint cls = uint(gm.w + 0.5);
+  if (cls == kMaterialDiffuse) return;
+  atomicAdd(photonCounters.specularPixels, 1u);
+  vec4 gn = imageLoad(gNormal, pixel);
+  uint pixelIndex = uint(pixel.y) * photonFrame.width + uint(pixel.x);
+  rngState = pcgHash(pixelIndex ^ pcgHash(pc.seed ^ pcgHash(pc.frame + 0x6A09E667u)));
+
+  vec3 pos = gp.xyz;
+  vec3 n = normalize(gn.xyz);  // faces the camera
+  vec3 ng = n;                 // the camera (in air) enters the primary surface from outside
+  uint mat = uint(gn.w + 0.5);
+  uint instance = 0u;
+  vec3 d = normalize(pos - camera.position);
+  float pathLength = length(pos - camera.position);
+  float alpha = photonFrame.pixelSpread;
+  float width = alpha * pathLength;  // ray cone at the G-buffer point
+  float spread = alpha;
+  float curvature = screenCurvature(pixel, pos, n, gn.w);
+  vec3 T = vec3(1.0);
+  vec3 T0 = T;
+  uint medium = kNoMedium;
+  uint events = 0u;
+  bool first = true;
+  for (;;) {
+    GpuMaterial m = materials[mat];
+    bool front = first || dot(d, ng) < 0.0;
+    float side = dot(d, n) < 0.0 ? 1.0 : -1.0;
+    vec3 nf = side * n;  // shading normal on the incoming side
+    float kappa = side * curvature;
+    float cosIn = max(dot(-d, nf), 0.0);
+    vec3 f0 = mix(vec3(0.04) * m.specularColor * m.specularFactor, m.baseColor.rgb, m.metallic);
+    // 1. a diffuse (or mixed) surface from the second on: a record. Its pixel radiance from a
+    //    light segment of flux Phi ending in the sphere: T (n_r/n_s)^2 (rho/pi) Phi / (pi r^2).
+    if (!first && m.materialClass != kMaterialSpecular) {
+      vec3 rho = m.baseColor.rgb;
+      if (m.materialClass == kMaterialMixed)
+        rho *= (1.0 - m.metallic) * (1.0 - m.transmission) *
+               (vec3(1.0) - fresnelSchlick(f0, cosIn));
+      float ior = medium != kNoMedium ? max(materials[medium].ior, 1.0) : 1.0;
+      float radius = photonFrame.radiusScale *
+                     max(abs(width), kPhotonMinWidthFraction * alpha * pathLength) *
+                     0.564189584;  // 1 / sqrt(pi)
+      writeRecord(pos, nf, T * rho * CAUSTICS_INV_PI / (ior * ior), radius, pixelIndex, instance);
+    }
+    if (m.materialClass == kMaterialDiffuse || events >= pc.maxDepth) break;
+
+    // 2. a specular event, as a light ray would take it (caustic_trace_body.glsl's tracePath).
+    vec3 mn = nf;
+    if (m.roughness > 1e-3 && m.roughness <= pc.specularRoughness) {
+      Basis b = makeBasis(nf);
+      vec3 ve = toLocal(b, -d);
+      if (ve.z > 0.0) mn = toWorld(b, sampleGgxVndf(ve, m.roughness * m.roughness, rnd(), rnd()));
+    }
+    float cosI = dot(-d, mn);
+    if (cosI <= 0.0) break;
+    if (m.transmission > 0.5 && m.metallic < 0.5) {
+      float eta = front ? 1.0 / m.ior : m.ior;
+      float fr = fresnelDielectric(cosI, eta);
+      vec3 t = refractDirection(d, mn, eta);
+      if (rnd() < fr || t == vec3(0.0)) {
+        d = reflectDirection(d, mn);
+        spread += 2.0 * kappa * width;
+      } else {
+        d = normalize(t);
+        T *= m.baseColor.rgb;
+        medium = front ? mat : kNoMedium;
+        spread = eta * spread + (eta - 1.0) * kappa * width;
+      }
+    } else if (m.metallic >= 0.5) {
+      T *= fresnelSchlick(m.baseColor.rgb, cosI);
+      d = reflectDirection(d, mn);
+      spread += 2.0 * kappa * width;
+    } else {
+      vec3 fr = fresnelSchlick(f0, cosI);
+      float p = maxComponent(fr);
+      if (rnd() >= p) break;
+      T *= fr / p;
+      d = reflectDirection(d, mn);
+      spread += 2.0 * kappa * width;
+    }
+    if (dot(d, d) < 0.5) break;
+    if (events >= 1u) {
+      float q = min(1.0, maxComponent(T) / max(maxComponent(T0), 1e-30));
+      if (rnd() >= q) break;
+      T /= q;
+    }
+    events++;
+
+    hit.t = -1.0;
+    traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, offsetOrigin(pos, ng, d), 0.0, d,
+                1e30, 0);
+    if (hit.t < 0.0) break;
+    if (medium != kNoMedium && materials[medium].attenuationDistance > 0.0)
+      T *= pow(materials[medium].attenuationColor,
+               vec3(hit.t / materials[medium].attenuationDistance));
+    width += spread * hit.t;
+    pathLength += hit.t;
+    pos = hit.position;
+    n = hit.normal;
+    ng = hit.geoNormal;
+    mat = hit.material;
+    instance = hit.instance;
+    curvature = hit.curvature;
+    first = false;
+  }
+}

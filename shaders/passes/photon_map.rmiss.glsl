@@ -1,0 +1,11 @@
+#version 460
+// Miss of photon_map's camera paths: t < 0 marks "no surface". Host binds nothing it reads.
+#extension GL_EXT_ray_tracing : require
+#extension GL_GOOGLE_include_directive : require
+
+#include "shared/scene_types.h"
+#include "shared/photon.h"
+
+layout(location = 0) rayPayloadInEXT PhotonHit hit;
+
+void main() { hit.t = -1.0; }

@@ -1,0 +1,119 @@
+// Mixed caustics (L S+ D S+ E): inverse photon maps as photon spheres (method.md, "Mixed caustics";
+// docs/runtime.md, "Mixed caustics"). Shared by runtime/passes/src/photon_*.cpp and the shaders
+// photon_map.*, photon_sort.comp, photon_sphere.* and the sphere test in caustic_trace_body.glsl.
+//
+// Frame: photon_map (raygen per G-buffer pixel with a specular part) writes PhotonRecords and
+// per-object counts -> host step (reads the counts) -> photon_spheres (photon_sort.comp scatters
+// the records into per-object AABB slices; one BLAS per object, one TLAS) -> caustic_trace tests
+// the spheres and adds to `caustics_mixed`.
+#ifndef CAUSTICS_SHADERS_SHARED_PHOTON_H
+#define CAUSTICS_SHADERS_SHARED_PHOTON_H
+
+#include "shared/host_device.h"
+
+CAUSTICS_SHADER_BEGIN
+
+// Descriptor set 1 of the caustic pipeline layout (set 0: shared/caustics.h), owned by the photon
+// code (PhotonState); photon_map, photon_sort and caustic_trace bind it.
+CAUSTICS_CONST(uint, kPhotonSet, 1u);
+CAUSTICS_CONST(uint, kPhotonBindingTlas, 0u);       // the photon-sphere TLAS (partially bound)
+CAUSTICS_CONST(uint, kPhotonBindingRecords, 1u);    // PhotonRecord[capacity]
+CAUSTICS_CONST(uint, kPhotonBindingCounters, 2u);   // PhotonCounters (+ uint per object)
+CAUSTICS_CONST(uint, kPhotonBindingSlots, 3u);      // uint per AABB slot: record index
+CAUSTICS_CONST(uint, kPhotonBindingAabbs, 4u);      // float[6] per slot (VkAabbPositionsKHR)
+CAUSTICS_CONST(uint, kPhotonBindingSlices, 5u);     // uint per object: first slot of its slice
+CAUSTICS_CONST(uint, kPhotonBindingFrame, 6u);      // PhotonFrame (host-written per frame)
+CAUSTICS_CONST(uint, kPhotonBindingMixed, 7u);      // caustics_mixed accumulation (caustics.h)
+CAUSTICS_CONST(uint, kPhotonBindingCamera, 8u);     // GpuCamera
+CAUSTICS_CONST(uint, kPhotonBindingPosition, 9u);   // gbuffer.position (rgba32f)
+CAUSTICS_CONST(uint, kPhotonBindingNormal, 10u);    // gbuffer.normal (rgba16f)
+CAUSTICS_CONST(uint, kPhotonBindingMaterial, 11u);  // gbuffer.material (rgba16f)
+CAUSTICS_CONST(uint, kPhotonBindingStats, 12u);     // PhotonStats
+
+// Hit groups / miss shaders of the caustic_trace pipeline (group 0 / miss 0: scene triangles).
+CAUSTICS_CONST(uint, kPhotonHitGroupDeposit, 1u);  // rint + rahit: deposits (second trace)
+CAUSTICS_CONST(uint, kPhotonMissIndex, 1u);        // photon_sphere.rmiss: no-op
+CAUSTICS_CONST(uint, kPhotonPayloadLocation, 1u);
+// A light hit gathers a record only when their normals agree (same surface side; rejects spheres
+// reaching around corners onto another surface).
+CAUSTICS_CONST(float, kPhotonNormalCos, 0.5f);
+// Floor of the cone width, relative to pixelSpread * path length: keeps spheres at a focus finite.
+CAUSTICS_CONST(float, kPhotonMinWidthFraction, 0.1f);
+
+// One inverse-photon-map entry: a diffuse point a camera path reached after >= 1 specular event.
+struct PhotonRecord {
+  vec3 position;  // world
+  float radius;   // integration sphere (docs/runtime.md, "Mixed caustics": the radius rule)
+  vec3 normal;    // world shading normal on the camera path's side, unit
+  uint pixel;     // owning pixel, y * width + x
+  // T_cam * (n_r / n_s)^2 * (rho / pi) / (pi r^2): a light segment of flux Phi ending inside the
+  // sphere adds weight * Phi to the pixel (photon-mapping estimate, method.md (2)).
+  vec3 weight;
+  uint object;  // package instance (the BLAS this sphere goes into)
+};
+CAUSTICS_ASSERT_SIZE(PhotonRecord, 48);
+
+// Written by photon_map (atomics); followed by one uint count per object (package instance).
+struct PhotonCounters {
+  uint records;    // records written (<= capacity)
+  uint requested;  // records wanted (> records: the capacity overflowed)
+  uint specularPixels;
+  uint _pad0;
+};
+CAUSTICS_ASSERT_SIZE(PhotonCounters, 16);
+
+// Host-written before caustic_trace (and photon_sort) of each frame.
+struct PhotonFrame {
+  uint sphereCount;  // 0: no sphere test at all (empty map: nothing was built)
+  uint objects;
+  uint width;
+  uint capacity;      // records
+  float pixelSpread;  // camera pixel angle alpha = 2 tan(fovY / 2) / height (radians)
+  float radiusScale;  // k of the radius rule
+  uint _pad0;
+  uint _pad1;
+};
+CAUSTICS_ASSERT_SIZE(PhotonFrame, 32);
+
+struct PhotonStats {
+  uint sphereHits;   // record deposits (a light segment ended inside a sphere)
+  uint sphereTests;  // sphere traces (one per light hit on a diffuse/mixed surface)
+  uint _pad3;
+  uint invalid;    // NaN/Inf deposits dropped (must stay 0)
+  uint saturated;  // fixed point: saturated adds
+  uint _pad0;
+  uint _pad1;
+  uint _pad2;
+};
+CAUSTICS_ASSERT_SIZE(PhotonStats, 32);
+
+// Payload of photon_map's own closest hit / miss (location 0): the caustic hit plus the surface
+// curvature along the ray cone (for the cone's spread at the next specular event).
+struct PhotonHit {
+  vec3 position;
+  float t;  // < 0: miss
+  vec3 normal;
+  uint material;
+  vec3 geoNormal;
+  uint instance;
+  float curvature;  // mean normal curvature of the hit triangle, for the stored normal (1/m)
+  uint _pad0;
+  uint _pad1;
+  uint _pad2;
+};
+CAUSTICS_ASSERT_SIZE(PhotonHit, 64);
+
+// Payload of the sphere traces (location kPhotonPayloadLocation).
+struct PhotonGather {
+  vec3 phi;  // flux of the light segment
+  uint _pad0;
+  vec3 position;  // the segment's end (the light hit)
+  uint _pad1;
+  vec3 normal;  // light hit's shading normal on the light's side
+  uint _pad2;
+};
+CAUSTICS_ASSERT_SIZE(PhotonGather, 48);
+
+CAUSTICS_SHADER_END
+
+#endif  // CAUSTICS_SHADERS_SHARED_PHOTON_H
