@@ -110,6 +110,8 @@ for k in 4 8 12 16; do
   [ -d "$S/$d" ] || d=atrium  # device_bundle.sh: K = 4 is the shipped atrium
   run "vis_k$k" "$d" atrium "${C[@]}" --max-depth 1
   run "oov_k$k" "$d" atrium "${C[@]}" --max-depth 1 --look-at "$OOV"
+  # Issue 4 §7: the sphere test's cost per light = the slope of (vis - vis_nomixed) caustic ms.
+  run "vis_nomixed_k$k" "$d" atrium "${C[@]}" --max-depth 1 --no-mixed
 done
 run atrium_nocaustics atrium atrium --no-caustics
 run pool_d3 pool pool "${C[@]}" --max-depth 3 --trace-only-baseline
@@ -126,6 +128,17 @@ run mixed_atrium_oov atrium atrium "${C[@]}" --max-depth 3 --look-at "$OOV"
 run mixed_pool_top pool pool "${C[@]}" --max-depth 3 --camera 1
 run mixed_pool_top_nomixed pool pool "${C[@]}" --max-depth 3 --camera 1 --no-mixed
 run mixed_pool pool pool "${C[@]}" --max-depth 3
+# The sphere-test variants (docs/runtime.md, "Mixed caustics"), each run on its own: the second
+# trace per light hit vs the spheres in the scene traversal (candidate list, filtered by the
+# closest hit; photon_candidate_overflows in the JSON), and the second trace without the Morton
+# sort of the sphere slices (the sort's cost in photon_spheres, its effect in caustic_trace).
+run mixed_atrium_second_trace atrium atrium "${C[@]}" --max-depth 3 --photon-test second-trace
+run mixed_atrium_same_traversal atrium atrium "${C[@]}" --max-depth 3 --photon-test same-traversal
+run mixed_pool_top_second_trace pool pool "${C[@]}" --max-depth 3 --camera 1 --photon-test second-trace
+run mixed_pool_top_same_traversal pool pool "${C[@]}" --max-depth 3 --camera 1 \
+  --photon-test same-traversal
+run mixed_atrium_nosort atrium atrium "${C[@]}" --max-depth 3 --photon-test second-trace \
+  --no-photon-sort
 # ---- end of issue 4 §7
 
 # Collect: results.json, summary.md, the per-run files and images (the device tool brings back at

@@ -142,7 +142,7 @@ def main(argv):
     # Per-light cost.
     sweep = {}
     for name, t in by.items():
-        for kind in ("vis", "oov"):
+        for kind in ("vis", "oov", "vis_nomixed"):
             if name.startswith(kind + "_k"):
                 sweep.setdefault(kind, {})[int(name[len(kind) + 2:])] = t
     if sweep:
@@ -182,6 +182,34 @@ def main(argv):
         w("")
         w(f"The paper: {PAPER}.")
         w("")
+        nm = sweep.get("vis_nomixed", {})
+        both = sorted(k for k in nm if k in sweep.get("vis", {}))
+        if both:
+            # Issue 4 §7: the photon-sphere test's cost per light (mixed on minus --no-mixed).
+            w("### Mixed caustics: the sphere test's cost per light (depth 1, camera 0)")
+            w("")
+            w("caustic_trace ms with mixed caustics on minus the same run with `--no-mixed` "
+              "(the second trace against the photon spheres at every deposit), and the photon "
+              "passes' own ms:")
+            w("")
+            w("| K | lights traced | photon records | photon_map ms | photon_spheres ms | "
+              "caustic_trace ms (mixed) | caustic_trace ms (--no-mixed) | sphere test ms |")
+            w("|---:|---:|---:|---:|---:|---:|---:|---:|")
+            extra = []
+            for k in both:
+                v, n = sweep["vis"][k], nm[k]
+                pv, pn = v.get("passes", {}), n.get("passes", {})
+                d = pv.get("caustic_trace", 0.0) - pn.get("caustic_trace", 0.0)
+                extra.append(d)
+                w(f"| {k} | {fmt(v.get('lights_traced'), 0)} | "
+                  f"{fmt(v.get('photon_records'), 0)} | {fmt(pv.get('photon_map'))} | "
+                  f"{fmt(pv.get('photon_spheres'))} | {fmt(pv.get('caustic_trace'))} | "
+                  f"{fmt(pn.get('caustic_trace'))} | {fmt(d)} |")
+            f = fit(both, extra)
+            if f:
+                w("")
+                w(f"Sphere-test ms = {f[0]:.3f} + {f[1]:.3f} K (R² {f[2]:.3f}, {len(both)} points).")
+            w("")
 
     w("## Commands")
     w("")

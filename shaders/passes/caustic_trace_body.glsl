@@ -8,7 +8,9 @@
 // surface), the accumulation buffer (binding 10), stats (binding 11, CausticStats); push constants
 // CausticPush. Defines: CAUSTICS_FIXED_POINT (0/1), set by the entry point.
 // Mixed caustics: set 1 (passes/photon_set.glsl), hit group 1 (photon_sphere.rint + .rahit) and
-// miss 1 test the photon spheres at every diffuse deposit (passes/photon_gather.glsl).
+// miss 1 test the photon spheres at every diffuse deposit (passes/photon_gather.glsl); in the
+// same-traversal variant tracePath's segments trace the scene+spheres TLAS (set 1, binding 13)
+// and hit group 2 (photon_sphere.rint + photon_sphere_collect.rahit) collects the candidates.
 
 #include "shared/scene_types.h"
 #include "shared/optics.h"
@@ -75,6 +77,8 @@ vec3 offsetOrigin(vec3 p, vec3 ng, vec3 dir) {
   return p + (dot(dir, ng) >= 0.0 ? ng : -ng) * scale;
 }
 
+#include "common/specular_event.glsl"
+
 // albedo: the surface's textured base colour (CausticHit::baseColor), used for every baseColor
 // term of the glTF material below.
 void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 albedo, vec3 d, vec3 phi) {
@@ -101,54 +105,15 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 albedo, vec3 d, vec3 ph
     }
     if (m.materialClass == kMaterialDiffuse || events >= pc.maxDepth) break;
 
-    // 2. a specular event: the micro normal (GGX VNDF for rough-but-specular lobes), then
-    //    reflect or refract chosen by Fresnel.
-    vec3 mn = nf;
-    if (m.roughness > 1e-3 && m.roughness <= pc.specularRoughness) {
-      Basis b = makeBasis(nf);
-      vec3 ve = toLocal(b, -d);
-      if (ve.z > 0.0) mn = toWorld(b, sampleGgxVndf(ve, m.roughness * m.roughness, rnd(), rnd()));
-    }
-    float cosI = dot(-d, mn);
-    if (cosI <= 0.0) break;
-    if (m.transmission > 0.5 && m.metallic < 0.5) {
-      // Dielectric interface: reflect with probability F (exact Fresnel), refract otherwise;
-      // the Fresnel weight cancels against its probability. Entering/leaving by the geometric
-      // normal (closed glass, outward oriented).
-      float eta = front ? 1.0 / m.ior : m.ior;
-      float fr = fresnelDielectric(cosI, eta);
-      vec3 t = refractDirection(d, mn, eta);
-      if (rnd() < fr || t == vec3(0.0)) {
-        d = reflectDirection(d, mn);
-      } else {
-        d = normalize(t);
-        phi *= albedo;  // glTF: transmitted light is tinted by the base colour
-        medium = front ? mat : kNoMedium;
-      }
-    } else if (m.metallic >= 0.5) {
-      phi *= fresnelSchlick(albedo, cosI);  // conductor: always reflects
-      d = reflectDirection(d, mn);
-    } else {
-      // Specular layer of a dielectric (the rest is diffuse/absorbed): reflect with probability
-      // max(F), weight F / max(F).
-      vec3 fr = fresnelSchlick(f0, cosI);
-      float p = maxComponent(fr);
-      if (rnd() >= p) break;
-      phi *= fr / p;
-      d = reflectDirection(d, mn);
-    }
-    if (dot(d, d) < 0.5) break;
-    // Russian roulette after the first bounce (an absorption event, method.md).
-    if (events >= 1u) {
-      float q = min(1.0, maxComponent(phi) / max(maxComponent(phi0), 1e-30));
-      if (rnd() >= q) break;
-      phi /= q;
-    }
+    // 2. a specular event (common/specular_event.glsl): the light path's weight is its flux phi.
+    float eta;
+    if (specularEvent(m, mat, albedo, f0, nf, front, pc.specularRoughness, events, phi0, d, phi,
+                      medium, eta) == kSpecularAbsorbed)
+      break;
     events++;
 
-    hit.t = -1.0;
-    traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, offsetOrigin(pos, ng, d), 0.0, d,
-                1e30, 0);
+    // The scene, or scene + photon spheres in one traversal (photon_gather.glsl).
+    traceLightSegment(offsetOrigin(pos, ng, d), d);
     atomicAdd(stats.raysTraced, 1u);
     if (hit.t < 0.0) break;
     // Beer-Lambert inside glass: glTF volume, sigma = -ln(attenuationColor) / attenuationDistance.
@@ -178,49 +143,23 @@ vec3 texelFlux(GpuLightView v, GpuLight light, vec2 ndc, vec2 size, vec3 dir, fl
   return phi;
 }
 
-void main() {
-  uvec3 id = gl_LaunchIDEXT;
-  uint view = layerViews[id.z];
-  if (view == kCausticNoView) return;
-  GpuLightView v = lightViews[view];
-  if (v.rayBudget == 0u) return;
-  ivec3 texel = ivec3(id);
-  // The visibility map is the ray density: texels without a specular surface get no rays.
-  if (imageLoad(mapPosition, texel).w == 0.0 || imageLoad(mapMaterial, texel).x == 0u) return;
-  GpuLight light = lights[v.light];
-  vec2 ndc = texelNdc(id.xy, pc.resolution);
-  vec2 texelNdcSize = vec2(2.0 / float(pc.resolution));
-  vec2 size = abs(texelNdcSize / vec2(v.proj[0][0], v.proj[1][1]));
+#include "passes/caustic_texel_rays.glsl"
 
-  // Fractional rays per texel: ray k < floor(N) always runs, ray floor(N) runs for a stratified
-  // fraction fract(N) of the texels (a golden-ratio sequence over the texel index, offset per
-  // frame and seed); every ray carries Phi / N, so the expected sum is Phi.
-  float nRays = max(pc.raysPerTexel, 0.0);
-  uint whole = uint(floor(nRays));
-  float frac = nRays - float(whole);
-  uint texelIndex = (id.z * pc.resolution + id.y) * pc.resolution + id.x;
-  uint stream = pcgHash(pcgHash(pc.seed) ^ (pc.frame * 0x9E3779B9u));
-  uint count = whole + (frac > 0.0 ? 1u : 0u);
-  for (uint k = 0u; k < count; ++k) {
-    if (k == whole) {
-      float u = uintToUnitFloat(texelIndex * 2654435769u + stream);
-      if (u >= frac) break;
-    }
-    rngState = pcgHash(stream ^ pcgHash(texelIndex * 64u + k));
-    // Each ray starts at a uniformly jittered point of its texel, found by tracing the light's
-    // ray through it (the texel centre's stored point would give every ray of a texel the same
-    // path: a regular, aliased pattern that more rays do not refine). The jittered ray counts
-    // only if it lands on a specular instance of this view too.
-    vec2 ndcJ = ndc + (vec2(rnd(), rnd()) - 0.5) * texelNdcSize;
-    vec3 origin, dir;
-    texelRay(v, ndcJ, origin, dir);
-    hit.t = -1.0;
-    traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, origin, 1e-4, dir, 1e30, 0);
-    atomicAdd(stats.raysTraced, 1u);
-    if (hit.t < 0.0 || !viewCoversInstance(view, hit.instance) ||
-        materials[hit.material].materialClass == kMaterialDiffuse)
-      continue;
-    vec3 phi = texelFlux(v, light, ndcJ, size, dir, hit.t) / nRays;
-    tracePath(hit.position, hit.normal, hit.geoNormal, hit.material, hit.baseColor, dir, phi);
-  }
+// The first segment of one ray of a texel (passes/caustic_texel_rays.glsl): it counts only if it
+// lands on a specular instance of this view too; then the light path goes on from its hit.
+void traceTexelRay(TexelRays t, vec2 ndc, vec3 origin, vec3 dir) {
+  hit.t = -1.0;
+  traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, origin, 1e-4, dir, 1e30, 0);
+  atomicAdd(stats.raysTraced, 1u);
+  if (hit.t < 0.0 || !viewCoversInstance(t.view, hit.instance) ||
+      materials[hit.material].materialClass == kMaterialDiffuse)
+    return;
+  vec3 phi = texelFlux(t.v, lights[t.v.light], ndc, t.size, dir, hit.t) / t.nRays;
+  tracePath(hit.position, hit.normal, hit.geoNormal, hit.material, hit.baseColor, dir, phi);
+}
+
+void main() {
+  uint rays = traceTexelRays(gl_LaunchIDEXT);
+  // The trace-only baseline's check: its rays must equal these (trace_only_test.cpp).
+  if (rays > 0u) atomicAdd(stats.firstSegmentRays, rays);
 }

@@ -1,5 +1,6 @@
 #version 460
-// G-buffer vertex shader: pulls vertices from the scene's storage buffers (no vertex input).
+// G-buffer vertex shader: pulls vertices from the scene's storage buffers (no vertex input;
+// common/vertex_pull.glsl).
 // Host: set 0 = scene (shared/render_passes.h), push constants GbufferPush {instance, geometry};
 // vkCmdDraw(geometry.indexCount).
 #extension GL_GOOGLE_include_directive : require
@@ -7,6 +8,7 @@
 #include "shared/scene_types.h"
 #include "shared/render_passes.h"
 #include "common/scene.glsl"
+#include "common/vertex_pull.glsl"
 
 layout(push_constant, scalar) uniform Push { GbufferPush pc; };
 
@@ -15,12 +17,9 @@ layout(location = 1) out vec3 outNormal;
 layout(location = 2) out vec2 outUv;
 
 void main() {
-  GpuGeometry g = geometries[pc.geometry];
-  GpuVertex v = vertices[g.firstVertex + indices[g.firstIndex + uint(gl_VertexIndex)]];
-  GpuInstance inst = instances[pc.instance];
-  vec4 world = inst.objectToWorld * vec4(v.position, 1.0);
-  outWorldPos = world.xyz;
-  outNormal = mat3(inst.normalToWorld) * v.normal;
-  outUv = vec2(v.u, v.v);
-  gl_Position = camera.viewProj * world;
+  WorldVertex v = pullVertex(pc.instance, pc.geometry, uint(gl_VertexIndex));
+  outWorldPos = v.position.xyz;
+  outNormal = v.normal;
+  outUv = v.uv;
+  gl_Position = camera.viewProj * v.position;
 }

@@ -44,6 +44,8 @@ vec3 offsetOrigin(vec3 p, vec3 ng, vec3 dir) {
   return p + (dot(dir, ng) >= 0.0 ? ng : -ng) * scale;
 }
 
+#include "common/specular_event.glsl"
+
 // Screen-space curvature at a G-buffer pixel: dot(dn, dp) / |dp|^2 toward the 4 neighbours of the
 // same material (1/R on a sphere of radius R with normals facing the camera; 0 on a plane).
 float screenCurvature(ivec2 pixel, vec3 p, vec3 n, float matId) {
@@ -102,6 +104,9 @@ void main() {
   vec3 n = normalize(gn.xyz);  // faces the camera
   vec3 ng = n;                 // the camera (in air) enters the primary surface from outside
   uint mat = uint(gn.w + 0.5);
+  // Base colour: the hits' textured one (photon_map.rchit); at the G-buffer point the factor (set 1
+  // binds no albedo image; only the first event's tint and conductor Fresnel use it).
+  vec3 albedo = materials[mat].baseColor.rgb;
   uint instance = 0u;
   vec3 d = normalize(pos - camera.position);
   float pathLength = length(pos - camera.position);
@@ -121,11 +126,11 @@ void main() {
     vec3 nf = side * n;  // shading normal on the incoming side
     float kappa = side * curvature;
     float cosIn = max(dot(-d, nf), 0.0);
-    vec3 f0 = mix(vec3(0.04) * m.specularColor * m.specularFactor, m.baseColor.rgb, m.metallic);
+    vec3 f0 = mix(vec3(0.04) * m.specularColor * m.specularFactor, albedo, m.metallic);
     // 1. a diffuse (or mixed) surface from the second on: a record. Its pixel radiance from a
     //    light segment of flux Phi ending in the sphere: T (n_r/n_s)^2 (rho/pi) Phi / (pi r^2).
     if (!first && m.materialClass != kMaterialSpecular) {
-      vec3 rho = m.baseColor.rgb;
+      vec3 rho = albedo;
       if (m.materialClass == kMaterialMixed)
         rho *= (1.0 - m.metallic) * (1.0 - m.transmission) *
                (vec3(1.0) - fresnelSchlick(f0, cosIn));
@@ -137,46 +142,17 @@ void main() {
     }
     if (m.materialClass == kMaterialDiffuse || events >= pc.maxDepth) break;
 
-    // 2. a specular event, as a light ray would take it (caustic_trace_body.glsl's tracePath).
-    vec3 mn = nf;
-    if (m.roughness > 1e-3 && m.roughness <= pc.specularRoughness) {
-      Basis b = makeBasis(nf);
-      vec3 ve = toLocal(b, -d);
-      if (ve.z > 0.0) mn = toWorld(b, sampleGgxVndf(ve, m.roughness * m.roughness, rnd(), rnd()));
-    }
-    float cosI = dot(-d, mn);
-    if (cosI <= 0.0) break;
-    if (m.transmission > 0.5 && m.metallic < 0.5) {
-      float eta = front ? 1.0 / m.ior : m.ior;
-      float fr = fresnelDielectric(cosI, eta);
-      vec3 t = refractDirection(d, mn, eta);
-      if (rnd() < fr || t == vec3(0.0)) {
-        d = reflectDirection(d, mn);
-        spread += 2.0 * kappa * width;
-      } else {
-        d = normalize(t);
-        T *= m.baseColor.rgb;
-        medium = front ? mat : kNoMedium;
-        spread = eta * spread + (eta - 1.0) * kappa * width;
-      }
-    } else if (m.metallic >= 0.5) {
-      T *= fresnelSchlick(m.baseColor.rgb, cosI);
-      d = reflectDirection(d, mn);
+    // 2. a specular event, as a light ray would take it (common/specular_event.glsl, shared with
+    //    caustic_trace_body.glsl's tracePath); the weight is the camera path's throughput T. The
+    //    ray cone (camera paths only) follows the lobe taken.
+    float eta;
+    uint lobe = specularEvent(m, mat, albedo, f0, nf, front, pc.specularRoughness, events, T0, d, T,
+                              medium, eta);
+    if (lobe == kSpecularAbsorbed) break;
+    if (lobe == kSpecularRefracted)
+      spread = eta * spread + (eta - 1.0) * kappa * width;
+    else
       spread += 2.0 * kappa * width;
-    } else {
-      vec3 fr = fresnelSchlick(f0, cosI);
-      float p = maxComponent(fr);
-      if (rnd() >= p) break;
-      T *= fr / p;
-      d = reflectDirection(d, mn);
-      spread += 2.0 * kappa * width;
-    }
-    if (dot(d, d) < 0.5) break;
-    if (events >= 1u) {
-      float q = min(1.0, maxComponent(T) / max(maxComponent(T0), 1e-30));
-      if (rnd() >= q) break;
-      T /= q;
-    }
     events++;
 
     hit.t = -1.0;
@@ -192,6 +168,7 @@ void main() {
     n = hit.normal;
     ng = hit.geoNormal;
     mat = hit.material;
+    albedo = hit.baseColor;
     instance = hit.instance;
     curvature = hit.curvature;
     first = false;

@@ -14,6 +14,9 @@ layout(set = 1, binding = 3, scalar) buffer PhotonSlots { uint photonSlots[]; };
 layout(set = 1, binding = 5, scalar) buffer PhotonSlices { uint photonSlices[]; };
 layout(set = 1, binding = 6, scalar) readonly buffer PhotonFrameBlock { PhotonFrame photonFrame; };
 layout(set = 1, binding = 12, scalar) buffer PhotonStatsBlock { PhotonStats photonStats; };
+// Same-traversal variant (partially bound / placeholder-sized unless selected).
+layout(set = 1, binding = 13) uniform accelerationStructureEXT photonSceneTlas;
+layout(set = 1, binding = 14, scalar) buffer PhotonCandidates { uvec2 photonCandidates[]; };
 
 #ifdef PHOTON_SET_GBUFFER
 layout(set = 1, binding = 8, scalar) readonly buffer PhotonCamera { GpuCamera camera; };

@@ -59,7 +59,9 @@ struct CausticStats {
   // caustic_trace_only (the trace-only baseline, run after caustic_trace in the same frame): its
   // rays, which are caustic_trace's first segments (shaders/passes/caustic_trace_only.rgen.glsl).
   uint traceOnlyRays;
-  uint _pad0;
+  // caustic_trace's first-segment rays (passes/caustic_texel_rays.glsl), which traceOnlyRays
+  // must equal.
+  uint firstSegmentRays;
   uint _pad1;
   uint _pad2;
 };
@@ -103,7 +105,9 @@ struct CausticHit {
   vec3 geoNormal;  // world geometric normal, unit, cross(v1 - v0, v2 - v0) order
   uint instance;   // custom index (GpuInstance)
   vec3 baseColor;  // base colour factor times the base-colour texture at the hit (linear)
-  uint _pad0;
+  // Mixed caustics, same-traversal variant: photon-sphere candidates the trace collected
+  // (photon_sphere_collect.rahit; the scene's closest hit and miss leave it alone).
+  uint photonCandidates;
 };
 CAUSTICS_ASSERT_SIZE(CausticHit, 64);
 

@@ -29,10 +29,35 @@ CAUSTICS_CONST(uint, kPhotonBindingPosition, 9u);   // gbuffer.position (rgba32f
 CAUSTICS_CONST(uint, kPhotonBindingNormal, 10u);    // gbuffer.normal (rgba16f)
 CAUSTICS_CONST(uint, kPhotonBindingMaterial, 11u);  // gbuffer.material (rgba16f)
 CAUSTICS_CONST(uint, kPhotonBindingStats, 12u);     // PhotonStats
+// Same-traversal variant: the scene instances plus the photon-sphere BLASes in one TLAS (partially
+// bound: only when the frame has records), the per-ray candidate lists (uvec2 (slot, t bits) x
+// kPhotonMaxCandidates per caustic_trace launch index).
+CAUSTICS_CONST(uint, kPhotonBindingSceneTlas, 13u);
+CAUSTICS_CONST(uint, kPhotonBindingCandidates, 14u);
+CAUSTICS_CONST(uint, kPhotonBindingKeys, 15u);  // uint per AABB slot: Morton key (photon_sort)
 
 // Hit groups / miss shaders of the caustic_trace pipeline (group 0 / miss 0: scene triangles).
 CAUSTICS_CONST(uint, kPhotonHitGroupDeposit, 1u);  // rint + rahit: deposits (second trace)
 CAUSTICS_CONST(uint, kPhotonMissIndex, 1u);        // photon_sphere.rmiss: no-op
+// Same traversal: the sphere instances of the scene+spheres TLAS select hit group 2 (rint +
+// photon_sphere_collect.rahit: appends (slot, t) to the ray's candidate list) through their
+// instance SBT offset; the scene instances keep offset 0 (caustic.rchit, unchanged).
+CAUSTICS_CONST(uint, kPhotonHitGroupCollect, 2u);
+// Instance masks in that TLAS: the scene's instances keep the package's bits (formats
+// InstanceMask, bits 0-1), the sphere BLASes get bit 7; a scene-only trace culls with 0x7F.
+CAUSTICS_CONST(uint, kPhotonSphereMask, 0x80u);
+CAUSTICS_CONST(uint, kPhotonSceneOnlyMask, 0x7Fu);
+// Bound of a ray's candidate list; more spheres than this on one segment are dropped (counted:
+// PhotonStats::candidateOverflows / candidatesDropped).
+CAUSTICS_CONST(uint, kPhotonMaxCandidates, 16u);
+// PhotonFrame::photonTest: how caustic_trace tests the spheres (FrameSettings::photonTest).
+CAUSTICS_CONST(uint, kPhotonTestSecondTrace, 0u);
+CAUSTICS_CONST(uint, kPhotonTestSameTraversal, 1u);
+// photon_sort.comp modes (PhotonSortPush::mode).
+CAUSTICS_CONST(uint, kPhotonSortScatter, 0u);  // records -> slots, keys, AABBs
+CAUSTICS_CONST(uint, kPhotonSortStep, 1u);     // one bitonic compare-exchange step per slice
+CAUSTICS_CONST(uint, kPhotonSortAabbs, 2u);    // sorted slots -> AABBs
+CAUSTICS_CONST(uint, kPhotonSortLocal, 3u);    // the steps with j < 128 in shared memory
 CAUSTICS_CONST(uint, kPhotonPayloadLocation, 1u);
 // A light hit gathers a record only when their normals agree (same surface side; rejects spheres
 // reaching around corners onto another surface).
@@ -70,22 +95,33 @@ struct PhotonFrame {
   uint capacity;      // records
   float pixelSpread;  // camera pixel angle alpha = 2 tan(fovY / 2) / height (radians)
   float radiusScale;  // k of the radius rule
-  uint _pad0;
+  uint photonTest;    // kPhotonTestSecondTrace / kPhotonTestSameTraversal
   uint _pad1;
 };
 CAUSTICS_ASSERT_SIZE(PhotonFrame, 32);
 
 struct PhotonStats {
-  uint sphereHits;   // record deposits (a light segment ended inside a sphere)
-  uint sphereTests;  // sphere traces (one per light hit on a diffuse/mixed surface)
-  uint _pad3;
-  uint invalid;    // NaN/Inf deposits dropped (must stay 0)
-  uint saturated;  // fixed point: saturated adds
-  uint _pad0;
-  uint _pad1;
+  uint sphereHits;          // record deposits (a light segment ended inside a sphere)
+  uint sphereTests;         // sphere tests (one per light hit on a diffuse/mixed surface)
+  uint candidateOverflows;  // same traversal: segments whose candidate list overflowed
+  uint invalid;             // NaN/Inf deposits dropped (must stay 0)
+  uint saturated;           // fixed point: saturated adds
+  uint candidatesDropped;   // same traversal: candidates past kPhotonMaxCandidates
+  uint candidates;          // same traversal: candidates collected (t <= closest hit or not)
   uint _pad2;
 };
 CAUSTICS_ASSERT_SIZE(PhotonStats, 32);
+
+// Push constants of photon_sort.comp (its own pipeline layout: set 0 + set 1 + this range).
+struct PhotonSortPush {
+  uint mode;         // kPhotonSort*
+  uint k;            // bitonic: size of the sequences being merged (power of two)
+  uint j;            // bitonic: compare distance
+  uint slots;        // kPhotonSortAabbs: slots to visit
+  vec4 boundsMin;    // Morton keys: the scene's bounds (xyz), quantized to 10 bits per axis
+  vec4 boundsScale;  // xyz = 1023 / extent
+};
+CAUSTICS_ASSERT_SIZE(PhotonSortPush, 48);
 
 // Payload of photon_map's own closest hit / miss (location 0): the caustic hit plus the surface
 // curvature along the ray cone (for the cone's spread at the next specular event).
@@ -96,10 +132,8 @@ struct PhotonHit {
   uint material;
   vec3 geoNormal;
   uint instance;
+  vec3 baseColor;   // base colour factor times the base-colour texture at the hit (linear)
   float curvature;  // mean normal curvature of the hit triangle, for the stored normal (1/m)
-  uint _pad0;
-  uint _pad1;
-  uint _pad2;
 };
 CAUSTICS_ASSERT_SIZE(PhotonHit, 64);
 

@@ -43,8 +43,10 @@ struct Options {
   uint32_t maxDepth = 3;
   uint32_t mapRes = 0;
   bool noCaustics = false;
-  bool noMixed = false;            // mixed caustics (photon spheres) off
-  float photonRadiusScale = 1.0f;  // k of the sphere-radius rule (docs/runtime.md)
+  bool noMixed = false;                     // mixed caustics (photon spheres) off
+  float photonRadiusScale = 1.0f;           // k of the sphere-radius rule (docs/runtime.md)
+  std::string photonTest = "second-trace";  // the faster variant on lavapipe (docs/runtime.md)
+  bool noPhotonSort = false;
   uint32_t seed = 0;
   bool deterministic = false;
   int device = -1;
@@ -194,6 +196,9 @@ int run(const Options& o) {
   settings.caustics = !o.noCaustics;
   settings.mixedCaustics = !o.noMixed;
   settings.photonRadiusScale = o.photonRadiusScale;
+  settings.photonTest = o.photonTest == "same-traversal" ? passes::PhotonTest::SameTraversal
+                                                         : passes::PhotonTest::SecondTrace;
+  settings.photonSort = !o.noPhotonSort;
   settings.seed = o.seed;
   settings.deterministic = o.deterministic;
   settings.traceOnlyBaseline = o.traceOnlyBaseline;
@@ -279,6 +284,9 @@ int run(const Options& o) {
       if (o.traceOnlyBaseline) {
         j["trace_only_rays"] = stats.count("trace_only_rays") ? stats["trace_only_rays"] : 0.0;
         j["trace_only_rays_per_frame"] = statsPerFrame["trace_only_rays"];
+        // caustic_trace's first segments, which the baseline's rays must equal.
+        j["first_segment_rays"] =
+            stats.count("first_segment_rays") ? stats["first_segment_rays"] : 0.0;
       }
       // The caustic layer's mean radiance (all pixels, RGB, averaged frames): ~0 where the camera
       // sees none of the caustics.
@@ -290,6 +298,10 @@ int run(const Options& o) {
       // Mixed caustics: inverse-photon-map records per frame (mean over the measured frames).
       j["photon_records"] =
           stats.count("photon_records") ? stats["photon_records"] / o.frames : 0.0;
+      // The sphere-test variant and its list overflows (same traversal; summed over frames).
+      j["photon_test"] = o.noMixed ? "none" : o.photonTest;
+      j["photon_candidate_overflows"] =
+          stats.count("photon_candidate_overflows") ? stats["photon_candidate_overflows"] : 0.0;
       j["warmup_frames"] = o.warmup;
       j["settings"] = {{"map_res", o.mapRes},
                        {"rays_per_texel", o.raysPerTexel},
@@ -297,6 +309,8 @@ int run(const Options& o) {
                        {"caustics", !o.noCaustics},
                        {"mixed_caustics", !o.noMixed},
                        {"photon_radius_scale", o.photonRadiusScale},
+                       {"photon_test", o.photonTest},
+                       {"photon_sort", !o.noPhotonSort},
                        {"trace_only_baseline", o.traceOnlyBaseline},
                        {"seed", o.seed},
                        {"deterministic", o.deterministic},
@@ -353,6 +367,12 @@ int main(int argc, char** argv) {
   app.add_flag("--no-mixed", o.noMixed, "skip mixed caustics (photon_map, photon spheres)");
   app.add_option("--photon-radius-scale", o.photonRadiusScale,
                  "photon-sphere radius scale k (r = k * pixel cone width / sqrt(pi))");
+  app.add_option("--photon-test", o.photonTest,
+                 "sphere test: second-trace (a trace of the sphere TLAS per light hit) or "
+                 "same-traversal (the spheres in the scene trace)")
+      ->check(CLI::IsMember({"second-trace", "same-traversal"}));
+  app.add_flag("--no-photon-sort", o.noPhotonSort,
+               "build the sphere BLASes in scatter order (no Morton sort)");
   app.add_option("--seed", o.seed, "random seed (same seed: identical image with --deterministic)");
   app.add_flag("--deterministic", o.deterministic,
                "fixed-point caustic accumulation: bit-identical output for a seed");

@@ -74,8 +74,14 @@ void CausticTracePass::execute(FrameContext& ctx) {
     ctx.cmd.fillBuffer(*b, 0);
     ctx.cmd.transition(*b, vk::state::kRayTracingReadWrite);
   }
+  bool dispatched = false;
   for (CausticState::MapArray& a : m_state->arrays()) {
     if (!a.anyBudget) continue;  // zero ray budget: dispatch nothing
+    // The same-traversal candidate lists are per launch index, shared by the arrays' dispatches.
+    if (dispatched) {
+      ctx.cmd.memoryBarrier(vk::state::kRayTracingReadWrite, vk::state::kRayTracingReadWrite);
+    }
+    dispatched = true;
     ctx.cmd.bindPipeline(m_state->tracePipeline.pipeline());
     ctx.cmd.bindDescriptorSet(m_state->tracePipeline.pipeline(), 0, a.set);
     ctx.cmd.bindDescriptorSet(m_state->tracePipeline.pipeline(), shader::kPhotonSet,
@@ -97,6 +103,7 @@ std::map<std::string, double> CausticTracePass::stats() const {
     std::memcpy(&s, bytes.data(), sizeof(s));
   }
   out["rays_traced"] = s.raysTraced;
+  out["first_segment_rays"] = s.firstSegmentRays;  // = caustic_trace_only's rays
   out["deposits"] = s.deposits;
   out["saturated"] = s.saturated;
   out["invalid"] = s.invalid;

@@ -227,6 +227,9 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
   const auto sphereHit = vk::ShaderModule::fromFile(
       device, dir / (m_fixedPoint ? "photon_sphere_fixed.rahit.spv" : "photon_sphere.rahit.spv"));
   const auto sphereMiss = vk::ShaderModule::fromFile(device, dir / "photon_sphere.rmiss.spv");
+  // Hit group 2: the same spheres in the scene's own traversal (same-traversal variant).
+  const auto sphereCollect =
+      vk::ShaderModule::fromFile(device, dir / "photon_sphere_collect.rahit.spv");
   {
     rt::RtPipelineBuilder b;
     b.addRaygen(traceGen);
@@ -234,6 +237,7 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
     b.addTriangleHitGroup(&chit);
     b.addMiss(sphereMiss);
     b.addProceduralHitGroup(sphereInt, nullptr, &sphereHit);
+    b.addProceduralHitGroup(sphereInt, nullptr, &sphereCollect);
     b.setMaxRecursionDepth(1);
     tracePipeline = b.build(device, m_layout, "caustic_trace");
     traceSbt = rt::ShaderBindingTable(device, tracePipeline,

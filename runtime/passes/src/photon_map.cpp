@@ -60,7 +60,12 @@ vk::DescriptorSetLayout makePhotonSetLayout(const vk::Device& device) {
        binding(shader::kPhotonBindingPosition, kImg, "gbuffer position", true),
        binding(shader::kPhotonBindingNormal, kImg, "gbuffer normal", true),
        binding(shader::kPhotonBindingMaterial, kImg, "gbuffer material", true),
-       binding(shader::kPhotonBindingStats, kBuf, "photon stats")},
+       binding(shader::kPhotonBindingStats, kBuf, "photon stats"),
+       // Same traversal (absent / placeholder-sized unless FrameSettings::photonTest selects it).
+       binding(shader::kPhotonBindingSceneTlas, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR,
+               "photon scene tlas", true),
+       binding(shader::kPhotonBindingCandidates, kBuf, "photon candidates"),
+       binding(shader::kPhotonBindingKeys, kBuf, "photon keys")},
       "photon spheres");
 }
 
@@ -120,13 +125,28 @@ void PhotonState::setScene(scene::GpuScene& scene, FrameResources& resources,
   m_stats =
       makeBuffer(device, sizeof(shader::PhotonStats), kStorage | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                  vk::MemoryUsage::GpuOnly, kPhotonStats);
-  m_slices = makeBuffer(device, 4 * VkDeviceSize(m_objects), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+  // Offsets, then capacities (photon_sort.comp's bitonic steps).
+  m_slices = makeBuffer(device, 8 * VkDeviceSize(m_objects), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                         vk::MemoryUsage::Dynamic, "photon slices");
+  // Same traversal: kPhotonMaxCandidates (slot, t) per caustic_trace launch index, reused by
+  // every texture array's dispatch (caustic_trace orders them with a barrier).
+  m_sameTraversal = settings.photonTest == PhotonTest::SameTraversal;
+  VkDeviceSize launches = 1;
+  if (m_sameTraversal) {
+    for (const CausticState::MapArray& a : m_caustics->arrays()) {
+      launches = std::max<VkDeviceSize>(
+          launches, VkDeviceSize(a.resolution) * a.resolution * std::max<uint32_t>(a.layers, 1));
+    }
+  }
+  m_candidates =
+      makeBuffer(device, launches * shader::kPhotonMaxCandidates * 8,
+                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryUsage::GpuOnly, "photon candidates");
   m_frame = makeBuffer(device, sizeof(shader::PhotonFrame), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                        vk::MemoryUsage::Dynamic, "photon frame");
   m_layout = PhotonSliceLayout{};
   m_blases.reset();
   m_tlas.reset();
+  m_sceneTlas.reset();
   m_blasObjects.clear();
   createStructures();  // placeholder slot buffers so every binding is valid
   writeFrame(0);
@@ -147,7 +167,13 @@ void PhotonState::setScene(scene::GpuScene& scene, FrameResources& resources,
   m_mapSbt = rt::ShaderBindingTable(device, m_mapPipeline,
                                     rt::SbtRecords::onePerGroup(m_mapPipeline), "photon_map");
   const auto sort = vk::ShaderModule::fromFile(device, dir / "photon_sort.comp.spv");
-  m_sortPipeline = vk::createComputePipeline(device, m_caustics->layout(), sort, "photon_sort");
+  {
+    const VkDescriptorSetLayout setHandles[] = {m_caustics->setLayout().handle(),
+                                                m_caustics->photonSetLayout().handle()};
+    const VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(shader::PhotonSortPush)};
+    m_sortLayout = vk::PipelineLayout(device, setHandles, std::span(&range, 1), "photon_sort");
+  }
+  m_sortPipeline = vk::createComputePipeline(device, m_sortLayout, sort, "photon_sort");
 
   const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {
       {&m_caustics->photonSetLayout(), 1}};
@@ -173,6 +199,7 @@ void PhotonState::setScene(scene::GpuScene& scene, FrameResources& resources,
 void PhotonState::writeSet() {
   vk::DescriptorWriter w(m_caustics->photonSetLayout());
   if (m_tlas) w.accelerationStructure(shader::kPhotonBindingTlas, m_tlas->tlas());
+  if (m_sceneTlas) w.accelerationStructure(shader::kPhotonBindingSceneTlas, m_sceneTlas->tlas());
   w.buffer(shader::kPhotonBindingRecords, m_records)
       .buffer(shader::kPhotonBindingCounters, m_counters)
       .buffer(shader::kPhotonBindingSlots, m_slots)
@@ -180,7 +207,9 @@ void PhotonState::writeSet() {
       .buffer(shader::kPhotonBindingSlices, m_slices)
       .buffer(shader::kPhotonBindingFrame, m_frame)
       .buffer(shader::kPhotonBindingMixed, m_caustics->mixed())
-      .buffer(shader::kPhotonBindingStats, m_stats);
+      .buffer(shader::kPhotonBindingStats, m_stats)
+      .buffer(shader::kPhotonBindingCandidates, m_candidates)
+      .buffer(shader::kPhotonBindingKeys, m_keys);
   if (m_hasGbuffer) {
     w.buffer(shader::kPhotonBindingCamera, *m_camera)
         .image(shader::kPhotonBindingPosition, *m_position, VK_IMAGE_LAYOUT_GENERAL)
@@ -199,8 +228,11 @@ void PhotonState::createStructures() {
                        kStorage | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT |
                            VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR,
                        vk::MemoryUsage::GpuOnly, kPhotonAabbs);
+  m_keys = makeBuffer(device, 4 * VkDeviceSize(slots), kStorage, vk::MemoryUsage::GpuOnly,
+                      "photon keys");
   m_blases.reset();
   m_tlas.reset();
+  m_sceneTlas.reset();
   m_blasObjects.clear();
   if (m_layout.totalSlots == 0) return;
   // One BLAS of procedural AABBs per object (the paper's grouping), sized for the object's slice
@@ -229,6 +261,27 @@ void PhotonState::createStructures() {
                                          m_layout.offsets[m_blasObjects[i]], 0xFF, 0));
   }
   m_tlas->finalize();
+  if (!m_sameTraversal) return;
+  // Same traversal: the scene's instances as GpuScene builds them (custom index = instance, SBT
+  // offset 0: caustic.rchit, the package's masks) plus the sphere BLASes (mask bit 7, SBT offset
+  // kPhotonHitGroupCollect).
+  const formats::Package& pkg = m_scene->package();
+  std::vector<VkDeviceAddress> meshes(pkg.meshes.size());
+  for (uint32_t m = 0; m < meshes.size(); ++m)
+    meshes[m] = m_scene->blas(m).address();
+  std::vector<formats::AsInstanceRecord> records = pkg.asInstances;
+  for (size_t i = 0; i < records.size(); ++i) {
+    records[i].instanceCustomIndex = static_cast<uint32_t>(i);
+    records[i].instanceShaderBindingTableRecordOffset = 0;
+  }
+  m_sceneTlas.emplace(device, "photon scene + spheres");
+  m_sceneTlas->setInstances(records, meshes);
+  for (uint32_t i = 0; i < m_blasObjects.size(); ++i) {
+    m_sceneTlas->addInstance(rt::makeInstance(
+        glm::mat4(1.0f), m_blases->address(i), m_layout.offsets[m_blasObjects[i]],
+        static_cast<uint8_t>(shader::kPhotonSphereMask), shader::kPhotonHitGroupCollect));
+  }
+  m_sceneTlas->finalize();
 }
 
 void PhotonState::writeFrame(uint32_t sphereCount) {
@@ -239,10 +292,17 @@ void PhotonState::writeFrame(uint32_t sphereCount) {
   f.capacity = m_capacity;
   f.pixelSpread = m_pixelSpread;
   f.radiusScale = m_settings.photonRadiusScale;
+  f.photonTest =
+      m_sameTraversal ? shader::kPhotonTestSameTraversal : shader::kPhotonTestSecondTrace;
   m_frame.write(&f, sizeof(f));
 }
 
 void PhotonState::cmdMap(FrameContext& ctx) {
+  if ((ctx.settings.photonTest == PhotonTest::SameTraversal) != m_sameTraversal) {
+    throw std::runtime_error(
+        "photon spheres: FrameSettings::photonTest changed after setScene (the candidate buffer "
+        "and the scene+spheres TLAS are made there); call FrameGraph::setScene again");
+  }
   m_settings = ctx.settings;
   m_pixelSpread = photonPixelSpread(ctx.camera.tanHalfFovY, ctx.settings.height);
   writeFrame(0);  // no spheres until the host step found records
@@ -282,7 +342,9 @@ void PhotonState::readCounts() {
     createStructures();
     writeSet();
   }
-  m_slices.write(m_layout.offsets.data(), m_layout.offsets.size() * 4);
+  std::vector<uint32_t> slices = m_layout.offsets;
+  slices.insert(slices.end(), m_layout.capacities.begin(), m_layout.capacities.end());
+  m_slices.write(slices.data(), slices.size() * 4);
   writeFrame(m_recordCount);
 }
 
@@ -295,9 +357,54 @@ void PhotonState::cmdBuildSpheres(FrameContext& ctx) {
   cmd.transition(m_aabbs, vk::state::kComputeReadWrite);
   cmd.transition(m_slots, vk::state::kComputeReadWrite);
   cmd.transition(m_records, vk::state::kComputeRead);
+  // Unused slots sort last (keys of valid records have 30 bits).
+  cmd.transition(m_keys, vk::state::kTransferDst);
+  cmd.fillBuffer(m_keys, 0xFFFFFFFFu);
+  cmd.transition(m_keys, vk::state::kComputeReadWrite);
   cmd.bindPipeline(m_sortPipeline);
   cmd.bindDescriptorSet(m_sortPipeline, shader::kPhotonSet, m_set);
+  shader::PhotonSortPush push{};
+  const glm::vec3 lo = m_scene->boundsMin(), hi = m_scene->boundsMax();
+  const glm::vec3 extent = glm::max(hi - lo, glm::vec3(1e-6f));
+  push.boundsMin = glm::vec4(lo, 0.0f);
+  push.boundsScale = glm::vec4(1023.0f / extent, 0.0f);
+  push.mode = shader::kPhotonSortScatter;
+  cmd.pushConstants(m_sortLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
   cmd.dispatch((m_recordCount + 63) / 64);
+  m_sortSteps = 0;
+  if (m_settings.photonSort) {
+    // Bitonic sort of every slice at once (y = object); a slice of capacity c takes part in the
+    // steps with k <= c, exactly its own sort's steps, so every slice with records is sorted
+    // completely. The steps with j < 128 run in shared memory (kPhotonSortLocal): one dispatch
+    // per merge stage instead of up to 7.
+    uint32_t maxCapacity = 0;
+    for (uint32_t o = 0; o < m_counts.size(); ++o) {
+      if (m_counts[o] > 0) maxCapacity = std::max(maxCapacity, m_layout.capacities[o]);
+    }
+    const uint32_t blocks = std::max<uint32_t>(1, maxCapacity / 128);
+    const auto step = [&](uint32_t mode, uint32_t k, uint32_t j, uint32_t groups) {
+      cmd.memoryBarrier(vk::state::kComputeReadWrite, vk::state::kComputeReadWrite);
+      push.mode = mode;
+      push.k = k;
+      push.j = j;
+      cmd.pushConstants(m_sortLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
+      cmd.dispatch(groups, m_objects);
+      ++m_sortSteps;
+    };
+    if (maxCapacity > 1) step(shader::kPhotonSortLocal, 0, 0, blocks);
+    for (uint32_t k = 256; k <= maxCapacity; k *= 2) {
+      for (uint32_t j = k / 2; j >= 128; j /= 2)
+        step(shader::kPhotonSortStep, k, j, (maxCapacity / 2 + 63) / 64);
+      step(shader::kPhotonSortLocal, k, 0, blocks);
+    }
+    if (m_sortSteps > 0) {
+      cmd.memoryBarrier(vk::state::kComputeReadWrite, vk::state::kComputeReadWrite);
+      push.mode = shader::kPhotonSortAabbs;
+      push.slots = m_layout.totalSlots;
+      cmd.pushConstants(m_sortLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
+      cmd.dispatch((m_layout.totalSlots + 63) / 64);
+    }
+  }
   cmd.transition(m_aabbs, vk::state::kAsBuildInput);
   cmd.transition(m_slots, vk::state::kRayTracingRead);
   cmd.transition(m_records, vk::state::kRayTracingRead);
@@ -308,6 +415,7 @@ void PhotonState::cmdBuildSpheres(FrameContext& ctx) {
   }
   m_blases->cmdBuild(cmd);
   m_tlas->cmdBuild(cmd);
+  if (m_sceneTlas) m_sceneTlas->cmdBuild(cmd);
   cmd.memoryBarrier(vk::state::kAsBuildWrite, vk::state::kAsTrace);
   m_built = true;
   m_builtObjects = static_cast<uint32_t>(m_blasObjects.size());
@@ -330,6 +438,10 @@ std::map<std::string, double> PhotonState::stats() const {
   out["photon_sphere_hits"] = s.sphereHits;
   out["photon_invalid"] = s.invalid;
   out["photon_saturated"] = s.saturated;
+  out["photon_candidates"] = s.candidates;
+  out["photon_candidate_overflows"] = s.candidateOverflows;
+  out["photon_candidates_dropped"] = s.candidatesDropped;
+  out["photon_sort_steps"] = m_built ? m_sortSteps : 0.0;
   return out;
 }
 

@@ -87,7 +87,9 @@ class PhotonTest : public VulkanTest {
   }
 
   std::vector<Frame> render(const shader::GpuCamera& cam, uint32_t frames, float raysPerTexel,
-                            float radiusScale) {
+                            float radiusScale,
+                            passes::PhotonTest test = passes::PhotonTest::SecondTrace,
+                            bool sort = true) {
     scene::GpuScene s(device(), s_package, s_gltf);
     passes::FrameSettings settings;
     settings.width = kW;
@@ -96,6 +98,8 @@ class PhotonTest : public VulkanTest {
     settings.raysPerTexel = raysPerTexel;
     settings.seed = 7;
     settings.photonRadiusScale = radiusScale;
+    settings.photonTest = test;
+    settings.photonSort = sort;
     passes::Renderer r(device(), s, settings);
     std::vector<Frame> out;
     for (uint32_t f = 0; f < frames; ++f) {
@@ -168,19 +172,19 @@ std::vector<MirrorPixel> mirrorPixels(const Frame& f, const shader::GpuCamera& c
   return out;
 }
 
-// THE CONSISTENCY TEST: the caustic seen in the flat viewing mirror (caustics_mixed) equals the
-// same floor points' caustic seen directly (caustics_illumination) times the mirror's reflectance.
-TEST_F(PhotonTest, MirroredCausticEqualsDirectTimesReflectance) {
-  const auto cam = camera(kCam, {-0.3f, 0.2f, -0.7f}, 1.0f);
-  constexpr uint32_t kFrames = 8;
-  const auto frames = render(cam, kFrames, 16.0f, 1.0f);
+// Sum over the mirror pixels of the mirrored caustic / (reflectance * the direct caustic), with
+// the per-frame invariants (finite layers, no capacity overflow, one build per frame); 0 when
+// the layers are not finite or the mirror shows no caustic (reported as failures).
+double mirrorConsistency(const std::vector<Frame>& frames, const shader::GpuCamera& cam,
+                         const std::string& name) {
   const Frame& f0 = frames.front();
   EXPECT_EQ(f0.passes, (std::vector<std::string>{"gbuffer", "shading", "observation", "light_maps",
                                                  "photon_map", "photon_spheres", "caustic_trace",
                                                  "composite"}));
   for (const Frame& f : frames) {
-    ASSERT_TRUE(finite(f.mixed));
-    ASSERT_TRUE(finite(f.illumination));
+    EXPECT_TRUE(finite(f.mixed));
+    EXPECT_TRUE(finite(f.illumination));
+    if (!finite(f.mixed) || !finite(f.illumination)) return 0.0;
     EXPECT_EQ(f.stats.at("photon_invalid"), 0.0);
     EXPECT_EQ(f.stats.at("invalid"), 0.0);
     EXPECT_EQ(f.stats.at("photon_builds"), 1.0);
@@ -191,7 +195,8 @@ TEST_F(PhotonTest, MirroredCausticEqualsDirectTimesReflectance) {
   const auto mixed = mean(frames, true);
   const auto direct = mean(frames, false);
   const auto pixels = mirrorPixels(f0, cam, 0.05f);
-  ASSERT_GT(pixels.size(), 2000u) << "the viewing mirror must show the caustic patch";
+  EXPECT_GT(pixels.size(), 2000u) << "the viewing mirror must show the caustic patch";
+  if (pixels.empty()) return 0.0;
   double sumMixed = 0.0, sumExpected = 0.0;
   for (const MirrorPixel& m : pixels) {
     sumMixed += double(mixed[m.pixel].x);
@@ -204,10 +209,86 @@ TEST_F(PhotonTest, MirroredCausticEqualsDirectTimesReflectance) {
             << ", sphere hits " << f0.stats.at("photon_sphere_hits") << ", sphere tests "
             << f0.stats.at("photon_sphere_tests") << ", deposits " << f0.stats.at("deposits")
             << ", rays " << f0.stats.at("rays_traced") << "\n";
-  EXPECT_NEAR(ratio, 1.0, 0.02);
   std::vector<glm::vec3> png(mixed);
-  writePng(tempDir("consistency") / "mixed.png", kW, kH, png, 20.0f);
-  writePng(tempDir("consistency") / "illumination.png", kW, kH, direct, 20.0f);
+  writePng(tempDir(name) / "mixed.png", kW, kH, png, 20.0f);
+  writePng(tempDir(name) / "illumination.png", kW, kH, direct, 20.0f);
+  return ratio;
+}
+
+// THE CONSISTENCY TEST: the caustic seen in the flat viewing mirror (caustics_mixed) equals the
+// same floor points' caustic seen directly (caustics_illumination) times the mirror's reflectance.
+TEST_F(PhotonTest, MirroredCausticEqualsDirectTimesReflectance) {
+  const auto cam = camera(kCam, {-0.3f, 0.2f, -0.7f}, 1.0f);
+  const auto frames = render(cam, 8, 16.0f, 1.0f);
+  EXPECT_NEAR(mirrorConsistency(frames, cam, "consistency"), 1.0, 0.02);
+}
+
+// The same-traversal variant (spheres in the scene's TLAS, candidates filtered by the closest
+// hit) passes the consistency test and gives the second trace's mixed caustic: both test the
+// same segments (the paths' random numbers do not depend on the variant) with the same
+// estimator, so the deposits agree up to float-atomic rounding; no candidate list overflows.
+TEST_F(PhotonTest, SameTraversalMatchesSecondTrace) {
+  const auto cam = camera(kCam, {-0.3f, 0.2f, -0.7f}, 1.0f);
+  constexpr uint32_t kFrames = 4;
+  const auto second = render(cam, kFrames, 16.0f, 1.0f, passes::PhotonTest::SecondTrace);
+  const auto same = render(cam, kFrames, 16.0f, 1.0f, passes::PhotonTest::SameTraversal);
+  EXPECT_NEAR(mirrorConsistency(same, cam, "same_traversal"), 1.0, 0.02);
+  for (uint32_t f = 0; f < kFrames; ++f) {
+    EXPECT_EQ(same[f].stats.at("photon_candidate_overflows"), 0.0) << "frame " << f;
+    EXPECT_EQ(same[f].stats.at("photon_candidates_dropped"), 0.0) << "frame " << f;
+    EXPECT_EQ(second[f].stats.at("photon_candidates"), 0.0) << "second trace collects nothing";
+    // Every deposit was a candidate entered before the closest hit.
+    EXPECT_GE(same[f].stats.at("photon_candidates"), same[f].stats.at("photon_sphere_hits"));
+    EXPECT_EQ(same[f].stats.at("photon_sphere_tests"), second[f].stats.at("photon_sphere_tests"))
+        << "frame " << f;
+    EXPECT_NEAR(same[f].stats.at("photon_sphere_hits"), second[f].stats.at("photon_sphere_hits"),
+                1e-3 * second[f].stats.at("photon_sphere_hits"))
+        << "frame " << f;
+  }
+  const auto a = mean(second, true);
+  const auto b = mean(same, true);
+  double sumA = 0.0, sumB = 0.0, absDiff = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    sumA += double(a[i].x);
+    sumB += double(b[i].x);
+    absDiff += std::abs(double(a[i].x) - double(b[i].x));
+  }
+  std::cout << "same traversal / second trace mixed sum = " << sumB / sumA
+            << ", sum |difference| / sum = " << absDiff / sumA << "\n";
+  ASSERT_GT(sumA, 0.0);
+  EXPECT_NEAR(sumB / sumA, 1.0, 1e-3);
+  EXPECT_LT(absDiff / sumA, 1e-3) << "per-pixel: the same deposits, not only the same total";
+}
+
+// Large spheres overlap more than kPhotonMaxCandidates on a segment: the overflow is counted
+// (segments and dropped candidates), and only dropped candidates can be missing.
+TEST_F(PhotonTest, CandidateOverflowIsCounted) {
+  const auto cam = camera(kCam, {-0.3f, 0.2f, -0.7f}, 1.0f);
+  const auto second = render(cam, 1, 1.0f, 8.0f, passes::PhotonTest::SecondTrace);
+  const auto same = render(cam, 1, 1.0f, 8.0f, passes::PhotonTest::SameTraversal);
+  const auto& s = same.front().stats;
+  std::cout << "k 8: candidates " << s.at("photon_candidates") << ", overflowing segments "
+            << s.at("photon_candidate_overflows") << ", dropped "
+            << s.at("photon_candidates_dropped") << ", hits " << s.at("photon_sphere_hits")
+            << " (second trace " << second.front().stats.at("photon_sphere_hits") << ")\n";
+  EXPECT_GT(s.at("photon_candidate_overflows"), 0.0);
+  EXPECT_GE(s.at("photon_candidates_dropped"), s.at("photon_candidate_overflows"));
+  EXPECT_LE(s.at("photon_sphere_hits"), second.front().stats.at("photon_sphere_hits"));
+  EXPECT_GE(s.at("photon_sphere_hits") + s.at("photon_candidates_dropped"),
+            second.front().stats.at("photon_sphere_hits"));
+}
+
+// The Morton sort reorders each slice's spheres but keeps the set: the same sphere hits as the
+// scatter order, and the sort ran (bitonic steps recorded).
+TEST_F(PhotonTest, MortonSortKeepsTheSpheres) {
+  const auto cam = camera(kCam, {-0.3f, 0.2f, -0.7f}, 1.0f);
+  const auto sorted = render(cam, 1, 1.0f, 1.0f, passes::PhotonTest::SecondTrace, true);
+  const auto unsorted = render(cam, 1, 1.0f, 1.0f, passes::PhotonTest::SecondTrace, false);
+  EXPECT_GT(sorted.front().stats.at("photon_sort_steps"), 0.0);
+  EXPECT_EQ(unsorted.front().stats.at("photon_sort_steps"), 0.0);
+  EXPECT_EQ(sorted.front().stats.at("photon_sphere_hits"),
+            unsorted.front().stats.at("photon_sphere_hits"));
+  EXPECT_GT(sorted.front().stats.at("photon_sphere_hits"), 0.0);
 }
 
 // Records come only from pixels whose G-buffer has a specular part, and lie on the floor (the one

@@ -55,6 +55,15 @@ double traceOnlyRays(const CausticHarness& h) {
   throw std::runtime_error("no caustic_trace_only pass in the graph");
 }
 
+// caustic_trace's own count of the first-segment rays it generated
+// (CausticStats::firstSegmentRays).
+double firstSegmentRays(const CausticHarness& h) {
+  for (const auto& p : h.graph().passes()) {
+    if (p->name() == "caustic_trace") return p->stats().at("first_segment_rays");
+  }
+  throw std::runtime_error("no caustic_trace pass in the graph");
+}
+
 // caustic_trace's first-segment rays, counted on the CPU from the light map read back: the shader's
 // texel rule (covered texels only; ray floor(N) for texels whose golden-ratio number is <
 // fract(N)).
@@ -95,6 +104,8 @@ TEST_F(TraceOnlyTest, TracesExactlyTheFirstSegmentsAndLeavesCausticsUntouched) {
     ASSERT_GT(expected, 100.0) << "the mirror covers too few texels for a meaningful count";
     const double traceOnly = traceOnlyRays(withBaseline);
     EXPECT_EQ(traceOnly, expected);
+    // Both passes generate the rays with one function (caustic_texel_rays.glsl): equal exactly.
+    EXPECT_EQ(traceOnly, firstSegmentRays(withBaseline));
     // Depth 1: every first segment, plus at most one reflected segment each (mirror hits).
     const double all = withBaseline.stats().at("rays_traced");
     EXPECT_GT(all, traceOnly);
@@ -104,6 +115,7 @@ TEST_F(TraceOnlyTest, TracesExactlyTheFirstSegmentsAndLeavesCausticsUntouched) {
     without.frame(off);
     EXPECT_EQ(without.ran(), (std::vector<std::string>{"light_maps", "caustic_trace"}));
     EXPECT_EQ(traceOnlyRays(without), 0.0);
+    EXPECT_EQ(firstSegmentRays(without), traceOnly);
     EXPECT_EQ(without.stats().at("rays_traced"), all);
     // The baseline writes no caustics: the accumulation is bit-identical with and without it.
     EXPECT_EQ(without.words(), wordsWith);

@@ -5,7 +5,7 @@
 // Outputs: `caustics_illumination` (and a zero `caustics_mixed`, same layout, for the photon-sphere
 // pass to come): per pixel RGB radiance, cleared and re-estimated every frame
 // (shaders/shared/caustics.h). Stats of caustic_trace: rays_traced, lights_traced,
-// lights_skipped (plus deposits, saturated, invalid).
+// lights_skipped, first_segment_rays (plus deposits, saturated, invalid).
 #pragma once
 
 #include <glm/glm.hpp>
@@ -40,7 +40,8 @@ class CausticTracePass : public Pass {
 // FrameSettings::traceOnlyBaseline is set (its pipeline is built only then). It traces exactly
 // caustic_trace's first-segment rays with a t-only payload and no shading or deposit
 // (shaders/passes/caustic_trace_only.rgen.glsl); its own timer scope, same frame, same TLAS.
-// Stats: trace_only_rays (CausticStats::traceOnlyRays).
+// Stats: trace_only_rays (CausticStats::traceOnlyRays; equals caustic_trace's
+// first_segment_rays: both generate them with shaders/passes/caustic_texel_rays.glsl).
 class CausticTraceOnlyPass : public Pass {
  public:
   explicit CausticTraceOnlyPass(std::shared_ptr<CausticState> state) : m_state(std::move(state)) {}

@@ -70,6 +70,10 @@ class FrameResources {
 };
 
 // Per-frame settings (caustics-render's options).
+// How caustic_trace tests the photon spheres (docs/runtime.md, "Mixed caustics"): a second
+// trace per light hit against the sphere TLAS, or the spheres in the scene's traversal.
+enum class PhotonTest { SecondTrace, SameTraversal };
+
 struct FrameSettings {
   uint32_t width = 0;
   uint32_t height = 0;
@@ -83,6 +87,10 @@ struct FrameSettings {
   // sphere-radius rule (docs/runtime.md, "Mixed caustics").
   bool mixedCaustics = true;
   float photonRadiusScale = 1.0f;
+  PhotonTest photonTest = PhotonTest::SecondTrace;
+  // Morton-sort each object's spheres before the BLAS builds (photon_sort.comp); off: the atomic
+  // scatter order (benchmarks of the sort's effect).
+  bool photonSort = true;
   // Benchmarks: also run caustic_trace_only (caustic_trace's first segments, trace only) after
   // caustic_trace, timed as its own pass (caustic_passes.h).
   bool traceOnlyBaseline = false;

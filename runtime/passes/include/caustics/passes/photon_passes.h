@@ -5,16 +5,20 @@
 //                   rules; PhotonRecords (shaders/shared/photon.h) + per-object counts.
 //   -- host step -- the frame's command buffer is submitted and waited for; the per-object counts
 //                   (4 bytes per object) are read back and the AABB slices laid out.
-//   photon_spheres  photon_sort.comp scatters the records into per-object AABB slices, one BLAS
-//                   of procedural AABBs per object (capacity-sized, built with the count), one TLAS
-//                   (identity 3x4 transforms), rebuilt every frame. Skipped when the map is empty.
-//   caustic_trace   (caustic_passes.h) tests the spheres with a second trace per light hit and adds
-//                   to `caustics_mixed`.
+//   photon_spheres  photon_sort.comp scatters the records into per-object AABB slices and
+//                   Morton-sorts each slice (bitonic, FrameSettings::photonSort), one BLAS of
+//                   procedural AABBs per object (capacity-sized, built with the count), one TLAS
+//                   (identity 3x4 transforms), rebuilt every frame; same traversal also one TLAS
+//                   of the scene instances plus the sphere BLASes. Skipped when the map is empty.
+//   caustic_trace   (caustic_passes.h) tests the spheres (FrameSettings::photonTest): a second
+//                   trace per light hit, or candidates of the segment's own trace filtered by
+//                   its closest hit; adds to `caustics_mixed`.
 //
 // Outputs: `caustics_mixed` (cleared by photon_map every frame). Stats: photon_records,
 // photon_requested (> records: the capacity overflowed), photon_specular_pixels, photon_objects
 // (BLASes built this frame), photon_builds (0 or 1), photon_sphere_tests, photon_sphere_hits,
-// photon_invalid, photon_saturated.
+// photon_invalid, photon_saturated; same traversal: photon_candidates, photon_candidate_overflows
+// (segments whose list of kPhotonMaxCandidates overflowed), photon_candidates_dropped.
 #pragma once
 
 #include <cstdint>
@@ -74,7 +78,7 @@ class PhotonState {
   std::map<std::string, double> stats() const;
 
  private:
-  vk::Buffer m_records, m_counters, m_slots, m_aabbs, m_slices, m_frame;
+  vk::Buffer m_records, m_counters, m_slots, m_aabbs, m_slices, m_frame, m_keys, m_candidates;
   mutable vk::Buffer m_stats;  // read back by stats() (a staging copy)
   void writeFrame(uint32_t sphereCount);
   void writeSet();
@@ -102,9 +106,15 @@ class PhotonState {
   VkDescriptorSet m_set = VK_NULL_HANDLE;
   rt::RtPipeline m_mapPipeline;
   rt::ShaderBindingTable m_mapSbt;
+  vk::PipelineLayout m_sortLayout;  // set 0 + set 1 + PhotonSortPush (compute)
   vk::Pipeline m_sortPipeline;
   std::optional<rt::BlasBuilder> m_blases;
   std::optional<rt::TlasBuilder> m_tlas;
+  // Same traversal: the scene's instances (mask kPhotonSceneMask, SBT offset 0) and the sphere
+  // BLASes (kPhotonSphereMask, SBT offset kPhotonHitGroupCollect) in one TLAS.
+  std::optional<rt::TlasBuilder> m_sceneTlas;
+  bool m_sameTraversal = false;         // chosen at setScene (the candidate buffer is sized for it)
+  uint32_t m_sortSteps = 0;             // bitonic steps recorded this frame
   std::vector<uint32_t> m_blasObjects;  // object of each BLAS
 };
 

@@ -1,0 +1,66 @@
+// Triangle-hit reconstruction of the closest hits that share caustic_trace's set 0
+// (caustic.rchit.glsl for light paths, photon_map.rchit.glsl for camera paths): the world
+// position, interpolated shading normal, geometric normal, material and textured base colour, from
+// the scene buffers via the instance custom index (GpuInstance), gl_GeometryIndexEXT and
+// gl_PrimitiveID. Both passes' paths thus see the same surface (albedo included).
+// Include in a closest-hit stage after shared/scene_types.h, shared/caustics.h and
+// passes/caustic_scene.glsl. Declares the scene's textures (binding 17, kCausticBindingTextures).
+#ifndef CAUSTICS_SHADERS_PASSES_CAUSTIC_HIT_GLSL
+#define CAUSTICS_SHADERS_PASSES_CAUSTIC_HIT_GLSL
+
+#extension GL_EXT_nonuniform_qualifier : require
+
+layout(set = 0, binding = 17) uniform sampler2D textures[];
+
+struct TriangleHit {
+  GpuVertex v0, v1, v2;  // the triangle's vertices (object space)
+  mat3 normalToWorld;    // the instance's normal matrix
+  vec3 position;         // world
+  vec3 normal;           // world shading normal (interpolated), unit
+  vec3 geoNormal;        // world geometric normal, unit, cross(v1 - v0, v2 - v0) order
+  uint material;         // index into materials
+  uint instance;         // custom index (GpuInstance)
+  vec3 baseColor;        // base colour factor times the base-colour texture at the hit (linear)
+};
+
+// bary: the triangle's hit attributes (barycentrics of v1 and v2).
+TriangleHit reconstructHit(vec2 bary) {
+  TriangleHit h;
+  GpuInstance inst = instances[gl_InstanceCustomIndexEXT];
+  GpuGeometry g = geometries[inst.firstGeometry + gl_GeometryIndexEXT];
+  uint base = g.firstIndex + 3u * uint(gl_PrimitiveID);
+  h.v0 = vertices[g.firstVertex + indices[base]];
+  h.v1 = vertices[g.firstVertex + indices[base + 1u]];
+  h.v2 = vertices[g.firstVertex + indices[base + 2u]];
+  vec3 w = vec3(1.0 - bary.x - bary.y, bary.x, bary.y);
+  h.normalToWorld = mat3(inst.normalToWorld);
+  vec3 ns = h.normalToWorld * (w.x * h.v0.normal + w.y * h.v1.normal + w.z * h.v2.normal);
+  vec3 ng = h.normalToWorld * cross(h.v1.position - h.v0.position, h.v2.position - h.v0.position);
+  h.position = gl_WorldRayOriginEXT + gl_WorldRayDirectionEXT * gl_HitTEXT;
+  h.geoNormal = normalize(ng);
+  h.normal = dot(ns, ns) > 0.0 ? normalize(ns) : h.geoNormal;
+  h.material = g.material;
+  h.instance = gl_InstanceCustomIndexEXT;
+  // glTF: baseColor = factor * texture (the texture is sRGB, decoded by the sampler). Explicit
+  // LOD 0: ray-tracing stages have no derivatives (textures have one mip).
+  GpuMaterial m = materials[g.material];
+  h.baseColor = m.baseColor.rgb;
+  if (m.baseColorTexture >= 0) {
+    vec2 uv = w.x * vec2(h.v0.u, h.v0.v) + w.y * vec2(h.v1.u, h.v1.v) + w.z * vec2(h.v2.u, h.v2.v);
+    h.baseColor *= textureLod(textures[nonuniformEXT(m.baseColorTexture)], uv, 0.0).rgb;
+  }
+  return h;
+}
+
+// Stores TriangleHit h into a closest-hit payload with CausticHit's surface fields (CausticHit,
+// PhotonHit); the payload's own extra fields are left alone. A macro: the payload types differ.
+#define STORE_TRIANGLE_HIT(payload, h) \
+  payload.position = h.position;       \
+  payload.t = gl_HitTEXT;              \
+  payload.normal = h.normal;           \
+  payload.geoNormal = h.geoNormal;     \
+  payload.material = h.material;       \
+  payload.instance = h.instance;       \
+  payload.baseColor = h.baseColor
+
+#endif  // CAUSTICS_SHADERS_PASSES_CAUSTIC_HIT_GLSL

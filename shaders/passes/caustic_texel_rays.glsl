@@ -1,0 +1,67 @@
+// The first-segment rays of one light-map texel (method.md, "Illumination caustics";
+// docs/runtime.md, "Caustic tracing"), shared by caustic_trace (caustic_trace_body.glsl) and its
+// trace-only baseline (caustic_trace_only.rgen.glsl), so the baseline generates exactly
+// caustic_trace's rays: same texels, same fractional-N rule, same jittered texelRay origins and
+// directions, same RNG stream. Include after passes/caustic_scene.glsl and the includer's `uint
+// rngState` / `float rnd()`; the includer defines traceTexelRay (declared below) after including,
+// and calls traceTexelRays.
+#ifndef CAUSTICS_SHADERS_PASSES_CAUSTIC_TEXEL_RAYS_GLSL
+#define CAUSTICS_SHADERS_PASSES_CAUSTIC_TEXEL_RAYS_GLSL
+
+// One texel's ray set.
+struct TexelRays {
+  uint view;  // light view (index into lightViews)
+  GpuLightView v;
+  float nRays;   // rays per texel N (may be fractional): every ray carries Phi / N
+  vec2 ndcSize;  // the texel's NDC extent
+  vec2 size;     // the texel's rectangle on the view's plane z = -1 (texelFlux)
+};
+
+// The includer's ray: traces (origin, dir), the ray through NDC point ndc of the texel.
+// rngState is seeded for this ray and has been advanced past the jitter.
+void traceTexelRay(TexelRays t, vec2 ndc, vec3 origin, vec3 dir);
+
+// Generates the rays of texel `id` (x, y, layer) of the bound texture array and calls
+// traceTexelRay for each. Returns how many rays it generated.
+uint traceTexelRays(uvec3 id) {
+  TexelRays t;
+  t.view = layerViews[id.z];
+  if (t.view == kCausticNoView) return 0u;
+  t.v = lightViews[t.view];
+  if (t.v.rayBudget == 0u) return 0u;
+  // The visibility map is the ray density: texels without a specular surface get no rays.
+  ivec3 texel = ivec3(id);
+  if (imageLoad(mapPosition, texel).w == 0.0 || imageLoad(mapMaterial, texel).x == 0u) return 0u;
+  vec2 ndc = texelNdc(id.xy, pc.resolution);
+  t.ndcSize = vec2(2.0 / float(pc.resolution));
+  t.size = abs(t.ndcSize / vec2(t.v.proj[0][0], t.v.proj[1][1]));
+
+  // Fractional rays per texel: ray k < floor(N) always runs, ray floor(N) runs for a stratified
+  // fraction fract(N) of the texels (a golden-ratio sequence over the texel index, offset per
+  // frame and seed); every ray carries Phi / N, so the expected sum is Phi.
+  t.nRays = max(pc.raysPerTexel, 0.0);
+  uint whole = uint(floor(t.nRays));
+  float frac = t.nRays - float(whole);
+  uint texelIndex = (id.z * pc.resolution + id.y) * pc.resolution + id.x;
+  uint stream = pcgHash(pcgHash(pc.seed) ^ (pc.frame * 0x9E3779B9u));
+  uint count = whole + (frac > 0.0 ? 1u : 0u);
+  uint rays = 0u;
+  for (uint k = 0u; k < count; ++k) {
+    if (k == whole) {
+      float u = uintToUnitFloat(texelIndex * 2654435769u + stream);
+      if (u >= frac) break;
+    }
+    rngState = pcgHash(stream ^ pcgHash(texelIndex * 64u + k));
+    // Each ray starts at a uniformly jittered point of its texel, found by tracing the light's
+    // ray through it (the texel centre's stored point would give every ray of a texel the same
+    // path: a regular, aliased pattern that more rays do not refine).
+    vec2 ndcJ = ndc + (vec2(rnd(), rnd()) - 0.5) * t.ndcSize;
+    vec3 origin, dir;
+    texelRay(t.v, ndcJ, origin, dir);
+    traceTexelRay(t, ndcJ, origin, dir);
+    rays++;
+  }
+  return rays;
+}
+
+#endif  // CAUSTICS_SHADERS_PASSES_CAUSTIC_TEXEL_RAYS_GLSL
