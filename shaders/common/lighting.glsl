@@ -7,6 +7,7 @@
 #define CAUSTICS_COMMON_LIGHTING_GLSL
 
 #include "shared/optics.h"
+#include "common/ray_offset.glsl"
 
 layout(location = 1) rayPayloadEXT uint shadowVisible;
 
@@ -22,10 +23,10 @@ float traceShadow(vec3 origin, vec3 dir, float tMax) {
 // Outgoing radiance of a Lambertian point p (normal n facing the viewer, albedo rho) lit directly:
 // sum over lights of (rho / pi) I cos / d^2 * spot falloff * range window (point, spot) or
 // (rho / pi) E cos (directional), each times its shadow ray's visibility.
-vec3 directLight(vec3 p, vec3 n, vec3 rho, uint lightCount) {
+vec3 directLight(vec3 p, vec3 n, vec3 rho, uint lightCount, float reach) {
   vec3 sum = vec3(0.0);
   if (max(rho.r, max(rho.g, rho.b)) <= 0.0) return sum;
-  vec3 origin = offsetRay(p, n);
+  vec3 origin = offsetOrigin(p, n, n, reach);
   for (uint i = 0u; i < lightCount; ++i) {
     GpuLight l = lights[i];
     vec3 toLight;

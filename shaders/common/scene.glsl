@@ -101,22 +101,4 @@ SurfaceHit fetchSurface(uint instance, uint geometry, uint primitive, vec2 bary)
   return h;
 }
 
-// Ray origin offset against self-intersection: Wächter & Binder, "A Fast and Robust Method for
-// Avoiding Self-Intersection", Ray Tracing Gems (2019), ch. 6 (integer ULP offset along n, a
-// fixed offset near the origin), plus a relative offset for the raster-interpolated G-buffer
-// positions, which carry more error than a ray hit.
-vec3 offsetRay(vec3 p, vec3 n) {
-  const float origin = 1.0 / 32.0;
-  const float floatScale = 1.0 / 65536.0;
-  const float intScale = 256.0;
-  ivec3 of = ivec3(intScale * n);
-  vec3 pi = vec3(intBitsToFloat(floatBitsToInt(p.x) + ((p.x < 0.0) ? -of.x : of.x)),
-                 intBitsToFloat(floatBitsToInt(p.y) + ((p.y < 0.0) ? -of.y : of.y)),
-                 intBitsToFloat(floatBitsToInt(p.z) + ((p.z < 0.0) ? -of.z : of.z)));
-  vec3 q = vec3(abs(p.x) < origin ? p.x + floatScale * n.x : pi.x,
-                abs(p.y) < origin ? p.y + floatScale * n.y : pi.y,
-                abs(p.z) < origin ? p.z + floatScale * n.z : pi.z);
-  return q + n * (1e-4 * max(1.0, max(abs(p.x), max(abs(p.y), abs(p.z)))));
-}
-
 #endif  // CAUSTICS_COMMON_SCENE_GLSL

@@ -28,10 +28,15 @@ uint traceTexelRays(uvec3 id) {
   t.view = layerViews[id.z];
   if (t.view == kCausticNoView) return 0u;
   t.v = lightViews[t.view];
-  if (t.v.rayBudget == 0u) return 0u;
+  // Reference mode (pc.reference): every texel of every view, so no light the mask misses (a
+  // surface edge the texel centre misses, a view the baker gave no budget) is lost; a ray that
+  // does not land on a specular instance of the view carries nothing (traceTexelRay).
+  if (t.v.rayBudget == 0u && pc.reference == 0u) return 0u;
   // The visibility map is the ray density: texels without a specular surface get no rays.
   ivec3 texel = ivec3(id);
-  if (imageLoad(mapPosition, texel).w == 0.0 || imageLoad(mapMaterial, texel).x == 0u) return 0u;
+  if (pc.reference == 0u &&
+      (imageLoad(mapPosition, texel).w == 0.0 || imageLoad(mapMaterial, texel).x == 0u))
+    return 0u;
   vec2 ndc = texelNdc(id.xy, pc.resolution);
   t.ndcSize = vec2(2.0 / float(pc.resolution));
   t.size = abs(t.ndcSize / vec2(t.v.proj[0][0], t.v.proj[1][1]));

@@ -6,7 +6,8 @@
 // Host binds: set 0 (passes/caustic_scene.glsl) plus the camera (binding 8, GpuCamera), the
 // G-buffer position (binding 9, rgba32f storage image, GENERAL; w = linear view depth, <= 0: no
 // surface), the accumulation buffer (binding 10), stats (binding 11, CausticStats); push constants
-// CausticPush. Defines: CAUSTICS_FIXED_POINT (0/1), set by the entry point.
+// CausticPush (its `reference` flag switches the reference mode: docs/runtime.md, "Reference").
+// Defines: CAUSTICS_FIXED_POINT (0/1), set by the entry point.
 // Mixed caustics: set 1 (passes/photon_set.glsl), hit group 1 (photon_sphere.rint + .rahit) and
 // miss 1 test the photon spheres at every diffuse deposit (passes/photon_gather.glsl); in the
 // same-traversal variant tracePath's segments trace the scene+spheres TLAS (set 1, binding 13)
@@ -40,10 +41,13 @@ float rnd() {
 
 float maxComponent(vec3 v) { return max(v.x, max(v.y, v.z)); }
 
-// Splat of flux `phi` landing on a diffuse point p (normal n facing the incoming light, albedo
-// rho) into the camera pixel it projects to, if the camera sees p (depth test against the
-// G-buffer instead of a visibility ray, as the method does).
-void deposit(vec3 p, vec3 n, vec3 phi, vec3 rho) {
+bool cameraSees(vec3 p, vec3 ng, vec3 toCam, float d);
+
+// Splat of flux `phi` landing on a diffuse point p (normal n facing the incoming light, geometric
+// normal ng, albedo rho) into the camera pixel it projects to, if the camera sees p: real time,
+// a depth test against the G-buffer instead of a visibility ray, as the method does; reference
+// mode (pc.reference), an exact visibility ray to the camera (cameraSees).
+void deposit(vec3 p, vec3 n, vec3 ng, vec3 phi, vec3 rho) {
   vec4 clip = camera.viewProj * vec4(p, 1.0);
   if (clip.w <= 0.0) return;
   vec2 ndc = clip.xy / clip.w;
@@ -51,13 +55,17 @@ void deposit(vec3 p, vec3 n, vec3 phi, vec3 rho) {
   ivec2 res = ivec2(camera.resolution);
   ivec2 ip = clamp(ivec2((ndc * 0.5 + 0.5) * camera.resolution), ivec2(0), res - 1);
   float depth = -(camera.view * vec4(p, 1.0)).z;
-  float gDepth = imageLoad(gbufferPosition, ip).w;
-  if (!(gDepth > 0.0) || abs(depth - gDepth) > pc.depthRelTolerance * depth + pc.depthAbsTolerance)
-    return;
+  if (pc.reference == 0u) {
+    float gDepth = imageLoad(gbufferPosition, ip).w;
+    if (!(gDepth > 0.0) ||
+        abs(depth - gDepth) > pc.depthRelTolerance * depth + pc.depthAbsTolerance)
+      return;
+  }
   vec3 toCam = camera.position - p;
   float d = length(toCam);
   float cosView = dot(n, toCam / d);
   if (cosView <= 0.0) return;  // the camera sees the other side of the receiver
+  if (pc.reference != 0u && !cameraSees(p, ng, toCam / d, d)) return;
   // The pixel's solid angle: its rectangle on the camera's z = -1 plane.
   vec2 halfExtent = vec2(camera.tanHalfFovY * camera.aspect, camera.tanHalfFovY);
   float omega = planeSolidAngle(ndc * halfExtent, 2.0 * halfExtent / camera.resolution);
@@ -71,10 +79,27 @@ void deposit(vec3 p, vec3 n, vec3 phi, vec3 rho) {
   if (sat != 0u) atomicAdd(stats.saturated, 1u);
 }
 
-// Offset origin off a surface toward the side `dir` leaves to (avoids self-intersection).
-vec3 offsetOrigin(vec3 p, vec3 ng, vec3 dir) {
-  float scale = 1e-4 * (1.0 + maxComponent(abs(p)));
-  return p + (dot(dir, ng) >= 0.0 ? ng : -ng) * scale;
+// Origins off a surface: common/ray_offset.glsl, with the segment that ended at p (the payload
+// of the last trace) as the reach.
+#include "common/ray_offset.glsl"
+
+// Reference mode: the exact visibility of p from the camera's pinhole, a shadow ray (any hit
+// blocks: glass and mirrors too, as light seen through them is a mixed caustic) instead of the
+// depth test's tolerance. The payload's t is restored: the same-traversal sphere test reads it.
+bool cameraSees(vec3 p, vec3 ng, vec3 dir, float d) {
+  float savedT = hit.t;
+  vec3 origin = offsetOrigin(p, ng, dir, hit.t);
+  float tMax = length(camera.position - origin);
+  hit.t = 0.0;  // the miss shader writes -1: nothing between p and the camera
+  traceRayEXT(sceneTlas,
+              gl_RayFlagsOpaqueEXT | gl_RayFlagsTerminateOnFirstHitEXT |
+                  gl_RayFlagsSkipClosestHitShaderEXT,
+              0xFF, 0, 0, 0, origin, 0.0, dir, tMax, 0);
+  atomicAdd(stats.raysTraced, 1u);
+  atomicAdd(stats.visibilityRays, 1u);
+  bool visible = hit.t < 0.0;
+  hit.t = savedT;
+  return visible;
 }
 
 #include "common/specular_event.glsl"
@@ -100,21 +125,35 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 albedo, vec3 d, vec3 ph
       if (m.materialClass == kMaterialMixed)
         rho *= (1.0 - m.metallic) * (1.0 - m.transmission) *
                (vec3(1.0) - fresnelSchlick(f0, cosIn));
-      deposit(pos, nf, phi, rho);
+      deposit(pos, nf, ng, phi, rho);
       gatherPhotonSpheres(pos, nf, d, phi);  // mixed caustics: spheres this segment ends in
     }
     if (m.materialClass == kMaterialDiffuse || events >= pc.maxDepth) break;
 
     // 2. a specular event (common/specular_event.glsl): the light path's weight is its flux phi.
     float eta;
-    if (specularEvent(m, mat, albedo, f0, nf, front, pc.specularRoughness, events, phi0, d, phi,
-                      medium, eta) == kSpecularAbsorbed)
-      break;
+    uint lobe = specularEvent(m, mat, albedo, f0, nf, front, pc.specularRoughness, events, phi0,
+                              d, phi, medium, eta);
+    if (lobe == kSpecularAbsorbed) break;
     events++;
 
+    // Leaving a medium: first the exit probe for a receiver coplanar with the face
+    // (common/ray_offset.glsl; not the face's own instance), then the segment.
+    float reach = hit.t;
+    uint from = hit.instance;
+    bool landed = false;
+    if (lobe == kSpecularRefracted && !front) {
+      vec3 probeOrigin;
+      float probeLength = exitProbe(pos, ng, d, reach, probeOrigin);
+      traceExitProbe(probeOrigin, d, probeLength);
+      atomicAdd(stats.raysTraced, 1u);
+      landed = hit.t >= 0.0 && hit.instance != from;
+    }
     // The scene, or scene + photon spheres in one traversal (photon_gather.glsl).
-    traceLightSegment(offsetOrigin(pos, ng, d), d);
-    atomicAdd(stats.raysTraced, 1u);
+    if (!landed) {
+      traceLightSegment(offsetOrigin(pos, ng, d, reach), d);
+      atomicAdd(stats.raysTraced, 1u);
+    }
     if (hit.t < 0.0) break;
     // Beer-Lambert inside glass: glTF volume, sigma = -ln(attenuationColor) / attenuationDistance.
     if (medium != kNoMedium && materials[medium].attenuationDistance > 0.0)
@@ -137,7 +176,13 @@ vec3 texelFlux(GpuLightView v, GpuLight light, vec2 ndc, vec2 size, vec3 dir, fl
   mat4 P = v.proj;
   if (v.projection != 0u) return light.intensity * (size.x * size.y);
   vec2 plane = (ndc + vec2(P[2][0], P[2][1])) / vec2(P[0][0], P[1][1]);
-  vec3 phi = light.intensity * planeSolidAngle(plane, size) * rangeWindow(dist, light.range);
+  // Reference mode: the exact density at the jittered point, dOmega/dA = (1 + |x|^2)^(-3/2) on
+  // the plane z = -1, times the texel's area (the point is uniform in the texel: pdf 1 / A), so
+  // the estimate of the texel's flux is unbiased; real time: the solid angle of a texel-sized
+  // rectangle at the point (equal to second order in the texel size).
+  float omega = pc.reference != 0u ? size.x * size.y * pow(1.0 + dot(plane, plane), -1.5)
+                                   : planeSolidAngle(plane, size);
+  vec3 phi = light.intensity * omega * rangeWindow(dist, light.range);
   if (light.type == kLightSpot)
     phi *= spotFalloff(dot(dir, light.direction), light.cosInnerCone, light.cosOuterCone);
   return phi;
@@ -149,7 +194,9 @@ vec3 texelFlux(GpuLightView v, GpuLight light, vec2 ndc, vec2 size, vec3 dir, fl
 // lands on a specular instance of this view too; then the light path goes on from its hit.
 void traceTexelRay(TexelRays t, vec2 ndc, vec3 origin, vec3 dir) {
   hit.t = -1.0;
-  traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, origin, 1e-4, dir, 1e30, 0);
+  // From the light: a relative tMin (common/ray_offset.glsl) skips a surface the light sits on.
+  traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, origin, offsetDistance(origin, 0.0),
+              dir, 1e30, 0);
   atomicAdd(stats.raysTraced, 1u);
   if (hit.t < 0.0 || !viewCoversInstance(t.view, hit.instance) ||
       materials[hit.material].materialClass == kMaterialDiffuse)

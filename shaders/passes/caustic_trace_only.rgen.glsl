@@ -27,11 +27,14 @@ float rnd() {
   return uintToUnitFloat(rngState);
 }
 
+#include "common/ray_offset.glsl"
 #include "passes/caustic_texel_rays.glsl"
 
 void traceTexelRay(TexelRays t, vec2 ndc, vec3 origin, vec3 dir) {
   hitT = -1.0;
-  traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, origin, 1e-4, dir, 1e30, 0);
+  // The same first segment as caustic_trace_body.glsl's traceTexelRay.
+  traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, origin, offsetDistance(origin, 0.0),
+              dir, 1e30, 0);
 }
 
 void main() {

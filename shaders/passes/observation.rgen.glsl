@@ -50,6 +50,7 @@ void main() {
   bool cameraInside = !g.frontSide && first.thickness > 0.0 && m.transmission > 0.0;
   bool entering = !cameraInside;
   vec3 d = normalize(p - camera.position);
+  float reach = distance(p, camera.position);  // the segment that ended at p (ray_offset.glsl)
   vec3 throughput = vec3(1.0);
   vec3 radiance = vec3(0.0);
   bool inside = cameraInside;  // inside a transmissive volume
@@ -82,7 +83,7 @@ void main() {
     if (nextRandom() < pReflect) {
       throughput *= wReflect / pReflect;
       d = reflectDirection(d, n);
-      origin = offsetRay(p, n);
+      origin = offsetOrigin(p, n, d, reach);
     } else {
       throughput *= wRefract / (1.0 - pReflect);
       if (!thin) {
@@ -92,7 +93,7 @@ void main() {
         mediumAttenuation = gm.attenuationColor;
         mediumDistance = gm.attenuationDistance;
       }
-      origin = offsetRay(p, -n);
+      origin = offsetOrigin(p, n, d, reach);
     }
 
     traceRayEXT(tlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 1, origin, 0.0, d, 1e30, 0);
@@ -108,6 +109,7 @@ void main() {
     SurfaceHit h = fetchSurface(payload.instance, payload.geometry, payload.primitive,
                                 payload.bary);
     p = h.position;
+    reach = payload.t;
     n = h.normal;
     matIndex = h.material;
     m = evalMaterial(matIndex, h.uv);
@@ -116,7 +118,7 @@ void main() {
       // Diffuse or mixed: shade the diffuse part here.
       vec3 ns = dot(n, d) > 0.0 ? -n : n;
       vec3 rho = diffuseAlbedo(m);
-      vec3 shaded = directLight(p, ns, rho, pc.lightCount) + kAmbient * rho +
+      vec3 shaded = directLight(p, ns, rho, pc.lightCount, reach) + kAmbient * rho +
                     materials[matIndex].emissive;
       radiance += throughput * shaded * (nRatio * nRatio);
       if (m.materialClass == kMaterialDiffuse) break;

@@ -59,6 +59,20 @@ void traceLightSegment(vec3 origin, vec3 d) {
   }
 }
 
+// The exit probe of tracePath (common/ray_offset.glsl exitProbe): diffuse instances only (and
+// the spheres in the same traversal, so the candidates are those of the segment that ends on
+// the receiver), over [0, tMax].
+void traceExitProbe(vec3 origin, vec3 d, float tMax) {
+  hit.t = -1.0;
+  hit.photonCandidates = 0u;
+  if (photonSameTraversal()) {
+    traceRayEXT(photonSceneTlas, gl_RayFlagsNoneEXT, kMaskDiffuse | kPhotonSphereMask, 0, 0, 0,
+                origin, 0.0, d, tMax, 0);
+  } else {
+    traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, kMaskDiffuse, 0, 0, 0, origin, 0.0, d, tMax, 0);
+  }
+}
+
 // x: the light hit, n: its shading normal on the light's side, d: the segment's unit direction,
 // phi: the flux arriving at x.
 void gatherPhotonSpheres(vec3 x, vec3 n, vec3 d, vec3 phi) {

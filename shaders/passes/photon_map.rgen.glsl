@@ -39,10 +39,9 @@ float rnd() {
 
 float maxComponent(vec3 v) { return max(v.x, max(v.y, v.z)); }
 
-vec3 offsetOrigin(vec3 p, vec3 ng, vec3 dir) {
-  float scale = 1e-4 * (1.0 + maxComponent(abs(p)));
-  return p + (dot(dir, ng) >= 0.0 ? ng : -ng) * scale;
-}
+// Origins off a surface (docs/runtime.md, "Self-intersection offsets"), reach the length of the
+// segment that ended at p.
+#include "common/ray_offset.glsl"
 
 #include "common/specular_event.glsl"
 
@@ -110,6 +109,7 @@ void main() {
   uint instance = 0u;
   vec3 d = normalize(pos - camera.position);
   float pathLength = length(pos - camera.position);
+  float segment = pathLength;  // the segment that ended at pos (its offset's reach)
   float alpha = photonFrame.pixelSpread;
   float width = alpha * pathLength;  // ray cone at the G-buffer point
   float spread = alpha;
@@ -155,15 +155,29 @@ void main() {
       spread += 2.0 * kappa * width;
     events++;
 
-    hit.t = -1.0;
-    traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, offsetOrigin(pos, ng, d), 0.0, d,
-                1e30, 0);
+    // Leaving a medium: the exit probe for a receiver coplanar with the face first
+    // (common/ray_offset.glsl; diffuse instances other than the face's own), then the segment.
+    bool landed = false;
+    if (lobe == kSpecularRefracted && !front) {
+      vec3 probeOrigin;
+      float probeLength = exitProbe(pos, ng, d, segment, probeOrigin);
+      hit.t = -1.0;
+      traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, kMaskDiffuse, 0, 0, 0, probeOrigin, 0.0, d,
+                  probeLength, 0);
+      landed = hit.t >= 0.0 && hit.instance != instance;
+    }
+    if (!landed) {
+      hit.t = -1.0;
+      traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, offsetOrigin(pos, ng, d, segment),
+                  0.0, d, 1e30, 0);
+    }
     if (hit.t < 0.0) break;
     if (medium != kNoMedium && materials[medium].attenuationDistance > 0.0)
       T *= pow(materials[medium].attenuationColor,
                vec3(hit.t / materials[medium].attenuationDistance));
     width += spread * hit.t;
     pathLength += hit.t;
+    segment = hit.t;
     pos = hit.position;
     n = hit.normal;
     ng = hit.geoNormal;

@@ -62,7 +62,9 @@ struct CausticStats {
   // caustic_trace's first-segment rays (passes/caustic_texel_rays.glsl), which traceOnlyRays
   // must equal.
   uint firstSegmentRays;
-  uint _pad1;
+  // Reference mode: visibility rays to the camera (one per deposit candidate that faces the
+  // camera on screen; also counted in raysTraced).
+  uint visibilityRays;
   uint _pad2;
 };
 CAUSTICS_ASSERT_SIZE(CausticStats, 32);
@@ -78,8 +80,12 @@ struct CausticPush {
   uint frame;
   float specularRoughness;  // GGX lobes up to this roughness are traced (the bake threshold)
   float depthRelTolerance;  // camera depth test: |d - d_gbuffer| <= rel * d + abs
-  float depthAbsTolerance;
-  uint _pad0;
+  float depthAbsTolerance;   // CausticOptions::depthSceneTolerance x the scene's radius
+  // Reference mode (FrameSettings::reference; docs/runtime.md, "Reference"), 0 / 1: every texel
+  // of every view gets rays (no light-map mask, zero budgets too), the flux is the exact density
+  // at the jittered point, and a deposit is tested with a visibility ray to the camera instead of
+  // the depth test.
+  uint reference;
   uint _pad1;
 };
 CAUSTICS_ASSERT_SIZE(CausticPush, 48);

@@ -30,3 +30,4 @@ foreach(t runtime_device_test runtime_ray_tracing_test)
 endforeach()
 
 add_subdirectory(caustics)
+add_subdirectory(stress)

@@ -573,6 +573,29 @@ CleanupReport cleanMeshes(Scene& scene, const CleanupOptions& options) {
       report.geometries.push_back(std::move(geometry));
     }
   }
+  // Geometries left without triangles are dropped (a BLAS geometry with no primitive and a
+  // light-map view of nothing serve no one), then meshes left without geometry together with
+  // their instances. Done here, before classification, visibility and layout, so the specular
+  // instances and views built later never see them (one consistent renumbering).
+  std::vector<uint32_t> meshRemap(scene.meshes.size(), kNoItem);
+  std::vector<Mesh> kept;
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    Mesh& mesh = scene.meshes[m];
+    std::erase_if(mesh.geometries, [](const Geometry& g) { return g.indices.empty(); });
+    if (mesh.geometries.empty()) {
+      const auto users = std::count_if(scene.instances.begin(), scene.instances.end(),
+                                       [&](const Instance& i) { return i.mesh == m; });
+      scene.warnings.push_back("mesh '" + mesh.name + "': no geometry left after mesh cleanup: " +
+                               std::to_string(users) + " instance(s) of it removed");
+      continue;
+    }
+    meshRemap[m] = static_cast<uint32_t>(kept.size());
+    kept.push_back(std::move(mesh));
+  }
+  scene.meshes = std::move(kept);
+  std::erase_if(scene.instances, [&](const Instance& i) { return meshRemap[i.mesh] == kNoItem; });
+  for (Instance& i : scene.instances)
+    i.mesh = meshRemap[i.mesh];
   return report;
 }
 

@@ -41,6 +41,8 @@ struct Options {
   std::string command;  // the command line, for --timings
   float raysPerTexel = 1.0f;
   uint32_t maxDepth = 3;
+  bool reference = false;        // reference mode (docs/runtime.md, "Reference")
+  uint32_t referenceDepth = 16;  // its max specular depth
   uint32_t mapRes = 0;
   bool noCaustics = false;
   bool noMixed = false;                     // mixed caustics (photon spheres) off
@@ -159,6 +161,9 @@ int run(const Options& o) {
     throw UsageError("--width/--height must be in [1, 16384]");
   }
   if (o.maxDepth == 0 || o.maxDepth > 16) throw UsageError("--max-depth must be in [1, 16]");
+  if (o.referenceDepth == 0 || o.referenceDepth > 64) {
+    throw UsageError("--reference-depth must be in [1, 64]");
+  }
   if (!(o.photonRadiusScale > 0.0f) || o.photonRadiusScale > 100.0f) {
     throw UsageError("--photon-radius-scale must be in (0, 100]");
   }
@@ -192,6 +197,8 @@ int run(const Options& o) {
   settings.height = o.height;
   settings.raysPerTexel = o.raysPerTexel;
   settings.maxDepth = o.maxDepth;
+  settings.reference = o.reference;
+  settings.referenceMaxDepth = o.referenceDepth;
   settings.mapResolution = o.mapRes;
   settings.caustics = !o.noCaustics;
   settings.mixedCaustics = !o.noMixed;
@@ -306,6 +313,8 @@ int run(const Options& o) {
       j["settings"] = {{"map_res", o.mapRes},
                        {"rays_per_texel", o.raysPerTexel},
                        {"max_depth", o.maxDepth},
+                       {"reference", o.reference},
+                       {"reference_depth", o.referenceDepth},
                        {"caustics", !o.noCaustics},
                        {"mixed_caustics", !o.noMixed},
                        {"photon_radius_scale", o.photonRadiusScale},
@@ -362,6 +371,11 @@ int main(int argc, char** argv) {
                "also run caustic_trace_only (caustic_trace's first-segment rays, trace only)");
   app.add_option("--rays-per-texel", o.raysPerTexel, "caustic rays per light-map texel");
   app.add_option("--max-depth", o.maxDepth, "specular events per path");
+  app.add_flag("--reference", o.reference,
+               "reference caustics: light tracing with exact camera visibility, progressive "
+               "photon mapping (converges as --frames grows)");
+  app.add_option("--reference-depth", o.referenceDepth,
+                 "specular events per path in --reference mode (default 16)");
   app.add_option("--map-res", o.mapRes, "light-map resolution (0: the package's)");
   app.add_flag("--no-caustics", o.noCaustics, "skip the caustic passes");
   app.add_flag("--no-mixed", o.noMixed, "skip mixed caustics (photon_map, photon spheres)");

@@ -76,7 +76,9 @@ void CausticTracePass::execute(FrameContext& ctx) {
   }
   bool dispatched = false;
   for (CausticState::MapArray& a : m_state->arrays()) {
-    if (!a.anyBudget) continue;  // zero ray budget: dispatch nothing
+    // Zero ray budget: dispatch nothing; the reference traces every view (docs/runtime.md,
+    // "Reference": it must not trust the baker's flux estimate).
+    if (!a.anyBudget && !ctx.settings.reference) continue;
     // The same-traversal candidate lists are per launch index, shared by the arrays' dispatches.
     if (dispatched) {
       ctx.cmd.memoryBarrier(vk::state::kRayTracingReadWrite, vk::state::kRayTracingReadWrite);
@@ -107,6 +109,7 @@ std::map<std::string, double> CausticTracePass::stats() const {
   out["deposits"] = s.deposits;
   out["saturated"] = s.saturated;
   out["invalid"] = s.invalid;
+  out["visibility_rays"] = s.visibilityRays;  // reference mode's rays to the camera
   out["lights_traced"] = m_ran ? m_state->lightsTraced() : 0.0;
   out["lights_skipped"] =
       m_ran ? m_state->lightsSkipped() : m_state->lightsTraced() + m_state->lightsSkipped();

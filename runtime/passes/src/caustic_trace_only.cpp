@@ -54,7 +54,8 @@ bool CausticTraceOnlyPass::enabled(const FrameContext& ctx) const {
 
 void CausticTraceOnlyPass::execute(FrameContext& ctx) {
   for (CausticState::MapArray& a : m_state->arrays()) {
-    if (!a.anyBudget) continue;  // as caustic_trace: zero ray budget dispatches nothing
+    // As caustic_trace: zero ray budget dispatches nothing (the reference traces every view).
+    if (!a.anyBudget && !ctx.settings.reference) continue;
     ctx.cmd.bindPipeline(m_pipeline.pipeline());
     ctx.cmd.bindDescriptorSet(m_pipeline.pipeline(), 0, a.set);
     ctx.cmd.pushConstants(m_state->layout(),

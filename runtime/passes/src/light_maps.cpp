@@ -116,13 +116,15 @@ shader::CausticPush CausticState::push(const MapArray& a, const FrameSettings& s
   p.resolution = a.resolution;
   p.layers = a.layers;
   p.instanceWords = m_instanceWords;
-  p.maxDepth = s.maxDepth;
+  // Reference mode: paths up to referenceMaxDepth events (Russian roulette ends them unbiased).
+  p.maxDepth = s.reference ? s.referenceMaxDepth : s.maxDepth;
+  p.reference = s.reference ? 1u : 0u;
   p.raysPerTexel = s.raysPerTexel;
   p.seed = s.seed;
   p.frame = s.frame;
   p.specularRoughness = m_options.specularRoughness;
   p.depthRelTolerance = m_options.depthRelTolerance;
-  p.depthAbsTolerance = m_options.depthAbsTolerance;
+  p.depthAbsTolerance = m_options.depthSceneTolerance * m_sceneRadius;
   return p;
 }
 
@@ -131,6 +133,7 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
   vk::Device& device = scene.device();
   const formats::Package& pkg = scene.package();
   m_scene = &scene;
+  m_sceneRadius = 0.5f * glm::length(scene.boundsMax() - scene.boundsMin());
   if (settings.width == 0 || settings.height == 0) {
     throw std::invalid_argument("caustic passes: frame size " + std::to_string(settings.width) +
                                 "x" + std::to_string(settings.height) + " is empty");
@@ -144,6 +147,10 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
     throw std::invalid_argument("caustic passes: --map-res " +
                                 std::to_string(settings.mapResolution) +
                                 " is not a power of two in [1, 8192]");
+  }
+  if (settings.reference && (settings.referenceMaxDepth == 0 || settings.referenceMaxDepth > 64)) {
+    throw std::invalid_argument("caustic passes: reference max depth " +
+                                std::to_string(settings.referenceMaxDepth) + " is outside [1, 64]");
   }
   m_fixedPoint = causticsFixedPoint(device, m_options);
   m_needed = scene.hasSpecular() && !pkg.lightViews.empty();

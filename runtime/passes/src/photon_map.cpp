@@ -73,6 +73,10 @@ float photonPixelSpread(float tanHalfFovY, uint32_t height) {
   return 2.0f * tanHalfFovY / float(std::max<uint32_t>(height, 1));
 }
 
+float referencePhotonRadiusFactor(uint32_t frame, float alpha) {
+  return static_cast<float>(std::pow(double(frame) + 1.0, (double(alpha) - 1.0) / 2.0));
+}
+
 bool PhotonSliceLayout::grow(const std::vector<uint32_t>& counts) {
   bool changed = capacities.size() != counts.size();
   capacities.resize(counts.size(), 0);
@@ -291,7 +295,9 @@ void PhotonState::writeFrame(uint32_t sphereCount) {
   f.width = m_settings.width;
   f.capacity = m_capacity;
   f.pixelSpread = m_pixelSpread;
-  f.radiusScale = m_settings.photonRadiusScale;
+  // Reference mode: the progressive radius of frame i (referencePhotonRadiusFactor).
+  f.radiusScale = m_settings.photonRadiusScale *
+                  (m_settings.reference ? referencePhotonRadiusFactor(m_settings.frame) : 1.0f);
   f.photonTest =
       m_sameTraversal ? shader::kPhotonTestSameTraversal : shader::kPhotonTestSecondTrace;
   m_frame.write(&f, sizeof(f));

@@ -89,25 +89,30 @@ uint32_t BlasBuilder::add(BlasDesc desc) {
     const uint32_t component = vertexComponentSize(t.vertexFormat);
     if (component == 0)
       vk::fail(where + ": unsupported vertex format " + std::to_string(t.vertexFormat));
-    if (t.vertexAddress == 0 || t.vertexCount == 0) vk::fail(where + ": no vertices");
+    if (t.vertexAddress == 0) vk::fail(where + ": no vertex buffer");
+    // An indexed geometry with no index is an empty one (a package geometry with no triangle
+    // left): built with primitiveCount 0, which the spec allows (no primitive, nothing to hit),
+    // so the BLAS keeps its geometry numbering (gl_GeometryIndexEXT).
+    const bool empty = t.indexAddress != 0 && t.indexCount == 0;
+    if (!empty && t.vertexCount == 0) vk::fail(where + ": no vertices");
     if (t.vertexAddress % component != 0 || t.vertexStride % component != 0) {
       vk::fail(where + ": vertex address/stride must be multiples of " + std::to_string(component) +
                " (address " + std::to_string(t.vertexAddress) + ", stride " +
                std::to_string(t.vertexStride) + ")");
     }
-    if (t.firstVertex >= t.vertexCount) {
+    if (!empty && t.firstVertex >= t.vertexCount) {
       vk::fail(where + ": firstVertex " + std::to_string(t.firstVertex) +
                " is not below the vertex count " + std::to_string(t.vertexCount));
     }
     // Vertices the build sees once the address is moved to firstVertex (below).
-    const uint32_t vertices = t.vertexCount - t.firstVertex;
+    const uint32_t vertices = empty ? 1u : t.vertexCount - t.firstVertex;
     uint32_t triangles = 0;
     if (t.indexAddress) {
       const uint32_t isz = indexSize(t.indexType);
       if (isz == 0) vk::fail(where + ": unsupported index type " + std::to_string(t.indexType));
-      if (t.indexCount == 0 || t.indexCount % 3 != 0) {
+      if (t.indexCount % 3 != 0) {
         vk::fail(where + ": index count " + std::to_string(t.indexCount) +
-                 " is not a positive multiple of 3");
+                 " is not a multiple of 3");
       }
       if (t.indexAddress % isz != 0) {
         vk::fail(where + ": index address " + std::to_string(t.indexAddress) +
@@ -141,7 +146,7 @@ uint32_t BlasBuilder::add(BlasDesc desc) {
     // the range's firstVertex for indexed triangles. The address stays aligned: the stride is a
     // multiple of the component size (checked above).
     tri.vertexData.deviceAddress =
-        t.vertexAddress + VkDeviceAddress(t.firstVertex) * t.vertexStride;
+        t.vertexAddress + (empty ? 0 : VkDeviceAddress(t.firstVertex) * t.vertexStride);
     tri.vertexStride = t.vertexStride;
     // maxVertex: the highest vertex index the build may read, relative to the moved address.
     tri.maxVertex = vertices - 1;

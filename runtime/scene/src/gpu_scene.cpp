@@ -280,6 +280,8 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
   batch.submitAndWait();
 
   // One BLAS per mesh, its geometries as BLAS geometries (geometry index = gl_GeometryIndexEXT).
+  // An empty geometry (no triangle: a package not from our baker, which drops them) is built
+  // with no primitive, keeping the numbering: accepted rather than rejected, as it is harmless.
   // Vertices are Morton-ordered by the baker (lavapipe's builder needs spatial order).
   std::vector<rt::BlasDesc> descs;
   for (size_t m = 0; m < p.meshes.size(); ++m) {
@@ -337,6 +339,7 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
   for (size_t i = 0; i < p.instances.size(); ++i) {
     const glm::mat4 m = toMat4(p.instances[i].transform);
     for (const auto& g : p.meshes[p.instances[i].mesh].geometries) {
+      if (g.indexCount == 0) continue;  // an empty geometry (BLAS: no primitive) has no bounds
       for (int c = 0; c < 8; ++c) {
         const glm::vec3 local((c & 1) ? g.boundsMax[0] : g.boundsMin[0],
                               (c & 2) ? g.boundsMax[1] : g.boundsMin[1],

@@ -1,5 +1,6 @@
 // caustics-scenegen: writes the generated test scenes as glTF 2.0 (.gltf + .bin).
 //   caustics-scenegen --out DIR [--scene NAME|all] [--atrium-triangles N] [--atrium-lights K]
+//                     [--atrium-culled-lights C]
 // Each scene lands in DIR/<name>/<name>.gltf; `--out scenes` regenerates the checked-in files.
 #include <cstdint>
 #include <exception>
@@ -28,6 +29,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--atrium-lights", options.atriumLights,
                  "Total atrium lights: 4 fixed ones plus extra point lights in the aisles")
+      ->capture_default_str();
+  app.add_option("--atrium-culled-lights", options.atriumCulledLights,
+                 "Extra atrium point lights inside the closed side room (the baker culls them)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 

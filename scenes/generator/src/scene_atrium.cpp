@@ -383,6 +383,15 @@ GeneratedScene buildAtrium(const GeneratorOptions& options) {
   for (int i = 0; i + kAtriumBaseLights < options.atriumLights; ++i) {
     b.addPointLight("aisle_" + std::to_string(i), extraLightPosition(i), {1.0, 0.85, 0.7}, 4.0);
   }
+  // Culled extras: on a ring inside the closed side room (which holds only diffuse plaster and a
+  // crate), 0.6 m around its centre, so they too see no specular surface.
+  for (int i = 0; i < options.atriumCulledLights; ++i) {
+    const double a =
+        2.0 * std::numbers::pi * (double(i) + 0.5) / double(options.atriumCulledLights);
+    b.addPointLight("side_room_extra_" + std::to_string(i),
+                    kRoomCentre + glm::dvec3(0.6 * std::cos(a), 0.4, 0.6 * std::sin(a)),
+                    {1.0, 0.9, 0.8}, 5.0);
+  }
 
   b.addCamera("overview", {-7.2, 1.7, 0.0}, {0.0, 1.4, 0.0}, 1.0, 0.05, 60.0);
   b.addCamera("objects", {-1.0, 2.2, 2.0}, {1.0, 0.3, -0.6}, 0.9, 0.05, 60.0);

@@ -70,6 +70,10 @@ void validateOptions(const GeneratorOptions& options) {
                      " is out of range [" + std::to_string(kAtriumBaseLights) + ", " +
                      std::to_string(kMaxAtriumLights) + "]");
   }
+  if (options.atriumCulledLights < 0 || options.atriumCulledLights > kMaxAtriumLights) {
+    throw SceneError("--atrium-culled-lights " + std::to_string(options.atriumCulledLights) +
+                     " is out of range [0, " + std::to_string(kMaxAtriumLights) + "]");
+  }
 }
 
 std::span<const std::string_view> sceneNames() {

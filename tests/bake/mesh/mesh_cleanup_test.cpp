@@ -465,9 +465,17 @@ TEST(MeshCleanup, EmptyAndFullyDegenerateGeometries) {
   allDegenerate.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
   allDegenerate.indices = {0, 1, 2, 0, 0, 1};
   Scene scene = sceneWith({empty, unused, allDegenerate}, 1.0f, "Odd");
+  // A second mesh keeps its cube and loses its empty geometry; instances of both.
+  Mesh good;
+  good.name = "Good";
+  good.geometries = {splitCube(true), Geometry{}};
+  scene.meshes.push_back(good);
+  scene.instances = {
+      {"odd a", 0, glm::mat4(1.0f)}, {"good", 1, glm::mat4(2.0f)}, {"odd b", 0, glm::mat4(1.0f)}};
   const CleanupReport report = cleanMeshes(scene);
-  ASSERT_EQ(report.geometries.size(), 3u);
-  for (const GeometryReport& r : report.geometries) {
+  ASSERT_EQ(report.geometries.size(), 5u) << "the report keeps the input numbering";
+  for (size_t g = 0; g < 3; ++g) {
+    const GeometryReport& r = report.geometries[g];
     EXPECT_FALSE(r.closed);
     EXPECT_EQ(r.outputVertices, 0u);
     EXPECT_EQ(r.outputTriangles, 0u);
@@ -476,14 +484,21 @@ TEST(MeshCleanup, EmptyAndFullyDegenerateGeometries) {
   EXPECT_EQ(report.geometries[1].droppedVertices, 2u);
   EXPECT_EQ(report.geometries[2].degenerateTriangles, 2u);
   EXPECT_EQ(report.removedTriangles, 2u);
-  for (const Geometry& g : scene.meshes[0].geometries) {
-    EXPECT_TRUE(g.positions.empty());
-    EXPECT_TRUE(g.indices.empty());
-    EXPECT_FALSE(g.closed);
-  }
-  ASSERT_EQ(scene.warnings.size(), 1u);
+  // Emptied geometries are dropped, then the mesh left without any, with its instances; the
+  // remaining instance's mesh index follows its mesh.
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  EXPECT_EQ(scene.meshes[0].name, "Good");
+  ASSERT_EQ(scene.meshes[0].geometries.size(), 1u);
+  EXPECT_EQ(scene.meshes[0].geometries[0].indices.size(), splitCube(true).indices.size());
+  ASSERT_EQ(scene.instances.size(), 1u);
+  EXPECT_EQ(scene.instances[0].name, "good");
+  EXPECT_EQ(scene.instances[0].mesh, 0u);
+  EXPECT_EQ(scene.instances[0].transform, glm::mat4(2.0f));
+  ASSERT_EQ(scene.warnings.size(), 2u);
   EXPECT_EQ(scene.warnings[0],
             "mesh 'Odd': geometry 2 has no triangles left after removing 2 degenerate ones");
+  EXPECT_EQ(scene.warnings[1],
+            "mesh 'Odd': no geometry left after mesh cleanup: 2 instance(s) of it removed");
 }
 
 TEST(MeshCleanup, MalformedGeometryThrowsNamingTheMeshAndLeavesTheSceneAlone) {

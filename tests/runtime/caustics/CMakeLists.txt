@@ -23,3 +23,13 @@ add_dependencies(runtime_photon_test caustics_pass_shaders)
 target_compile_definitions(runtime_photon_test PRIVATE CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}")
 target_include_directories(runtime_photon_test PRIVATE ${CMAKE_SOURCE_DIR}/shaders
                            ${CMAKE_SOURCE_DIR}/tests/runtime)
+
+# Reference mode (light tracing with exact camera visibility, progressive photon mapping) through
+# the full Renderer: analytic mirror, exact visibility vs the depth test, the radius schedule.
+caustics_add_test(runtime_reference_test
+  SOURCES ../vk_test_env.cpp caustic_harness.cpp reference_test.cpp
+  LIBS caustics_passes caustics_scene caustics_bake_core caustics_image nlohmann_json::nlohmann_json)
+add_dependencies(runtime_reference_test caustics_pass_shaders)
+target_compile_definitions(runtime_reference_test PRIVATE CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}")
+target_include_directories(runtime_reference_test PRIVATE ${CMAKE_SOURCE_DIR}/shaders
+                           ${CMAKE_SOURCE_DIR}/tests/runtime)

@@ -75,7 +75,9 @@ struct CleanupReport {
 
 // Cleans every geometry in place. Refractive meshes (materials with transmission > 0) that are
 // open or inconsistently oriented get a warning naming the mesh (an open glass mesh refracts
-// wrongly); the warnings are appended to the report and to scene.warnings.
+// wrongly); the warnings are appended to the report and to scene.warnings. Geometries left
+// without triangles are removed, and meshes left without geometry with their instances (a
+// warning naming the mesh); the report keeps the input geometry numbering.
 // Throws BakeError (naming the file, mesh and geometry) for malformed geometry: an index out of
 // range, an index count that is not a multiple of 3, a non-finite position or uv on a used vertex,
 // attribute arrays of the wrong length, a material index out of range, or invalid options.

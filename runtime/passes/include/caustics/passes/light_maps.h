@@ -38,8 +38,10 @@ struct CausticOptions {
   std::filesystem::path spirvDir;   // empty: defaultSpirvDir()
   float specularRoughness = 0.1f;   // the baker's specular threshold (ClassifyThresholds)
   float depthRelTolerance = 0.01f;  // camera depth test: 1 % of the depth...
-  float depthAbsTolerance = 2e-3f;  // ... plus 2 mm
-  bool forceFixedPoint = false;     // tests: the uint fallback even with float atomics
+  // ... plus this fraction of the scene's bounding-sphere radius (GpuScene bounds): an absolute
+  // term that scales with the scene (a fixed 2 mm was half a 1e-3-scale scene).
+  float depthSceneTolerance = 1e-3f;
+  bool forceFixedPoint = false;  // tests: the uint fallback even with float atomics
 };
 
 // $CAUSTICS_SPIRV_DIR if set, else the build tree's spirv/ folder.
@@ -106,6 +108,7 @@ class CausticState {
   void writeSet(MapArray& m, vk::Buffer* camera, vk::Image* gbufferPosition);
   CausticOptions m_options;
   scene::GpuScene* m_scene = nullptr;
+  float m_sceneRadius = 0.0f;  // half the diagonal of the scene's world bounds
   bool m_fixedPoint = false;
   bool m_needed = false;
   uint32_t m_instanceWords = 1;

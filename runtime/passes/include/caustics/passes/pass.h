@@ -97,6 +97,13 @@ struct FrameSettings {
   // Bit-identical output for a seed: the caustic buffers use the fixed-point accumulation even
   // where float atomics exist (float atomicAdd order, hence rounding, varies between runs).
   bool deterministic = false;
+  // Reference mode (issue 5; docs/runtime.md, "Reference"): the caustic layers converge to the
+  // physically correct image as frames accumulate: illumination caustics by light tracing
+  // connected to the camera with an exact visibility ray (no depth test), mixed caustics by
+  // progressive photon mapping with a shrinking radius; paths up to referenceMaxDepth specular
+  // events. The layers and their units are those of the real-time passes, so images compare.
+  bool reference = false;
+  uint32_t referenceMaxDepth = 16;
 };
 
 struct FrameContext {

@@ -47,6 +47,14 @@ vk::DescriptorSetLayout makePhotonSetLayout(const vk::Device& device);
 // of the pixel footprint's area for a cone of width w; alpha = 2 tan(fovY / 2) / height.
 float photonPixelSpread(float tanHalfFovY, uint32_t height);
 
+// Reference mode (FrameSettings::reference): progressive photon mapping in the probabilistic
+// form of Knaus & Zwicker 2011, each frame an independent estimate whose radius shrinks with the
+// frame index i = frame + 1: r_i = r_1 i^((alpha - 1) / 2), so the disc area r_i^2 ~ i^(alpha - 1)
+// (their r_{i+1}^2 / r_i^2 = (i + alpha) / (i + 1), asymptotically). Returns the factor
+// i^((alpha - 1) / 2) applied to the radius scale k. Pure (tested).
+inline constexpr float kReferencePhotonAlpha = 2.0f / 3.0f;
+float referencePhotonRadiusFactor(uint32_t frame, float alpha = kReferencePhotonAlpha);
+
 // Per-object AABB slices: object o owns slots [offsets[o], offsets[o] + capacities[o]).
 // Capacities grow to the next power of two >= count (at least kMinCapacity) and never shrink, so
 // the BLASes are re-created only when an object outgrows its slice. Pure (tested).

@@ -44,7 +44,7 @@ struct TriangleGeometry {
   uint32_t vertexCount = 0;
   VkFormat vertexFormat = VK_FORMAT_R32G32B32_SFLOAT;
   VkDeviceAddress indexAddress = 0;  // 0: non-indexed, vertexCount / 3 triangles
-  uint32_t indexCount = 0;           // a multiple of 3
+  uint32_t indexCount = 0;           // a multiple of 3; 0 (indexed): an empty geometry
   VkIndexType indexType = VK_INDEX_TYPE_UINT32;
   // Added to every index (or the first vertex of non-indexed triangles). The builder folds it into
   // the vertex address and builds with a range firstVertex of 0 (lavapipe ignores the range's).

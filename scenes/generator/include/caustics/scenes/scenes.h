@@ -31,6 +31,9 @@ inline constexpr int kMaxAtriumLights = 256;
 struct GeneratorOptions {
   uint64_t atriumTriangles = kDefaultAtriumTriangles;  // a lower bound the tessellation meets
   int atriumLights = kAtriumBaseLights;                // total lights, >= kAtriumBaseLights
+  // Extra point lights in the closed side room, beside side_room_light: they see no specular
+  // surface, so the baker culls them (caustics-bench's culled-light savings).
+  int atriumCulledLights = 0;
 };
 
 struct GeneratedScene {
