@@ -56,7 +56,7 @@ endif()
 
 # Modules in dependency order (bake -> formats <- runtime). A developer working on one module can
 # configure a subset, e.g. -DCAUSTICS_MODULES="formats;bake/import".
-set(CAUSTICS_MODULES "formats;bake/import;bake/mesh;bake/visibility;bake/core;bake/cli;bake/export;bake/bench;scenes;runtime/image;runtime"
+set(CAUSTICS_MODULES "formats;bake/import;bake/mesh;bake/visibility;bake/core;bake/cli;bake/export;bake/bench;scenes;runtime/image;runtime/metrics;runtime"
     CACHE STRING "Modules to build, in dependency order")
 if(CAUSTICS_BUILD_TESTS)
   add_subdirectory(tests/shaders)  # header-only: shaders/shared compiled as C++

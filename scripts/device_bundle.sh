@@ -2,7 +2,8 @@
 # Stages what the GPU benchmark needs on the device machine (which has no Debian packages and no
 # network) into .devicebin/ (git-ignored via .git/info/exclude): caustics-render (stripped), its
 # SPIR-V, the non-libc shared libraries it links, and baked packages of the benchmark scenes
-# (atrium, pool, and the atrium light sweep atrium_k{4,8,12,16}). Then checks that the working
+# (atrium, pool, glass_sphere, the atrium light sweep atrium_k{4,8,12,16}, and atrium_c12: 12 extra
+# culled lights); caustics-bench (scripts/bench_sweep.sh) too. Then checks that the working
 # tree plus the carried .gl/ and .devicebin/ fit the device tool's 64 MiB.
 # On the device: scripts/bench_gpu.sh (see docs/bench/README.md).
 #
@@ -16,22 +17,23 @@ build=${CAUSTICS_BUILD_DIR:-$root/build-device}
 jobs=${CAUSTICS_JOBS:-2}  # the shared 2-core machine: never more than -j2 there
 out="$root/.devicebin"
 lightSweep=(4 8 12 16)
-modules="formats;bake/import;bake/mesh;bake/visibility;bake/core;bake/cli;scenes;runtime/image;runtime"
+modules="formats;bake/import;bake/mesh;bake/visibility;bake/core;bake/cli;scenes;runtime/image;runtime/metrics;runtime"
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCAUSTICS_MODULES="$modules" \
     >/dev/null
 fi
 echo "device_bundle: build dir $build ($(grep -m1 '^CMAKE_BUILD_TYPE' "$build/CMakeCache.txt"))"
-cmake --build "$build" -j "$jobs" --target caustics-render caustics-bake caustics-scenegen
+cmake --build "$build" -j "$jobs" --target caustics-render caustics-bench caustics-bake caustics-scenegen
 
 stage="$out.tmp"
 rm -rf "$stage"
 mkdir -p "$stage/bin" "$stage/lib" "$stage/scenes" "$stage/spirv/passes"
-cp "$build/bin/caustics-render" "$stage/bin/"
-strip --strip-unneeded "$stage/bin/caustics-render"
+cp "$build/bin/caustics-render" "$build/bin/caustics-bench" "$stage/bin/"
+strip --strip-unneeded "$stage/bin/caustics-render" "$stage/bin/caustics-bench"
 cp "$build"/spirv/passes/*.spv "$stage/spirv/passes/"
 # Shared libraries except the C runtime and the Vulkan loader (carried separately as .gl/).
-ldd "$stage/bin/caustics-render" | awk '/=> \// {print $3}' | while read -r lib; do
+ldd "$stage/bin/caustics-render" "$stage/bin/caustics-bench" | awk '/=> \// {print $3}' | sort -u |
+  while read -r lib; do
   case "$(basename "$lib")" in
     libc.so*|libm.so*|libdl.so*|libpthread.so*|librt.so*|ld-linux*|libvulkan.so*) ;;
     *) cp -L "$lib" "$stage/lib/" && strip --strip-unneeded "$stage/lib/$(basename "$lib")" ;;
@@ -47,7 +49,7 @@ fi
 bake() {  # dir/name.gltf -> dir/name.cbk
   "$build/bin/caustics-bake" "$1" -o "${1%.gltf}.cbk" --quiet
 }
-for s in atrium pool; do
+for s in atrium pool glass_sphere; do
   mkdir -p "$stage/scenes/$s"
   cp "$root/scenes/$s/$s.gltf" "$root/scenes/$s/$s.bin" "$stage/scenes/$s/"
   bake "$stage/scenes/$s/$s.gltf"
@@ -64,6 +66,10 @@ for k in "${lightSweep[@]}"; do
   mv "$gen/atrium" "$stage/scenes/atrium_k$k"
   bake "$stage/scenes/atrium_k$k/atrium.gltf"
 done
+# caustics-bench's culled-light savings: the atrium plus 12 lights in the closed side room.
+"$build/bin/caustics-scenegen" --out "$gen" --scene atrium --atrium-culled-lights 12 >/dev/null
+mv "$gen/atrium" "$stage/scenes/atrium_c12"
+bake "$stage/scenes/atrium_c12/atrium.gltf"
 rm -rf "$gen"
 rm -rf "$out"
 mv "$stage" "$out"

@@ -339,6 +339,11 @@ int run(const Options& o) {
       formats::writeFileAtomic(o.timings, j.dump(2) + "\n");
       written.push_back(o.timings);
     }
+    // --validation: a validation warning or error fails the run (and removes its outputs).
+    if (instance.validationEnabled() && instance.problemCount() > 0) {
+      throw std::runtime_error(std::to_string(instance.problemCount()) +
+                               " Vulkan validation message(s) (printed above)");
+    }
   } catch (...) {
     for (const auto& p : written) {
       std::error_code ec;

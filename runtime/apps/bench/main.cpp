@@ -1,0 +1,723 @@
+// caustics-bench --out DIR [--quick] [--scenes DIR] [options]
+// Issue 5 §3: parameter sweeps of the caustic passes (rays per texel, max specular depth, light
+// count visible / out of view, map resolution, culled lights), each setting's GPU ms and its error
+// against a reference image, and time-to-error Pareto plots with the reference's own curve. Writes
+// CSV + SVG into --out (docs/bench/README.md). Renders in-process with passes::Renderer.
+//
+// Scenes: DIR/<variant>/<stem>.gltf + .cbk (what scripts/device_bundle.sh stages); a variant that
+// is missing there is generated and baked into OUT/scenes with caustics-scenegen and caustics-bake
+// from --tools (default: this executable's folder). Exit codes: 0 ok, 1 failure, 2 bad command
+// line.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "caustics/image/image.h"
+#include "caustics/metrics/metrics.h"
+#include "caustics/passes/renderer.h"
+#include "caustics/scene/gpu_scene.h"
+#include "caustics/vk/device.h"
+#include "caustics/vk/instance.h"
+#include "plot.h"
+
+namespace fs = std::filesystem;
+using namespace caustics;
+using bench::num;
+
+namespace {
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The sweep: what --quick shrinks (lavapipe, 2 cores, < 2 minutes) vs the full H100 run.
+struct Sweep {
+  uint32_t width, height;
+  uint32_t frames;     // frames accumulated per setting (its error is that of their mean)
+  uint32_t refFrames;  // reference frames
+  uint32_t warmup;
+  uint32_t baseMap;                      // light-map resolution of every sweep but the map sweep
+  float refRaysPerTexel;                 // the accumulation fallback's rays per texel
+  std::vector<std::string> errorScenes;  // scenes with rpt/depth/map sweeps and a Pareto plot
+  std::vector<float> rpt;
+  std::vector<uint32_t> depth;
+  std::vector<uint32_t> maps;
+  std::vector<int> lights;    // atrium total light counts
+  int culled = 0;             // extra culled lights
+  uint32_t timingFrames = 0;  // frames per light/culled setting (timings only)
+  uint64_t atriumTriangles = 0;
+};
+
+Sweep quickSweep() {
+  Sweep s;
+  s.width = s.height = 96;
+  s.frames = 4;
+  s.refFrames = 32;
+  s.warmup = 0;
+  s.baseMap = 64;
+  s.refRaysPerTexel = 8.0f;
+  s.errorScenes = {"glass_sphere"};  // the atrium: lights and culled lights only
+  s.rpt = {0.25f, 1.0f, 4.0f, 16.0f};
+  s.depth = {1, 2, 3, 8};
+  s.maps = {32, 64, 128};
+  s.lights = {4, 8};
+  s.culled = 8;
+  s.timingFrames = 2;
+  s.atriumTriangles = 20000;
+  return s;
+}
+
+Sweep fullSweep() {
+  Sweep s;
+  s.width = 1920;
+  s.height = 1080;
+  s.frames = 16;
+  s.refFrames = 256;
+  s.warmup = 3;
+  s.baseMap = 512;
+  s.refRaysPerTexel = 16.0f;
+  s.errorScenes = {"glass_sphere", "atrium", "pool"};
+  s.rpt = {0.25f, 0.5f, 1.0f, 2.0f, 4.0f, 8.0f, 16.0f};
+  s.depth = {1, 2, 3, 4, 8, 16};
+  s.maps = {128, 256, 512, 1024, 2048};
+  s.lights = {4, 8, 12, 16};
+  s.culled = 12;
+  s.timingFrames = 16;
+  s.atriumTriangles = 120000;
+  return s;
+}
+
+struct Options {
+  fs::path out, scenes, tools;
+  bool quick = false;
+  std::string referenceMode = "auto";  // auto | reference | accumulation
+  std::string only = ".*";
+  int device = -1;
+  bool validation = false;
+  // Overrides (0: the sweep's).
+  uint32_t width = 0, height = 0, frames = 0, refFrames = 0;
+  double deadline = 0.0;  // seconds; 0: none. Settings not started by then are skipped.
+};
+
+// The atrium's out-of-view camera of scripts/bench_gpu.sh: west end of the court, looking up
+// through the open roof (the G-buffer is empty; every caustic deposit fails).
+constexpr float kOutOfView[7] = {-5.0f, 1.7f, 0.0f, -5.0f, 50.0f, 0.0f, 20.0f};
+
+struct SceneFiles {
+  fs::path gltf, package;
+};
+
+class SceneStore {
+ public:
+  SceneStore(const Options& o, const Sweep& s) : m_o(o), m_s(s) {}
+  // variant: the folder name (glass_sphere, atrium, atrium_k8, atrium_c12, ...); stem: the
+  // scene name; genArgs: caustics-scenegen options for a generated variant.
+  SceneFiles get(const std::string& variant, const std::string& stem,
+                 const std::vector<std::string>& genArgs) {
+    if (!m_o.scenes.empty() && !m_o.quick) {
+      const fs::path g = m_o.scenes / variant / (stem + ".gltf");
+      const fs::path p = m_o.scenes / variant / (stem + ".cbk");
+      if (fs::exists(g) && fs::exists(p)) return {g, p};
+    }
+    const fs::path dir = m_o.out / "scenes" / variant;
+    const fs::path g = dir / (stem + ".gltf"), p = dir / (stem + ".cbk");
+    if (fs::exists(g) && fs::exists(p)) return {g, p};
+    const fs::path gen = m_o.tools / "caustics-scenegen", bake = m_o.tools / "caustics-bake";
+    for (const fs::path& t : {gen, bake})
+      if (!fs::exists(t)) {
+        throw std::runtime_error("scene " + variant + ": not in --scenes '" + m_o.scenes.string() +
+                                 "' and " + t.string() + " (to generate it) does not exist");
+      }
+    const fs::path tmp = m_o.out / "scenes" / (variant + ".tmp");
+    fs::remove_all(tmp);
+    std::string cmd = quote(gen) + " --out " + quote(tmp) + " --scene " + stem;
+    if (stem == "atrium") cmd += " --atrium-triangles " + std::to_string(m_s.atriumTriangles);
+    for (const std::string& a : genArgs)
+      cmd += " " + a;
+    shell(cmd + " >/dev/null");
+    shell(quote(bake) + " " + quote(tmp / stem / (stem + ".gltf")) + " -o " +
+          quote(tmp / stem / (stem + ".cbk")) + " --quiet --report " +
+          quote(tmp / stem / "bake_report.json"));
+    fs::remove_all(dir);
+    fs::create_directories(dir.parent_path());
+    fs::rename(tmp / stem, dir);
+    fs::remove_all(tmp);
+    return {g, p};
+  }
+
+ private:
+  static std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
+  static void shell(const std::string& cmd) {
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("failed: " + cmd);
+  }
+  const Options& m_o;
+  const Sweep& m_s;
+};
+
+shader::GpuCamera packageCamera(const scene::GpuScene& s, uint32_t w, uint32_t h,
+                                const float* lookAt) {
+  const glm::vec3 lo = s.boundsMin(), hi = s.boundsMax();
+  const glm::vec3 centre = 0.5f * (lo + hi);
+  const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+  glm::mat4 toWorld;
+  float yfov = 0.8f, znear = 0.0f;
+  if (lookAt) {
+    toWorld = passes::lookAtCameraToWorld({lookAt[0], lookAt[1], lookAt[2]},
+                                          {lookAt[3], lookAt[4], lookAt[5]});
+    yfov = glm::radians(lookAt[6]);
+  } else if (!s.package().cameras.empty()) {
+    const formats::CameraRecord& c = s.package().cameras[0];
+    toWorld = glm::make_mat4(c.transform.data());
+    yfov = c.yfov;
+    znear = c.znear;
+  } else {  // caustics-render's default framing
+    const float dist = radius / std::sin(0.5f * yfov);
+    toWorld = passes::lookAtCameraToWorld(
+        centre + dist * glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f)), centre);
+  }
+  const float farthest = glm::length(glm::vec3(toWorld[3]) - centre) + radius;
+  if (znear <= 0.0f) znear = std::max(1e-3f * farthest, 1e-4f);
+  return passes::makeCamera(toWorld, yfov, w, h, znear, std::max(2.0f * farthest, 10.0f * znear));
+}
+
+bool isCausticPass(const std::string& n) {
+  return n == "light_maps" || n == "caustic_trace" || n == "photon_map" || n == "photon_spheres" ||
+         n.find("reference") != std::string::npos || n.find("caustic") != std::string::npos ||
+         n.find("photon") != std::string::npos;
+}
+
+// One setting's run: mean GPU ms per frame, counters per frame, the mean image (main RGB + the two
+// caustic layers) and the caustic layer's running mean at frames 1, 2, 4, ... (for time-to-error).
+struct RunResult {
+  double causticMs = 0.0, totalMs = 0.0;
+  std::map<std::string, double> stats;  // per frame
+  std::vector<std::string> passes;
+  image::Image image;
+  std::vector<std::pair<uint32_t, image::Layer>> prefix;  // (frames, caustic layer mean)
+};
+
+double stat(const RunResult& r, const std::string& key) {
+  const auto it = r.stats.find(key);
+  return it == r.stats.end() ? 0.0 : it->second;
+}
+
+image::Layer rgbLayer(const std::string& name, const std::vector<float>& sum, size_t stride,
+                      uint32_t frames, uint32_t w, uint32_t h) {
+  image::Layer l = image::makeLayer(name, {"R", "G", "B"}, w, h);
+  for (size_t p = 0; p < size_t(w) * h; ++p)
+    for (size_t k = 0; k < 3; ++k)
+      l.pixels[p * 3 + k] = sum[p * stride + k] / float(frames);
+  return l;
+}
+
+struct Bench {
+  Options o;
+  Sweep s;
+  vk::Device* device = nullptr;
+  std::string refModeUsed;
+
+  RunResult run(scene::GpuScene& scene, const passes::FrameSettings& fs_,
+                const shader::GpuCamera& camera, uint32_t frames, uint32_t warmup,
+                bool keepPrefix = false) {
+    passes::Renderer renderer(*device, scene, fs_);
+    for (uint32_t f = 0; f < warmup; ++f) {
+      shader::GpuCamera c = camera;
+      c.frame = 0;
+      renderer.renderFrame(c, 0);
+    }
+    RunResult r;
+    std::vector<float> hdr, illum, mixed;
+    const auto acc = [](std::vector<float>& sum, const std::vector<float>& v) {
+      if (sum.empty()) sum.assign(v.size(), 0.0f);
+      for (size_t i = 0; i < v.size(); ++i)
+        sum[i] += v[i];
+    };
+    const uint32_t w = fs_.width, h = fs_.height;
+    for (uint32_t f = 0; f < frames; ++f) {
+      shader::GpuCamera c = camera;
+      c.frame = f;
+      for (const vk::ScopeTime& t : renderer.renderFrame(c, f)) {
+        r.totalMs += t.ms / frames;
+        if (isCausticPass(t.name)) r.causticMs += t.ms / frames;
+      }
+      for (const auto& [k, v] : renderer.stats())
+        r.stats[k] += v / frames;
+      acc(hdr, renderer.readImage(passes::res::kHdr));
+      acc(illum, renderer.readCaustics(passes::res::kCausticsIllumination));
+      acc(mixed, renderer.readCaustics(passes::res::kCausticsMixed));
+      const uint32_t n = f + 1;
+      if (keepPrefix && (n & (n - 1)) == 0 && n < frames) {
+        image::Layer l = rgbLayer("caustics", illum, 3, n, w, h);
+        const image::Layer m = rgbLayer("", mixed, 3, n, w, h);
+        for (size_t i = 0; i < l.pixels.size(); ++i)
+          l.pixels[i] += m.pixels[i];
+        r.prefix.emplace_back(n, std::move(l));
+      }
+    }
+    r.passes = renderer.lastPasses();
+    r.image.width = w;
+    r.image.height = h;
+    r.image.layers.push_back(rgbLayer("", hdr, 4, frames, w, h));
+    r.image.layers.push_back(rgbLayer("caustics_illumination", illum, 3, frames, w, h));
+    r.image.layers.push_back(rgbLayer("caustics_mixed", mixed, 3, frames, w, h));
+    return r;
+  }
+
+  passes::FrameSettings base() const {
+    passes::FrameSettings f;
+    f.width = s.width;
+    f.height = s.height;
+    f.raysPerTexel = 1.0f;
+    f.maxDepth = 3;
+    f.mapResolution = s.baseMap;
+    return f;
+  }
+
+  // The reference: FrameSettings::reference when the renderer has it (its probe frame traced
+  // visibility rays to the camera); else (mode auto before reference mode existed, or mode
+  // accumulation) a long real-time accumulation at refRaysPerTexel, depth 16, the base map
+  // resolution.
+  RunResult reference(scene::GpuScene& scene, const shader::GpuCamera& cam, std::string& mode) {
+    if (o.referenceMode != "accumulation") {
+      passes::FrameSettings f = base();
+      f.reference = true;
+      f.referenceMaxDepth = 16;
+      f.maxDepth = 16;
+      // One probe frame first: a renderer without reference mode runs its real-time passes.
+      const RunResult probe = run(scene, f, cam, 1, 0);
+      // Reference mode connects light paths to the camera (caustic_trace's visibility_rays); a
+      // pass named "reference" would count too.
+      const bool ran =
+          stat(probe, "visibility_rays") > 0.0 ||
+          std::any_of(probe.passes.begin(), probe.passes.end(), [](const std::string& n) {
+            return n.find("reference") != std::string::npos;
+          });
+      if (ran) {
+        mode = "reference";
+        return run(scene, f, cam, s.refFrames, 0, true);
+      }
+      if (o.referenceMode == "reference") {
+        throw std::runtime_error("--reference-mode reference: the renderer ran no reference pass");
+      }
+    }
+    passes::FrameSettings f = base();
+    f.raysPerTexel = s.refRaysPerTexel;
+    f.maxDepth = 16;
+    mode = "accumulation(rpt=" + num(s.refRaysPerTexel) + ";depth=16;map=" + num(s.baseMap) + ")";
+    return run(scene, f, cam, s.refFrames, 0, true);
+  }
+};
+
+// Reference time at a given error: log-log interpolation of the reference's (time, rmse) curve,
+// extrapolated with its fitted power law outside it. Returns 0 without a usable curve.
+double refTimeAtError(const std::vector<std::pair<double, double>>& curve, double err,
+                      bool& extrapolated) {
+  std::vector<std::pair<double, double>> c;
+  for (const auto& [t, e] : curve)
+    if (t > 0 && e > 0) c.emplace_back(std::log(t), std::log(e));
+  extrapolated = true;
+  if (c.size() < 2 || !(err > 0)) return 0.0;
+  const double le = std::log(err);
+  for (size_t i = 0; i + 1 < c.size(); ++i) {
+    const double e0 = c[i].second, e1 = c[i + 1].second;
+    if ((le <= e0 && le >= e1) || (le >= e0 && le <= e1)) {
+      if (e0 == e1) return std::exp(c[i].first);
+      extrapolated = false;
+      const double a = (le - e0) / (e1 - e0);
+      return std::exp(c[i].first + a * (c[i + 1].first - c[i].first));
+    }
+  }
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;  // least squares log e = a + b log t
+  for (const auto& [x, y] : c) {
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  const double n = double(c.size());
+  const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  const double a = (sy - b * sx) / n;
+  if (!(b < 0)) return 0.0;
+  return std::exp((le - a) / b);
+}
+
+int runBench(Options& o) {
+  if (o.referenceMode != "auto" && o.referenceMode != "reference" &&
+      o.referenceMode != "accumulation") {
+    throw UsageError("--reference-mode must be auto, reference or accumulation");
+  }
+  Bench b;
+  b.o = o;
+  b.s = o.quick ? quickSweep() : fullSweep();
+  if (o.width) b.s.width = o.width;
+  if (o.height) b.s.height = o.height;
+  if (o.frames) b.s.frames = o.frames;
+  if (o.refFrames) b.s.refFrames = o.refFrames;
+  if (b.s.width > 8192 || b.s.height > 8192) throw UsageError("--width/--height must be <= 8192");
+  if (b.s.frames == 0 || b.s.frames > 4096) throw UsageError("--frames must be in [1, 4096]");
+  if (b.s.refFrames > 65536) throw UsageError("--ref-frames must be <= 65536");
+  if (b.s.width == 0 || b.s.height == 0) throw UsageError("--width/--height must be >= 1");
+  if (o.deadline < 0.0) throw UsageError("--deadline must be >= 0");
+  if (b.s.refFrames < 8) throw UsageError("--ref-frames must be >= 8 (its own curve needs 1..R/8)");
+  const std::regex only(o.only);
+  const auto want = [&](const std::string& n) { return std::regex_search(n, only); };
+  fs::create_directories(o.out);
+  SceneStore store(o, b.s);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::string> skipped;  // what the deadline cut (named in summary.json)
+  const auto pastDeadline = [&] {
+    return o.deadline > 0.0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >
+               o.deadline;
+  };
+
+  vk::InstanceDesc id;
+  id.appName = "caustics-bench";
+  id.validation = o.validation;
+  vk::Instance instance(id);
+  vk::DeviceDesc dd;
+  dd.deviceIndex = o.device;
+  vk::Device device(instance, dd);
+  b.device = &device;
+  const std::string deviceName = device.caps().name;
+
+  const std::vector<std::string> hdr = {"scene",
+                                        "sweep",
+                                        "rays_per_texel",
+                                        "max_depth",
+                                        "map_res",
+                                        "frames",
+                                        "caustic_ms",
+                                        "total_ms",
+                                        "rays_per_frame",
+                                        "lights_traced",
+                                        "caustic_rmse",
+                                        "caustic_rel_mse",
+                                        "caustic_psnr",
+                                        "caustic_mean_rel_error",
+                                        "illumination_rmse",
+                                        "mixed_rmse",
+                                        "image_rmse",
+                                        "image_rel_mse",
+                                        "image_psnr",
+                                        "reference_mode",
+                                        "device"};
+  bench::Csv settingsCsv(hdr);
+  bench::Csv paretoCsv({"scene", "series", "frames", "time_ms", "caustic_rmse",
+                        "reference_time_ms_at_equal_error", "speedup_at_equal_error",
+                        "extrapolated", "reference_mode"});
+  struct Point {
+    std::string scene, sweep;
+    double x, ms, err;
+  };
+  std::vector<Point> points;
+  nlohmann::json summary;
+  summary["device"] = deviceName;
+  summary["quick"] = o.quick;
+  summary["width"] = b.s.width;
+  summary["height"] = b.s.height;
+  summary["frames"] = b.s.frames;
+  summary["reference_frames"] = b.s.refFrames;
+
+  for (const std::string& sceneName : b.s.errorScenes) {
+    if (!want(sceneName)) continue;
+    if (pastDeadline()) {
+      skipped.push_back(sceneName);
+      continue;
+    }
+    const SceneFiles files = store.get(sceneName, sceneName, {});
+    scene::GpuScene scene(device, scene::loadPackage(files.gltf, files.package), files.gltf);
+    const shader::GpuCamera cam = packageCamera(scene, b.s.width, b.s.height, nullptr);
+    std::string mode;
+    const RunResult ref = b.reference(scene, cam, mode);
+    b.refModeUsed = mode;
+    summary["reference_mode"][sceneName] = mode;
+    image::writeExr(o.out / (sceneName + "_reference.exr"), ref.image);
+    image::writePng(o.out / (sceneName + "_reference.png"), b.s.width, b.s.height,
+                    ref.image.layers[0]);
+    // The reference's own time-to-error: the mean of its first n frames against all R frames
+    // (n <= R/8, so the shared frames bias the error low by at most sqrt(1 - 1/8), ~6%).
+    const image::Layer refCaustic = metrics::causticLayer(ref.image);
+    std::vector<std::pair<double, double>> refCurve;
+    for (const auto& [n, layer] : ref.prefix) {
+      if (n > b.s.refFrames / 8) continue;
+      const metrics::Metrics m = metrics::compare(layer, refCaustic);
+      refCurve.emplace_back(double(n) * ref.totalMs, m.rmse);
+      paretoCsv.add({sceneName, "reference", num(n), num(double(n) * ref.totalMs), num(m.rmse),
+                     num(double(n) * ref.totalMs), "1", "0", mode});
+    }
+    bench::Plot pareto{sceneName + ": time to error (caustic layers)",
+                       "GPU time ms",
+                       "caustic RMSE",
+                       true,
+                       true,
+                       {}};
+    bench::Series refSeries{
+        "reference " + mode.substr(0, mode.find('(')), {}, {}, true, true, true};
+    for (const auto& [t, e] : refCurve) {
+      refSeries.x.push_back(t);
+      refSeries.y.push_back(e);
+    }
+    std::map<std::string, bench::Series> sweepSeries;
+
+    struct Setting {
+      std::string sweep;
+      float rpt;
+      uint32_t depth, map;
+    };
+    std::vector<Setting> settings;
+    for (float r : b.s.rpt)
+      settings.push_back({"rays_per_texel", r, 3, b.s.baseMap});
+    for (uint32_t d : b.s.depth)
+      settings.push_back({"max_depth", 1.0f, d, b.s.baseMap});
+    for (uint32_t m : b.s.maps)
+      settings.push_back({"map_res", 1.0f, 3, m});
+    for (const Setting& st : settings) {
+      if (pastDeadline()) {
+        skipped.push_back(sceneName + " " + st.sweep);
+        continue;
+      }
+      passes::FrameSettings f = b.base();
+      f.raysPerTexel = st.rpt;
+      f.maxDepth = st.depth;
+      f.mapResolution = st.map;
+      // Seeds differ from the reference's so their noise is independent.
+      f.seed = 1000u + uint32_t(&st - settings.data());
+      RunResult r = b.run(scene, f, cam, b.s.frames, b.s.warmup, true);
+      const metrics::Metrics mc = metrics::compareCaustics(r.image, ref.image);
+      const metrics::Metrics mi = metrics::compareLayer(r.image, ref.image, "");
+      // Per layer: the mixed layer's per-frame sum is heavy-tailed (photon-sphere fireflies), so
+      // its RMSE converges erratically; the illumination layer's shows the 1/sqrt(N) law.
+      const metrics::Metrics mIllum =
+          metrics::compareLayer(r.image, ref.image, "caustics_illumination");
+      const metrics::Metrics mMixed = metrics::compareLayer(r.image, ref.image, "caustics_mixed");
+      settingsCsv.add({sceneName,
+                       st.sweep,
+                       num(st.rpt),
+                       num(st.depth),
+                       num(st.map),
+                       num(b.s.frames),
+                       num(r.causticMs),
+                       num(r.totalMs),
+                       num(stat(r, "rays_traced")),
+                       num(stat(r, "lights_traced")),
+                       num(mc.rmse),
+                       num(mc.relMse),
+                       num(mc.psnr),
+                       num(mc.meanRelError),
+                       num(mIllum.rmse),
+                       num(mMixed.rmse),
+                       num(mi.rmse),
+                       num(mi.relMse),
+                       num(mi.psnr),
+                       mode,
+                       deviceName});
+      const double x = st.sweep == "rays_per_texel" ? st.rpt
+                       : st.sweep == "max_depth"    ? st.depth
+                                                    : st.map;
+      points.push_back({sceneName, st.sweep, x, r.causticMs, mc.rmse});
+      // Time to error of this setting: its running mean after n frames (the last = all frames).
+      const std::string label = st.sweep == "rays_per_texel" ? "rpt=" + num(st.rpt)
+                                : st.sweep == "max_depth"    ? "depth=" + num(st.depth)
+                                                             : "map=" + num(st.map);
+      std::vector<std::pair<uint32_t, double>> curve;
+      for (const auto& [n, layer] : r.prefix)
+        curve.emplace_back(n, metrics::compare(layer, refCaustic).rmse);
+      curve.emplace_back(b.s.frames, mc.rmse);
+      bench::Series& ser = sweepSeries[st.sweep];
+      ser.name = st.sweep + " (" + num(b.s.frames) + " frames)";
+      ser.line = false;
+      for (const auto& [n, e] : curve) {
+        const double t = double(n) * r.totalMs;
+        bool extra = true;
+        const double rt = refTimeAtError(refCurve, e, extra);
+        paretoCsv.add({sceneName, label, num(n), num(t), num(e), rt > 0 ? num(rt) : "",
+                       rt > 0 ? num(rt / t) : "", extra ? "1" : "0", mode});
+        if (n == b.s.frames) {
+          ser.x.push_back(t);
+          ser.y.push_back(e);
+        }
+      }
+      std::fprintf(stderr,
+                   "caustics-bench: %s %s: caustic %.3f ms, total %.3f ms, rays %.0f, "
+                   "caustic RMSE %.4g (%.0f s)\n",
+                   sceneName.c_str(), label.c_str(), r.causticMs, r.totalMs, stat(r, "rays_traced"),
+                   mc.rmse,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    pareto.series.push_back(refSeries);
+    for (auto& [k, ser] : sweepSeries)
+      pareto.series.push_back(ser);
+    bench::writeText(o.out / ("pareto_" + sceneName + ".svg"), bench::svgText(pareto));
+    // After each scene, so a run stopped later keeps what it measured.
+    bench::writeText(o.out / "settings.csv", settingsCsv.text());
+    bench::writeText(o.out / "pareto.csv", paretoCsv.text());
+  }
+
+  // Per-sweep plots: error and caustic ms against the swept value, one series per scene.
+  const auto sweepPlots = [&](const std::string& sweep, const std::string& xLabel, bool logX) {
+    bench::Plot pe{sweep + ": error vs the reference", xLabel, "caustic RMSE", logX, true, {}};
+    bench::Plot pm{sweep + ": caustic GPU ms per frame", xLabel, "caustic ms", logX, false, {}};
+    for (const std::string& sc : b.s.errorScenes) {
+      bench::Series se{sc, {}, {}, true, true, false}, sm = se;
+      for (const Point& p : points) {
+        if (p.scene != sc || p.sweep != sweep) continue;
+        se.x.push_back(p.x);
+        se.y.push_back(p.err);
+        sm.x.push_back(p.x);
+        sm.y.push_back(p.ms);
+      }
+      if (se.x.empty()) continue;
+      pe.series.push_back(se);
+      pm.series.push_back(sm);
+    }
+    bench::writeText(o.out / (sweep + "_error.svg"), bench::svgText(pe));
+    bench::writeText(o.out / (sweep + "_ms.svg"), bench::svgText(pm));
+  };
+  sweepPlots("rays_per_texel", "rays per texel", true);
+  sweepPlots("max_depth", "max specular depth", true);
+  sweepPlots("map_res", "light-map resolution", true);
+
+  // Light count, visible and out of view (atrium, K lights: 4 fixed incl. one culled + K - 4).
+  bench::Csv lightsCsv({"scene", "lights", "lights_traced", "view", "caustic_ms", "total_ms",
+                        "rays_per_frame", "first_segment_rays_per_frame", "device"});
+  bench::Plot lp{
+      "atrium: caustic ms vs lights traced", "lights traced", "caustic ms", false, false, {}};
+  bench::Series vis{"visible", {}, {}, true, true, false},
+      oov{"out of view", {}, {}, true, true, true};
+  const auto timeScene = [&](const SceneFiles& files, const float* lookAt) {
+    scene::GpuScene scene(device, scene::loadPackage(files.gltf, files.package), files.gltf);
+    passes::FrameSettings f = b.base();
+    f.maxDepth = 1;  // the 1.3 / 1.05 ms anchor's setting (scripts/bench_gpu.sh vis_k / oov_k)
+    const shader::GpuCamera cam = packageCamera(scene, b.s.width, b.s.height, lookAt);
+    RunResult r = b.run(scene, f, cam, b.s.timingFrames, b.s.warmup);
+    size_t culled = 0;
+    for (const formats::LightRecord& l : scene.package().lights)
+      culled += l.culled ? 1 : 0;
+    return std::make_pair(r, std::make_pair(scene.package().lights.size(), culled));
+  };
+  if (want("lights")) {
+    for (int k : b.s.lights) {
+      if (pastDeadline()) {
+        skipped.push_back("lights " + std::to_string(k));
+        continue;
+      }
+      const std::string variant = k == 4 ? "atrium" : "atrium_k" + std::to_string(k);
+      const SceneFiles files =
+          store.get(variant, "atrium", {"--atrium-lights " + std::to_string(k)});
+      for (bool inView : {true, false}) {
+        const auto [r, counts] = timeScene(files, inView ? nullptr : kOutOfView);
+        lightsCsv.add({variant, num(k), num(stat(r, "lights_traced")),
+                       inView ? "visible" : "out_of_view", num(r.causticMs), num(r.totalMs),
+                       num(stat(r, "rays_traced")), num(stat(r, "first_segment_rays")),
+                       deviceName});
+        (inView ? vis : oov).x.push_back(stat(r, "lights_traced"));
+        (inView ? vis : oov).y.push_back(r.causticMs);
+      }
+    }
+    lp.series = {vis, oov};
+    bench::writeText(o.out / "lights.csv", lightsCsv.text());
+    bench::writeText(o.out / "lights_ms.svg", bench::svgText(lp));
+  }
+
+  // Culled-light savings: the atrium with C extra lights in the closed side room vs without.
+  if (want("culled")) {
+    bench::Csv culledCsv({"scene", "extra_culled_lights", "lights", "lights_culled_by_bake",
+                          "lights_traced", "caustic_ms", "total_ms", "rays_per_frame",
+                          "first_segment_rays_per_frame", "device"});
+    bench::Plot cp{"atrium: culled lights", "extra culled lights", "caustic ms", false, false, {}};
+    bench::Series cs{"caustic ms", {}, {}, true, true, false};
+    for (int c : {0, b.s.culled}) {
+      if (pastDeadline()) {
+        skipped.push_back("culled " + std::to_string(c));
+        continue;
+      }
+      const std::string variant = c == 0 ? "atrium" : "atrium_c" + std::to_string(c);
+      const SceneFiles files =
+          store.get(variant, "atrium", {"--atrium-culled-lights " + std::to_string(c)});
+      const auto [r, counts] = timeScene(files, nullptr);
+      culledCsv.add({variant, num(c), num(double(counts.first)), num(double(counts.second)),
+                     num(stat(r, "lights_traced")), num(r.causticMs), num(r.totalMs),
+                     num(stat(r, "rays_traced")), num(stat(r, "first_segment_rays")), deviceName});
+      cs.x.push_back(c);
+      cs.y.push_back(r.causticMs);
+    }
+    cp.series = {cs};
+    bench::writeText(o.out / "culled.csv", culledCsv.text());
+    bench::writeText(o.out / "culled_ms.svg", bench::svgText(cp));
+  }
+  summary["skipped_past_deadline"] = skipped;
+  summary["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  bench::writeText(o.out / "summary.json", summary.dump(2) + "\n");
+  std::fprintf(stderr, "caustics-bench: wrote %s in %.0f s (reference: %s)\n",
+               o.out.string().c_str(), summary["seconds"].get<double>(), b.refModeUsed.c_str());
+  // With --validation a validation warning or error is a failure (tests run the bench this way).
+  if (instance.validationEnabled() && instance.problemCount() > 0) {
+    std::fprintf(stderr, "caustics-bench: %u validation message(s)\n", instance.problemCount());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Caustic parameter sweeps: GPU ms and error vs a reference (CSV + SVG)"};
+  Options o;
+  app.add_option("--out", o.out, "output folder (CSV, SVG, reference EXR/PNG)")->required();
+  app.add_flag("--quick", o.quick, "a small sweep (lavapipe, under 2 minutes)");
+  app.add_option("--scenes", o.scenes, "pre-baked scenes: DIR/<variant>/<stem>.gltf + .cbk");
+  app.add_option("--tools", o.tools, "folder of caustics-scenegen and caustics-bake");
+  app.add_option("--reference-mode", o.referenceMode,
+                 "auto (reference mode when the renderer has it), reference, accumulation");
+  app.add_option("--only", o.only, "regex: error scenes / 'lights' / 'culled' to run");
+  app.add_option("--width", o.width, "override the sweep's width")->check(CLI::Range(1u, 8192u));
+  app.add_option("--height", o.height, "override the sweep's height")->check(CLI::Range(1u, 8192u));
+  app.add_option("--frames", o.frames, "override frames per setting")->check(CLI::Range(1u, 4096u));
+  app.add_option("--ref-frames", o.refFrames, "override reference frames")
+      ->check(CLI::Range(8u, 65536u));
+  app.add_option("--deadline", o.deadline,
+                 "seconds; settings not started by then are skipped (listed in summary.json)");
+  app.add_option("--device", o.device, "Vulkan physical device index");
+  app.add_flag("--validation", o.validation, "enable the Vulkan validation layer");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  if (o.tools.empty()) {
+    std::error_code ec;
+    const fs::path self = fs::canonical("/proc/self/exe", ec);
+    o.tools = ec ? fs::path(".") : self.parent_path();
+  }
+  try {
+    return runBench(o);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "caustics-bench: %s\n", e.what());
+    return 2;
+  } catch (const std::regex_error& e) {
+    std::fprintf(stderr, "caustics-bench: --only: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "caustics-bench: %s\n", e.what());
+    return 1;
+  }
+}

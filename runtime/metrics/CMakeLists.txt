@@ -1,0 +1,5 @@
+# runtime/metrics: image error metrics against a reference (RMSE, relMSE, PSNR, mean relative
+# error), over a whole layer, a mask, or the caustic layers alone. CPU only, no Vulkan.
+add_library(caustics_metrics src/metrics.cpp)
+target_include_directories(caustics_metrics PUBLIC include)
+target_link_libraries(caustics_metrics PUBLIC caustics_image PRIVATE caustics_warnings)

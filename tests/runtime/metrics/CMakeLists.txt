@@ -1,0 +1,1 @@
+caustics_add_test(metrics_test SOURCES metrics_test.cpp LIBS caustics_metrics caustics_image)
