@@ -31,27 +31,9 @@ log="$out/log.txt"
 : >"$log"
 say() { echo "$*" | tee -a "$log"; }
 
-# Vulkan loader: the carried .gl/ only where the system has none (the device machine).
-if ! ldconfig -p 2>/dev/null | grep -q 'libvulkan\.so\.1'; then
-  for f in .gl/*.deb; do dpkg -x "$f" /; done
-  ldconfig
-fi
-# Driver: NVIDIA's ICD where present, else whatever the loader finds (lavapipe on CPU machines).
-for icd in /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json \
-  /usr/share/vulkan/icd.d/nvidia_icd.json /etc/vulkan/icd.d/nvidia_icd.json; do
-  if [ -f "$icd" ]; then
-    export VK_DRIVER_FILES=$icd
-    break
-  fi
-done
-say "bench_gpu: VK_DRIVER_FILES=${VK_DRIVER_FILES:-<loader default>}"
-if command -v nvidia-smi >/dev/null; then
-  nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,temperature.gpu,power.draw \
-    --format=csv >"$out/gpu.txt" 2>&1
-else
-  echo "no nvidia-smi" >"$out/gpu.txt"
-fi
-tee -a "$log" <"$out/gpu.txt"
+# Vulkan loader, NVIDIA ICD, gpu.txt.
+# shellcheck source=scripts/device_env.sh
+source "$root/scripts/device_env.sh"
 
 B=.devicebin/bin/caustics-render
 S=.devicebin/scenes

@@ -31,15 +31,7 @@ layout(location = 0) rayPayloadEXT CausticHit hit;
 #include "shared/photon.h"
 #include "passes/photon_gather.glsl"
 
-const uint kNoMedium = 0xFFFFFFFFu;
-
-uint rngState;
-float rnd() {
-  rngState = pcgHash(rngState);
-  return uintToUnitFloat(rngState);
-}
-
-float maxComponent(vec3 v) { return max(v.x, max(v.y, v.z)); }
+#include "common/path_rng.glsl"
 
 bool cameraSees(vec3 p, vec3 ng, vec3 toCam, float d);
 

@@ -21,11 +21,7 @@ layout(set = 0, binding = 11, scalar) buffer Stats { CausticStats stats; };
 
 layout(location = 0) rayPayloadEXT float hitT;
 
-uint rngState;
-float rnd() {
-  rngState = pcgHash(rngState);
-  return uintToUnitFloat(rngState);
-}
+#include "common/path_rng.glsl"
 
 #include "common/ray_offset.glsl"
 #include "passes/caustic_texel_rays.glsl"

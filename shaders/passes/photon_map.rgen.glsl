@@ -29,15 +29,7 @@
 
 layout(location = 0) rayPayloadEXT PhotonHit hit;
 
-const uint kNoMedium = 0xFFFFFFFFu;
-
-uint rngState;
-float rnd() {
-  rngState = pcgHash(rngState);
-  return uintToUnitFloat(rngState);
-}
-
-float maxComponent(vec3 v) { return max(v.x, max(v.y, v.z)); }
+#include "common/path_rng.glsl"
 
 // Origins off a surface (docs/runtime.md, "Self-intersection offsets"), reach the length of the
 // segment that ended at p.
