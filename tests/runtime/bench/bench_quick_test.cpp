@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -103,7 +105,10 @@ std::vector<Row> select(const std::vector<Row>& rows, const std::string& key,
 class BenchQuick : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    s_out = fs::temp_directory_path() / "caustics_bench_quick_test";
+    // ctest runs every test of this suite as its own process, two at a time: each process sweeps
+    // into its own folder (a shared one let one run delete the other's scenes).
+    s_out = fs::temp_directory_path() /
+            ("caustics_bench_quick_test." + std::to_string(static_cast<long>(getpid())));
     fs::remove_all(s_out);
     // Against its own long accumulation (rpt 8, depth 16): the estimator's noise alone, so the
     // 1/sqrt(N) law is testable; the real reference mode's bias would hide it at small N.
@@ -118,6 +123,11 @@ class BenchQuick : public ::testing::Test {
     s_rc = std::system(cmd.c_str());
     s_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     s_log = readAll(s_out.string() + ".log");
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(s_out, ec);
+    fs::remove(s_out.string() + ".log", ec);
   }
   void SetUp() override {
     if (s_rc != 0 && s_log.find("no Vulkan device") != std::string::npos &&
