@@ -359,16 +359,7 @@ TEST_F(RenderTest, CliWritesTheExrLayersDeterministically) {
   std::string out;
   ASSERT_EQ(runRender(base + a.string() + " --timings " + t.string(), &out), 0) << out;
   ASSERT_EQ(runRender(base + b.string(), &out), 0) << out;
-  const image::Image ia = image::readExr(a), ib = image::readExr(b);
-  for (const char* name : {"", "direct", "caustics_illumination", "caustics_mixed", "observation",
-                           "depth", "normal"}) {
-    const image::Layer* la = ia.find(name);
-    const image::Layer* lb = ib.find(name);
-    ASSERT_TRUE(la && lb) << "layer '" << name << "'";
-    EXPECT_EQ(la->pixels, lb->pixels) << "layer '" << name << "' differs between runs";
-    for (float v : la->pixels)
-      ASSERT_TRUE(std::isfinite(v)) << "layer '" << name << "'";
-  }
+  expectBitIdenticalExrLayers(a, b);
   std::ifstream timings(t);
   std::stringstream buffer;
   buffer << timings.rdbuf();

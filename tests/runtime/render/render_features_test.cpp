@@ -392,17 +392,7 @@ TEST_F(RenderFeaturesTest, CliDeterministicCausticRendersAreBitIdentical) {
   std::string out;
   ASSERT_EQ(runRender(base + a.string() + " --timings " + t.string(), &out), 0) << out;
   ASSERT_EQ(runRender(base + b.string(), &out), 0) << out;
-  const image::Image ia = image::readExr(a), ib = image::readExr(b);
-  for (const char* name : {"", "direct", "caustics_illumination", "caustics_mixed", "observation",
-                           "depth", "normal"}) {
-    const image::Layer* la = ia.find(name);
-    const image::Layer* lb = ib.find(name);
-    ASSERT_TRUE(la && lb) << "layer '" << name << "'";
-    ASSERT_EQ(la->pixels.size(), lb->pixels.size()) << "layer '" << name << "'";
-    EXPECT_EQ(std::memcmp(la->pixels.data(), lb->pixels.data(), la->pixels.size() * sizeof(float)),
-              0)
-        << "layer '" << name << "' differs bitwise between runs";
-  }
+  const image::Image ia = expectBitIdenticalExrLayers(a, b);
   EXPECT_EQ(readBytes(a), readBytes(b)) << "the EXR files differ";
   double caustic = 0.0;
   for (float v : ia.layer("caustics_illumination").pixels)

@@ -1,5 +1,9 @@
 #include "render_test_scenes.h"
 
+#include <gtest/gtest.h>
+
+#include <cmath>
+
 #include <unistd.h>
 
 #include <cstring>
@@ -153,6 +157,29 @@ void bakePackage(const std::filesystem::path& gltf, const std::filesystem::path&
   bake::BakeOptions options;
   options.input = gltf;
   formats::writePackage(bake::bakeScene(options).package, package);
+}
+
+image::Image expectBitIdenticalExrLayers(const std::filesystem::path& a,
+                                         const std::filesystem::path& b) {
+  image::Image ia = image::readExr(a);
+  const image::Image ib = image::readExr(b);
+  for (const char* name : {"", "direct", "caustics_illumination", "caustics_mixed", "observation",
+                           "depth", "normal"}) {
+    const image::Layer* la = ia.find(name);
+    const image::Layer* lb = ib.find(name);
+    EXPECT_TRUE(la && lb) << "layer '" << name << "' missing";
+    if (!la || !lb) continue;
+    EXPECT_EQ(la->pixels.size(), lb->pixels.size()) << "layer '" << name << "'";
+    if (la->pixels.size() != lb->pixels.size()) continue;
+    EXPECT_EQ(std::memcmp(la->pixels.data(), lb->pixels.data(), la->pixels.size() * sizeof(float)),
+              0)
+        << "layer '" << name << "' differs bitwise between runs";
+    size_t nonFinite = 0;
+    for (float v : la->pixels)
+      nonFinite += std::isfinite(v) ? 0 : 1;
+    EXPECT_EQ(nonFinite, 0u) << "layer '" << name << "'";
+  }
+  return ia;
 }
 
 }  // namespace caustics::test

@@ -5,6 +5,8 @@
 
 #include <glm/glm.hpp>
 
+#include "caustics/image/image.h"
+
 namespace caustics::test {
 
 // The "analytic" scene (all sizes in metres):
@@ -26,5 +28,10 @@ std::filesystem::path writeAnalyticScene(const std::filesystem::path& dir);
 void bakePackage(const std::filesystem::path& gltf, const std::filesystem::path& package);
 // A fresh empty folder under the system temp dir.
 std::filesystem::path freshTempDir(const std::string& name);
+// caustics-render's EXR outputs `a` and `b` hold every layer (hdr, direct, caustics_illumination,
+// caustics_mixed, observation, depth, normal), bit-identical between the two and finite (gtest
+// failures name the layer). Returns `a`.
+image::Image expectBitIdenticalExrLayers(const std::filesystem::path& a,
+                                         const std::filesystem::path& b);
 
 }  // namespace caustics::test
