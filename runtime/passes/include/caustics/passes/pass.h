@@ -74,6 +74,22 @@ class FrameResources {
 // trace per light hit against the sphere TLAS, or the spheres in the scene's traversal.
 enum class PhotonTest { SecondTrace, SameTraversal };
 
+// The caustic denoiser's parameters (docs/runtime.md, "Denoising").
+struct DenoiseSettings {
+  uint32_t atrousIterations = 4;  // a-trous steps 1, 2, 4, 8 px
+  uint32_t maxHistory = 32;       // frames of history (NRD's 32)
+  float clampSigma = 2.0f;        // history clamped to the neighbourhood's mean +- sigma * std
+};
+
+// Bits of FrameSettings::compositeLayers.
+enum CompositeLayer : uint32_t {
+  kCompositeDirect = 1u,
+  kCompositeObservation = 2u,
+  kCompositeIllumination = 4u,
+  kCompositeMixed = 8u,
+};
+inline constexpr uint32_t kCompositeAllLayers = 15u;
+
 struct FrameSettings {
   uint32_t width = 0;
   uint32_t height = 0;
@@ -104,6 +120,12 @@ struct FrameSettings {
   // events. The layers and their units are those of the real-time passes, so images compare.
   bool reference = false;
   uint32_t referenceMaxDepth = 16;
+  // Denoising of the caustic layers (issue 6; docs/runtime.md, "Denoising"): temporal
+  // accumulation with reprojection and history clamping, then an edge-aware a-trous filter.
+  bool denoise = false;
+  DenoiseSettings denoiser;
+  // Which layers the composite sums (bits of CompositeLayer); the viewer's layer toggles.
+  uint32_t compositeLayers = kCompositeAllLayers;
 };
 
 struct FrameContext {
