@@ -17,6 +17,7 @@
 #define CAUSTICS_SHADERS_PASSES_PHOTON_GATHER_GLSL
 
 #include "passes/photon_set.glsl"
+#include "common/ray_offset.glsl"
 
 layout(location = 1) rayPayloadEXT PhotonGather photonGather;
 
@@ -112,7 +113,10 @@ void gatherPhotonSpheres(vec3 x, vec3 n, vec3 d, vec3 phi) {
     atomicAdd(photonStats.sphereTests, 1u);
     return;
   }
-  float eps = 1e-3 * (1.0 + max(abs(x.x), max(abs(x.y), abs(x.z))));
+  // Any segment through x meets every sphere AABB that contains x, and the any-hit keeps only
+  // spheres containing x, so the length only sets the cost: a few offsets (relative, so it stays
+  // short at every scene scale and far from the origin; common/ray_offset.glsl).
+  float eps = max(4.0 * offsetDistance(x, 0.0), 1e-12);
   photonGather.phi = phi;
   photonGather.position = x;
   photonGather.normal = n;
