@@ -5,7 +5,10 @@
 #
 #   run(command="bash scripts/bench_sweep.sh", carry=[".gl", ".devicebin"])
 #
-# Writes to $OUT: the bench's CSVs (settings, pareto, lights, culled) and SVG plots, summary.json,
+# The full sweep is 1920x1080 and includes the denoise sweep (rays per texel 0.25..4 x {raw,
+# denoised}, 32 frames) and the flicker rows (12 poses, 2 degrees apart) of every error scene.
+# Writes to $OUT: the bench's CSVs (settings, pareto, lights, culled, denoise, denoise_summary,
+# flicker) and SVG plots, summary.json,
 # the reference PNGs, and bench.tar.gz (all of it plus the reference EXRs), gpu.txt, log.txt.
 # Copy them into docs/bench/ afterwards. The device tool stops a command at 10 minutes: the sweep
 # is bounded by SWEEP_LIMIT seconds (default 510; caustics-bench starts no setting after
@@ -43,11 +46,12 @@ LD_LIBRARY_PATH=$PWD/.devicebin/lib timeout "$LIMIT" "$B" --out "$work/bench" \
 rc=${PIPESTATUS[0]}
 say "bench_sweep: caustics-bench exit $rc after $((SECONDS - t0)) s"
 
-# Collect: the small files one by one (the device tool returns a limited number of files), all of
-# it in one archive.
+# Collect: the headline files one by one, all of it in one archive. The device tool returns at
+# most 8 files: these 5 + bench.tar.gz, gpu.txt, log.txt (pareto, lights and culled CSVs, the SVGs
+# and images are in the archive).
 if [ -d "$work/bench" ]; then
   tar -C "$work/bench" --exclude=scenes -czf "$out/bench.tar.gz" . 2>>"$log"
-  for f in "$work"/bench/*.csv "$work"/bench/summary.json; do
+  for f in "$work"/bench/{settings,denoise,denoise_summary,flicker}.csv "$work"/bench/summary.json; do
     [ -f "$f" ] && cp "$f" "$out/"
   done
 fi

@@ -24,8 +24,11 @@ if(CAUSTICS_CAUSTIC_PASSES)
   file(GLOB causticShaders CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/passes/light_maps*.glsl
        ${CMAKE_SOURCE_DIR}/shaders/passes/caustic*.glsl ${CMAKE_SOURCE_DIR}/shaders/passes/photon*.glsl)
   list(FILTER causticShaders INCLUDE REGEX "\\.(rgen|rmiss|rchit|rahit|rint|rcall|comp|vert|frag)\\.glsl$")
-  list(APPEND CAUSTICS_PASS_SOURCES ${causticSources})
-  list(APPEND CAUSTICS_PASS_SHADERS ${causticShaders})
+  list(APPEND CAUSTICS_PASS_SOURCES ${causticSources} src/denoise.cpp)
+  # The caustic denoiser (denoise_pass.h) filters the caustic layers: built with them.
+  list(APPEND CAUSTICS_PASS_SHADERS ${causticShaders}
+       ${CMAKE_SOURCE_DIR}/shaders/passes/denoise_temporal.comp.glsl
+       ${CMAKE_SOURCE_DIR}/shaders/passes/denoise_atrous.comp.glsl)
 endif()
 
 caustics_add_shaders(caustics_pass_shaders SOURCES ${CAUSTICS_PASS_SHADERS})

@@ -1,8 +1,9 @@
 #version 460
 // G-buffer fragment shader: world position + linear view depth, world normal (normal-mapped,
 // facing the side the camera sees) + material index, base colour + front-side flag, (metallic,
-// roughness, transmission, class).
-// Host: set 0 = scene, push constants GbufferPush; 4 colour attachments in res:: order.
+// roughness, transmission, class), motion (current minus previous pixel position of this world
+// point, camera.prevViewProj; exactly 0 when it equals viewProj).
+// Host: set 0 = scene, push constants GbufferPush; 5 colour attachments in res:: order.
 //
 // Normal maps (glTF 2.0 §3.9.3, normalTexture): n_t = normalize((2 tex - 1) * (scale, scale, 1))
 // in the tangent frame (T, B, N). The package has no vertex tangents, so the frame is built per pixel
@@ -32,6 +33,13 @@ layout(location = 0) out vec4 outPosition;
 layout(location = 1) out vec4 outNormal;
 layout(location = 2) out vec4 outAlbedo;
 layout(location = 3) out vec4 outMaterial;
+layout(location = 4) out vec2 outMotion;
+
+// Pixel position (x right, y down, pixel centres at +0.5) of world point p under clip matrix m.
+vec2 pixelOf(mat4 m, vec3 p) {
+  vec4 clip = m * vec4(p, 1.0);
+  return (clip.xy / clip.w * 0.5 + 0.5) * camera.resolution;
+}
 
 // The normal-mapped shading normal at this fragment (object-side orientation, before the facing
 // flip), or n when the material has no normal map or the uv mapping is degenerate here.
@@ -69,4 +77,6 @@ void main() {
   outNormal = vec4(n, float(materialIndex));
   outAlbedo = vec4(m.baseColor, frontSide ? 1.0 : 0.0);
   outMaterial = vec4(m.metallic, m.roughness, m.transmission, float(m.materialClass));
+  // Both positions from the same interpolated point (not gl_FragCoord): a static camera gives 0.
+  outMotion = pixelOf(camera.viewProj, inWorldPos) - pixelOf(camera.prevViewProj, inWorldPos);
 }

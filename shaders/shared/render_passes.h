@@ -32,6 +32,12 @@ CAUSTICS_CONST(uint, kCompositeBindingObservation, 1u);
 CAUSTICS_CONST(uint, kCompositeBindingIllumination, 2u);  // caustic buffer (or a dummy)
 CAUSTICS_CONST(uint, kCompositeBindingMixed, 3u);         // caustic buffer (or a dummy)
 CAUSTICS_CONST(uint, kCompositeBindingHdr, 4u);
+CAUSTICS_CONST(uint, kCompositeBindingIlluminationDenoised, 5u);  // rgba32f (or a dummy)
+CAUSTICS_CONST(uint, kCompositeBindingMixedDenoised, 6u);         // rgba32f (or a dummy)
+// CompositePush::hasIllumination / hasMixed: where the composite reads a caustic layer.
+CAUSTICS_CONST(uint, kCompositeSourceNone, 0u);
+CAUSTICS_CONST(uint, kCompositeSourceBuffer, 1u);    // the raw accumulation buffer
+CAUSTICS_CONST(uint, kCompositeSourceDenoised, 2u);  // the denoiser's image
 
 // Radiance of the constant environment seen by rays that leave the scene (W/(sr m^2), linear
 // RGB): a dim grey sky, so glass and mirrors show something where they look out of the scene.
@@ -56,10 +62,12 @@ CAUSTICS_ASSERT_SIZE(TracePush, 16);
 
 struct CompositePush {
   uvec2 size;
-  uint hasIllumination;  // caustic buffers bound (else treated as 0)
+  uint hasIllumination;  // kCompositeSource*: none (0), raw buffer, denoised image
   uint hasMixed;
+  uint layers;  // bits of passes::CompositeLayer (direct 1, observation 2, illumination 4, mixed 8)
+  uint _pad0;
 };
-CAUSTICS_ASSERT_SIZE(CompositePush, 16);
+CAUSTICS_ASSERT_SIZE(CompositePush, 24);
 
 CAUSTICS_SHADER_END
 

@@ -104,8 +104,11 @@ struct GpuCamera {
   vec2 resolution;
   float aspect;
   uint frame;
+  // viewProj of the previously rendered frame (= viewProj on a first frame or after a history
+  // reset): the G-buffer's motion vectors reproject with it (docs/runtime.md, "Denoising").
+  mat4 prevViewProj;
 };
-CAUSTICS_ASSERT_SIZE(GpuCamera, 352);
+CAUSTICS_ASSERT_SIZE(GpuCamera, 416);
 
 // One light view (a layer of a light-map texture array).
 struct GpuLightView {

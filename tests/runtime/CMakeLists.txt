@@ -30,4 +30,5 @@ foreach(t runtime_device_test runtime_ray_tracing_test)
 endforeach()
 
 add_subdirectory(caustics)
+add_subdirectory(denoise)
 add_subdirectory(stress)

@@ -1,8 +1,10 @@
 // caustics-bench --out DIR [--quick] [--scenes DIR] [options]
 // Issue 5 §3: parameter sweeps of the caustic passes (rays per texel, max specular depth, light
 // count visible / out of view, map resolution, culled lights), each setting's GPU ms and its error
-// against a reference image, and time-to-error Pareto plots with the reference's own curve. Writes
-// CSV + SVG into --out (docs/bench/README.md). Renders in-process with passes::Renderer.
+// against a reference image, and time-to-error Pareto plots with the reference's own curve.
+// Issue 6 §3-4: the denoise sweep (rays per texel x {raw, denoised}, error at equal GPU time) and
+// the flicker of raw, denoised and reference frames along a short orbit. Writes CSV + SVG into
+// --out (docs/bench/README.md). Renders in-process with passes::Renderer.
 //
 // Scenes: DIR/<variant>/<stem>.gltf + .cbk (what scripts/device_bundle.sh stages); a variant that
 // is missing there is generated and baked into OUT/scenes with caustics-scenegen and caustics-bake
@@ -18,6 +20,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <optional>
 #include <regex>
 #include <sstream>
@@ -28,6 +31,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "caustics/image/image.h"
+#include "caustics/metrics/flicker.h"
 #include "caustics/metrics/metrics.h"
 #include "caustics/passes/renderer.h"
 #include "caustics/scene/gpu_scene.h"
@@ -61,6 +65,15 @@ struct Sweep {
   int culled = 0;             // extra culled lights
   uint32_t timingFrames = 0;  // frames per light/culled setting (timings only)
   uint64_t atriumTriangles = 0;
+  // The denoise sweep (issue 6 §3): rays per texel x {raw, denoised} after denoiseFrames frames
+  // of a static camera (the error is that of the last frame's image).
+  std::vector<float> denoiseRpt;
+  uint32_t denoiseFrames = 0;
+  // Flicker (issue 6 §4): flickerPoses consecutive poses of an orbit of flickerOrbit poses (a
+  // short arc), after flickerSettle frames at the first pose; the reference per pose is
+  // flickerRefFrames frames of the reference settings.
+  float flickerRpt = 0.5f;
+  uint32_t flickerOrbit = 0, flickerPoses = 0, flickerSettle = 0, flickerRefFrames = 0;
 };
 
 Sweep quickSweep() {
@@ -79,6 +92,12 @@ Sweep quickSweep() {
   s.culled = 8;
   s.timingFrames = 2;
   s.atriumTriangles = 20000;
+  s.denoiseRpt = {0.25f, 0.5f, 1.0f, 2.0f, 4.0f};
+  s.denoiseFrames = 8;
+  s.flickerOrbit = 90;
+  s.flickerPoses = 5;
+  s.flickerSettle = 8;
+  s.flickerRefFrames = 8;
   return s;
 }
 
@@ -99,6 +118,12 @@ Sweep fullSweep() {
   s.culled = 12;
   s.timingFrames = 16;
   s.atriumTriangles = 120000;
+  s.denoiseRpt = {0.25f, 0.5f, 1.0f, 2.0f, 4.0f};
+  s.denoiseFrames = 32;  // NRD's history length
+  s.flickerOrbit = 180;
+  s.flickerPoses = 12;
+  s.flickerSettle = 32;
+  s.flickerRefFrames = 32;
   return s;
 }
 
@@ -169,36 +194,76 @@ class SceneStore {
   const Sweep& m_s;
 };
 
-shader::GpuCamera packageCamera(const scene::GpuScene& s, uint32_t w, uint32_t h,
-                                const float* lookAt) {
+// A camera pose: camera -> world, vertical field of view (radians), znear (0: derived).
+struct Pose {
+  glm::mat4 toWorld{1.0f};
+  float yfov = 0.8f, znear = 0.0f;
+};
+
+// caustics-render's choice: --look-at, else package camera 0, else the default framing.
+Pose packagePose(const scene::GpuScene& s, const float* lookAt) {
   const glm::vec3 lo = s.boundsMin(), hi = s.boundsMax();
   const glm::vec3 centre = 0.5f * (lo + hi);
   const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
-  glm::mat4 toWorld;
-  float yfov = 0.8f, znear = 0.0f;
+  Pose p;
   if (lookAt) {
-    toWorld = passes::lookAtCameraToWorld({lookAt[0], lookAt[1], lookAt[2]},
-                                          {lookAt[3], lookAt[4], lookAt[5]});
-    yfov = glm::radians(lookAt[6]);
+    p.toWorld = passes::lookAtCameraToWorld({lookAt[0], lookAt[1], lookAt[2]},
+                                            {lookAt[3], lookAt[4], lookAt[5]});
+    p.yfov = glm::radians(lookAt[6]);
   } else if (!s.package().cameras.empty()) {
     const formats::CameraRecord& c = s.package().cameras[0];
-    toWorld = glm::make_mat4(c.transform.data());
-    yfov = c.yfov;
-    znear = c.znear;
+    p.toWorld = glm::make_mat4(c.transform.data());
+    p.yfov = c.yfov;
+    p.znear = c.znear;
   } else {  // caustics-render's default framing
-    const float dist = radius / std::sin(0.5f * yfov);
-    toWorld = passes::lookAtCameraToWorld(
+    const float dist = radius / std::sin(0.5f * p.yfov);
+    p.toWorld = passes::lookAtCameraToWorld(
         centre + dist * glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f)), centre);
   }
-  const float farthest = glm::length(glm::vec3(toWorld[3]) - centre) + radius;
-  if (znear <= 0.0f) znear = std::max(1e-3f * farthest, 1e-4f);
-  return passes::makeCamera(toWorld, yfov, w, h, znear, std::max(2.0f * farthest, 10.0f * znear));
+  return p;
+}
+
+shader::GpuCamera poseCamera(const scene::GpuScene& s, uint32_t w, uint32_t h, const Pose& p) {
+  const glm::vec3 lo = s.boundsMin(), hi = s.boundsMax();
+  const glm::vec3 centre = 0.5f * (lo + hi);
+  const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+  const float farthest = glm::length(glm::vec3(p.toWorld[3]) - centre) + radius;
+  const float znear = p.znear > 0.0f ? p.znear : std::max(1e-3f * farthest, 1e-4f);
+  return passes::makeCamera(p.toWorld, p.yfov, w, h, znear,
+                            std::max(2.0f * farthest, 10.0f * znear));
+}
+
+shader::GpuCamera packageCamera(const scene::GpuScene& s, uint32_t w, uint32_t h,
+                                const float* lookAt) {
+  return poseCamera(s, w, h, packagePose(s, lookAt));
+}
+
+// caustics-render --orbit's pose i of n: `p` turned by 2 pi i / n about the vertical axis through
+// the bounds' centre.
+Pose orbitPose(const scene::GpuScene& s, const Pose& p, uint32_t i, uint32_t n) {
+  const glm::vec3 pivot = 0.5f * (s.boundsMin() + s.boundsMax());
+  const float a = 2.0f * std::numbers::pi_v<float> * float(i) / float(n);
+  glm::mat4 r(1.0f), toPivot(1.0f), back(1.0f);
+  r[0][0] = std::cos(a);
+  r[0][2] = -std::sin(a);
+  r[2][0] = std::sin(a);
+  r[2][2] = std::cos(a);
+  toPivot[3] = glm::vec4(-pivot, 1.0f);
+  back[3] = glm::vec4(pivot, 1.0f);
+  Pose q = p;
+  q.toWorld = back * r * toPivot * p.toWorld;
+  return q;
+}
+
+// The denoiser's passes (runtime/passes denoise): their ms count as caustic ms.
+bool isDenoisePass(const std::string& n) {
+  return n.find("denoise") != std::string::npos;
 }
 
 bool isCausticPass(const std::string& n) {
   return n == "light_maps" || n == "caustic_trace" || n == "photon_map" || n == "photon_spheres" ||
          n.find("reference") != std::string::npos || n.find("caustic") != std::string::npos ||
-         n.find("photon") != std::string::npos;
+         n.find("photon") != std::string::npos || isDenoisePass(n);
 }
 
 // One setting's run: mean GPU ms per frame, counters per frame, the mean image (main RGB + the two
@@ -209,7 +274,78 @@ struct RunResult {
   std::vector<std::string> passes;
   image::Image image;
   std::vector<std::pair<uint32_t, image::Layer>> prefix;  // (frames, caustic layer mean)
+  // The illumination layer's running mean at the same frames: the mixed layer's per-frame
+  // estimate is heavy-tailed (camera-side variance at sharp foci seen through glass,
+  // docs/results.md), so time-to-error is also given for the illumination layer alone.
+  std::vector<std::pair<uint32_t, image::Layer>> prefixIllumination;
+  image::Layer position;  // the last frame's G-buffer position
 };
+
+// A denoise run (FrameSettings::denoise, static camera): the raw and the denoised caustic layers
+// of the last frame, and the mean GPU ms per frame of the caustic passes without / of the
+// denoiser.
+struct DenoiseRun {
+  double rawMs = 0.0, denoiseMs = 0.0, totalMs = 0.0;
+  image::Image raw, denoised;  // layers caustics_illumination, caustics_mixed
+};
+
+// RGB of the first 3 of `stride` floats per pixel, not averaged.
+image::Layer rgbOf(const std::string& name, const std::vector<float>& v, size_t stride, uint32_t w,
+                   uint32_t h) {
+  image::Layer l = image::makeLayer(name, {"R", "G", "B"}, w, h);
+  for (size_t p = 0; p < size_t(w) * h; ++p)
+    for (size_t k = 0; k < 3; ++k)
+      l.pixels[p * 3 + k] = v[p * stride + k];
+  return l;
+}
+
+image::Image causticImage(image::Layer illum, image::Layer mixed, uint32_t w, uint32_t h) {
+  illum.name = "caustics_illumination";
+  mixed.name = "caustics_mixed";
+  image::Image img{w, h, {}};
+  img.layers.push_back(std::move(illum));
+  img.layers.push_back(std::move(mixed));
+  return img;
+}
+
+// The summed caustic layers of the renderer's last frame: raw (the accumulation buffers) or the
+// denoiser's images.
+image::Layer lastCaustics(passes::Renderer& r, bool denoised, uint32_t w, uint32_t h) {
+  image::Layer a =
+      denoised ? rgbOf("caustics", r.readImage(passes::res::kCausticsIlluminationDenoised), 4, w, h)
+               : rgbOf("caustics", r.readCaustics(passes::res::kCausticsIllumination), 3, w, h);
+  const image::Layer b = denoised
+                             ? rgbOf("", r.readImage(passes::res::kCausticsMixedDenoised), 4, w, h)
+                             : rgbOf("", r.readCaustics(passes::res::kCausticsMixed), 3, w, h);
+  for (size_t i = 0; i < a.pixels.size(); ++i)
+    a.pixels[i] += b.pixels[i];
+  return a;
+}
+
+image::Layer positionLayer(passes::Renderer& r, uint32_t w, uint32_t h) {
+  image::Layer l = image::makeLayer("position", {"X", "Y", "Z", "W"}, w, h);
+  l.pixels = r.readImage(passes::res::kPosition);
+  return l;
+}
+
+// Raw error at GPU time t: log-log interpolation of the raw (ms, rmse) curve (sorted by ms),
+// extrapolated along its end segments outside it. 0 without a usable curve.
+double errorAtTime(std::vector<std::pair<double, double>> curve, double t, bool& extrapolated) {
+  std::sort(curve.begin(), curve.end());
+  std::vector<std::pair<double, double>> c;
+  for (const auto& [x, e] : curve)
+    if (x > 0 && e > 0) c.emplace_back(std::log(x), std::log(e));
+  extrapolated = true;
+  if (c.size() < 2 || !(t > 0)) return 0.0;
+  const double lt = std::log(t);
+  size_t i = 0;
+  while (i + 2 < c.size() && lt > c[i + 1].first)
+    ++i;
+  extrapolated = lt < c.front().first || lt > c.back().first;
+  const double dx = c[i + 1].first - c[i].first;
+  if (!(dx > 0)) return std::exp(c[i].second);
+  return std::exp(c[i].second + (lt - c[i].first) / dx * (c[i + 1].second - c[i].second));
+}
 
 double stat(const RunResult& r, const std::string& key) {
   const auto it = r.stats.find(key);
@@ -263,6 +399,7 @@ struct Bench {
       const uint32_t n = f + 1;
       if (keepPrefix && (n & (n - 1)) == 0 && n < frames) {
         image::Layer l = rgbLayer("caustics", illum, 3, n, w, h);
+        r.prefixIllumination.emplace_back(n, l);
         const image::Layer m = rgbLayer("", mixed, 3, n, w, h);
         for (size_t i = 0; i < l.pixels.size(); ++i)
           l.pixels[i] += m.pixels[i];
@@ -270,12 +407,72 @@ struct Bench {
       }
     }
     r.passes = renderer.lastPasses();
+    r.position = positionLayer(renderer, w, h);
     r.image.width = w;
     r.image.height = h;
     r.image.layers.push_back(rgbLayer("", hdr, 4, frames, w, h));
     r.image.layers.push_back(rgbLayer("caustics_illumination", illum, 3, frames, w, h));
     r.image.layers.push_back(rgbLayer("caustics_mixed", mixed, 3, frames, w, h));
     return r;
+  }
+
+  // `frames` frames of a static camera with the denoiser on; the last frame's raw and denoised
+  // caustics. Throws naming the image when the renderer has no denoise pass.
+  DenoiseRun runDenoise(scene::GpuScene& scene, passes::FrameSettings f,
+                        const shader::GpuCamera& camera, uint32_t frames, uint32_t warmup) {
+    f.denoise = true;
+    passes::Renderer renderer(*device, scene, f);
+    requireDenoiser(renderer);
+    for (uint32_t k = 0; k < warmup; ++k) {
+      shader::GpuCamera c = camera;
+      c.frame = 0;
+      renderer.renderFrame(c, 0);
+      renderer.resetHistory();
+    }
+    DenoiseRun d;
+    for (uint32_t k = 0; k < frames; ++k) {
+      shader::GpuCamera c = camera;
+      c.frame = k;
+      for (const vk::ScopeTime& t : renderer.renderFrame(c, k)) {
+        d.totalMs += t.ms / frames;
+        if (isDenoisePass(t.name)) {
+          d.denoiseMs += t.ms / frames;
+        } else if (isCausticPass(t.name)) {
+          d.rawMs += t.ms / frames;
+        }
+      }
+    }
+    const uint32_t w = f.width, h = f.height;
+    d.raw =
+        causticImage(rgbOf("", renderer.readCaustics(passes::res::kCausticsIllumination), 3, w, h),
+                     rgbOf("", renderer.readCaustics(passes::res::kCausticsMixed), 3, w, h), w, h);
+    d.denoised = causticImage(
+        rgbOf("", renderer.readImage(passes::res::kCausticsIlluminationDenoised), 4, w, h),
+        rgbOf("", renderer.readImage(passes::res::kCausticsMixedDenoised), 4, w, h), w, h);
+    return d;
+  }
+
+  static void requireDenoiser(passes::Renderer& r) {
+    for (const char* name :
+         {passes::res::kCausticsIlluminationDenoised, passes::res::kCausticsMixedDenoised}) {
+      if (!r.resources().has(name)) {
+        throw std::runtime_error("denoise: the renderer registered no image '" + std::string(name) +
+                                 "' (no denoise pass in this build?)");
+      }
+    }
+  }
+
+  // The settings the reference of `mode` (reference() chose it) renders with.
+  passes::FrameSettings referenceSettings(const std::string& mode) const {
+    passes::FrameSettings f = base();
+    f.maxDepth = 16;
+    if (mode == "reference") {
+      f.reference = true;
+      f.referenceMaxDepth = 16;
+    } else {
+      f.raysPerTexel = s.refRaysPerTexel;
+    }
+    return f;
   }
 
   passes::FrameSettings base() const {
@@ -421,10 +618,26 @@ int runBench(Options& o) {
   bench::Csv paretoCsv({"scene", "series", "frames", "time_ms", "caustic_rmse",
                         "reference_time_ms_at_equal_error", "speedup_at_equal_error",
                         "extrapolated", "reference_mode"});
+  // The same for the illumination layer alone (RunResult::prefixIllumination).
+  bench::Csv paretoIllumCsv({"scene", "series", "frames", "time_ms", "illumination_rmse",
+                             "reference_time_ms_at_equal_error", "speedup_at_equal_error",
+                             "extrapolated", "reference_mode"});
   struct Point {
     std::string scene, sweep;
     double x, ms, err;
   };
+  // The denoise sweep and the flicker rows (docs/bench/README.md).
+  bench::Csv denoiseCsv({"scene", "rays_per_texel", "variant", "frames", "gpu_ms", "denoise_ms",
+                         "total_ms", "caustic_rmse", "caustic_rel_mse", "caustic_psnr",
+                         "illumination_rmse", "mixed_rmse", "raw_rmse_at_equal_gpu_ms",
+                         "rmse_over_raw_at_equal_gpu_ms", "extrapolated", "reference_mode",
+                         "device"});
+  bench::Csv denoiseSummaryCsv({"scene", "comparison", "denoised_gpu_ms", "raw_rmse",
+                                "denoised_rmse", "denoised_over_raw", "extrapolated", "device"});
+  bench::Csv flickerCsv({"scene", "series", "poses", "degrees_per_pose", "frames_per_pose",
+                         "rays_per_texel", "flicker_luminance", "flicker_rgb", "mean_luminance",
+                         "relative_flicker", "valid_share", "over_reference", "ms_per_frame",
+                         "reference_mode", "device"});
   std::vector<Point> points;
   nlohmann::json summary;
   summary["device"] = deviceName;
@@ -450,6 +663,8 @@ int runBench(Options& o) {
     image::writeExr(o.out / (sceneName + "_reference.exr"), ref.image);
     image::writePng(o.out / (sceneName + "_reference.png"), b.s.width, b.s.height,
                     ref.image.layers[0]);
+    image::writePng(o.out / (sceneName + "_reference_caustics.png"), b.s.width, b.s.height,
+                    metrics::causticLayer(ref.image));
     // The reference's own time-to-error: the mean of its first n frames against all R frames
     // (n <= R/8, so the shared frames bias the error low by at most sqrt(1 - 1/8), ~6%).
     const image::Layer refCaustic = metrics::causticLayer(ref.image);
@@ -461,6 +676,30 @@ int runBench(Options& o) {
       paretoCsv.add({sceneName, "reference", num(n), num(double(n) * ref.totalMs), num(m.rmse),
                      num(double(n) * ref.totalMs), "1", "0", mode});
     }
+    const image::Layer* refIllum = ref.image.find("caustics_illumination");
+    std::vector<std::pair<double, double>> refCurveIllum;
+    for (const auto& [n, layer] : ref.prefixIllumination) {
+      if (n > b.s.refFrames / 8 || !refIllum) continue;
+      const metrics::Metrics m = metrics::compare(layer, *refIllum);
+      refCurveIllum.emplace_back(double(n) * ref.totalMs, m.rmse);
+      paretoIllumCsv.add({sceneName, "reference", num(n), num(double(n) * ref.totalMs), num(m.rmse),
+                          num(double(n) * ref.totalMs), "1", "0", mode});
+    }
+    bench::Plot paretoIllum{sceneName + ": time to error (illumination caustics)",
+                            "GPU time ms",
+                            "illumination RMSE",
+                            true,
+                            true,
+                            {}};
+    {
+      bench::Series rs{"reference " + mode.substr(0, mode.find('(')), {}, {}, true, true, true};
+      for (const auto& [t, e] : refCurveIllum) {
+        rs.x.push_back(t);
+        rs.y.push_back(e);
+      }
+      paretoIllum.series.push_back(rs);
+    }
+    std::map<std::string, bench::Series> sweepSeriesIllum;
     bench::Plot pareto{sceneName + ": time to error (caustic layers)",
                        "GPU time ms",
                        "caustic RMSE",
@@ -539,6 +778,26 @@ int runBench(Options& o) {
       for (const auto& [n, layer] : r.prefix)
         curve.emplace_back(n, metrics::compare(layer, refCaustic).rmse);
       curve.emplace_back(b.s.frames, mc.rmse);
+      if (refIllum) {
+        std::vector<std::pair<uint32_t, double>> curveIllum;
+        for (const auto& [n, layer] : r.prefixIllumination)
+          curveIllum.emplace_back(n, metrics::compare(layer, *refIllum).rmse);
+        curveIllum.emplace_back(b.s.frames, mIllum.rmse);
+        bench::Series& si = sweepSeriesIllum[st.sweep];
+        si.name = st.sweep + " (" + num(b.s.frames) + " frames)";
+        si.line = false;
+        for (const auto& [n, e] : curveIllum) {
+          const double t = double(n) * r.totalMs;
+          bool extra = true;
+          const double rt = refTimeAtError(refCurveIllum, e, extra);
+          paretoIllumCsv.add({sceneName, label, num(n), num(t), num(e), rt > 0 ? num(rt) : "",
+                              rt > 0 ? num(rt / t) : "", extra ? "1" : "0", mode});
+          if (n == b.s.frames) {
+            si.x.push_back(t);
+            si.y.push_back(e);
+          }
+        }
+      }
       bench::Series& ser = sweepSeries[st.sweep];
       ser.name = st.sweep + " (" + num(b.s.frames) + " frames)";
       ser.line = false;
@@ -560,13 +819,221 @@ int runBench(Options& o) {
                    mc.rmse,
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
+    // The denoise sweep (issue 6 §3): one run per rays-per-texel setting with the denoiser on
+    // gives both the raw and the denoised last frame (the same samples); raw GPU ms = the caustic
+    // passes, denoised = + the denoiser's passes.
+    bench::Series denoisedPareto{
+        "denoised (last of " + num(b.s.denoiseFrames) + " frames)", {}, {}, true, true, false};
+    if (want("denoise") && !b.s.denoiseRpt.empty()) {
+      struct Row {
+        float rpt;
+        bool denoised;
+        double ms, denoiseMs, totalMs;
+        metrics::Metrics mc, mIllum, mMixed;
+      };
+      std::vector<Row> rows;
+      for (float rpt : b.s.denoiseRpt) {
+        if (pastDeadline()) {
+          skipped.push_back(sceneName + " denoise rpt=" + num(rpt));
+          continue;
+        }
+        passes::FrameSettings f = b.base();
+        f.raysPerTexel = rpt;
+        f.seed = 3000u + uint32_t(rows.size());
+        const DenoiseRun d = b.runDenoise(scene, f, cam, b.s.denoiseFrames, b.s.warmup);
+        for (bool den : {false, true}) {
+          const image::Image& img = den ? d.denoised : d.raw;
+          rows.push_back({rpt, den, den ? d.rawMs + d.denoiseMs : d.rawMs, d.denoiseMs, d.totalMs,
+                          metrics::compareCaustics(img, ref.image),
+                          metrics::compareLayer(img, ref.image, "caustics_illumination"),
+                          metrics::compareLayer(img, ref.image, "caustics_mixed")});
+        }
+        std::fprintf(stderr,
+                     "caustics-bench: %s denoise rpt=%s: raw %.3f ms RMSE %.4g, denoised +%.3f ms "
+                     "RMSE %.4g (%.0f s)\n",
+                     sceneName.c_str(), num(rpt).c_str(), d.rawMs, rows[rows.size() - 2].mc.rmse,
+                     d.denoiseMs, rows.back().mc.rmse,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        // The 0.5 rays-per-texel images, to look at beside the reference.
+        if (rpt == 0.5f) {
+          image::writePng(o.out / (sceneName + "_raw_rpt0.5.png"), b.s.width, b.s.height,
+                          metrics::causticLayer(d.raw));
+          image::writePng(o.out / (sceneName + "_denoised_rpt0.5.png"), b.s.width, b.s.height,
+                          metrics::causticLayer(d.denoised));
+          image::Image both = d.denoised;
+          for (image::Layer l : d.raw.layers) {
+            l.name += "_raw";
+            both.layers.push_back(std::move(l));
+          }
+          image::writeExr(o.out / (sceneName + "_denoise_rpt0.5.exr"), both);
+        }
+      }
+      // Equal GPU time: the raw curve's error at each row's ms (log-log interpolated).
+      std::vector<std::pair<double, double>> rawCurve;
+      for (const Row& r : rows)
+        if (!r.denoised) rawCurve.emplace_back(r.ms, r.mc.rmse);
+      bench::Plot pe{
+          sceneName + ": caustic error of the last frame (" + num(b.s.denoiseFrames) + " frames)",
+          "rays per texel",
+          "caustic RMSE",
+          true,
+          true,
+          {}};
+      bench::Plot pt{sceneName + ": error at equal GPU time",
+                     "GPU ms per frame",
+                     "caustic RMSE",
+                     true,
+                     true,
+                     {}};
+      for (bool den : {false, true}) {
+        bench::Series se{den ? "denoised" : "raw", {}, {}, true, true, !den}, st = se;
+        for (const Row& r : rows) {
+          if (r.denoised != den) continue;
+          bool extra = true;
+          const double rawAtMs = errorAtTime(rawCurve, r.ms, extra);
+          denoiseCsv.add(
+              {sceneName, num(r.rpt), den ? "denoised" : "raw", num(b.s.denoiseFrames), num(r.ms),
+               num(r.denoiseMs), num(r.totalMs), num(r.mc.rmse), num(r.mc.relMse), num(r.mc.psnr),
+               num(r.mIllum.rmse), num(r.mMixed.rmse), rawAtMs > 0 ? num(rawAtMs) : "",
+               rawAtMs > 0 ? num(r.mc.rmse / rawAtMs) : "", extra ? "1" : "0", mode, deviceName});
+          se.x.push_back(r.rpt);
+          se.y.push_back(r.mc.rmse);
+          st.x.push_back(r.ms);
+          st.y.push_back(r.mc.rmse);
+          if (den) {
+            // Time to error: the denoised frame used the GPU time of all its history frames.
+            denoisedPareto.x.push_back(double(b.s.denoiseFrames) * r.totalMs);
+            denoisedPareto.y.push_back(r.mc.rmse);
+            bool e2 = true;
+            const double rt = refTimeAtError(refCurve, r.mc.rmse, e2);
+            const double t = double(b.s.denoiseFrames) * r.totalMs;
+            paretoCsv.add({sceneName, "denoised rpt=" + num(r.rpt), num(b.s.denoiseFrames), num(t),
+                           num(r.mc.rmse), rt > 0 ? num(rt) : "", rt > 0 ? num(rt / t) : "",
+                           e2 ? "1" : "0", mode});
+          }
+        }
+        pe.series.push_back(se);
+        pt.series.push_back(st);
+      }
+      // The headline figures: at 0.5 rays per texel, and the denoised 0.5 rpt against raw at
+      // its GPU time.
+      for (size_t i = 0; i + 1 < rows.size(); i += 2) {
+        if (rows[i].rpt != 0.5f) continue;
+        const Row &raw = rows[i], &den = rows[i + 1];
+        bool extra = true;
+        const double rawAtMs = errorAtTime(rawCurve, den.ms, extra);
+        nlohmann::json& js = summary["denoise"][sceneName];
+        js["rays_per_texel"] = 0.5;
+        js["frames"] = b.s.denoiseFrames;
+        js["raw_rmse"] = raw.mc.rmse;
+        js["denoised_rmse"] = den.mc.rmse;
+        js["denoised_over_raw"] = den.mc.rmse / raw.mc.rmse;
+        js["raw_ms"] = raw.ms;
+        js["denoised_ms"] = den.ms;
+        js["raw_rmse_at_denoised_ms"] = rawAtMs;
+        js["raw_rmse_at_denoised_ms_extrapolated"] = extra;
+        denoiseSummaryCsv.add({sceneName, "at_0.5_rpt", num(den.ms), num(raw.mc.rmse),
+                               num(den.mc.rmse), num(den.mc.rmse / raw.mc.rmse), "0", deviceName});
+        if (rawAtMs > 0) {
+          denoiseSummaryCsv.add({sceneName, "equal_gpu_time", num(den.ms), num(rawAtMs),
+                                 num(den.mc.rmse), num(den.mc.rmse / rawAtMs), extra ? "1" : "0",
+                                 deviceName});
+        }
+      }
+      bench::writeText(o.out / ("denoise_error_" + sceneName + ".svg"), bench::svgText(pe));
+      bench::writeText(o.out / ("denoise_time_" + sceneName + ".svg"), bench::svgText(pt));
+      bench::writeText(o.out / "denoise.csv", denoiseCsv.text());
+      bench::writeText(o.out / "denoise_summary.csv", denoiseSummaryCsv.text());
+    }
+
+    // Flicker (issue 6 §4) along a short arc of an orbit: raw and denoised from one run (after
+    // flickerSettle frames at the first pose, one frame per pose), the reference per pose (its
+    // own seed: noise independent between poses).
+    if (want("flicker") && b.s.flickerPoses >= 2 && !pastDeadline()) {
+      const Pose p0 = packagePose(scene, nullptr);
+      std::vector<shader::GpuCamera> cams;
+      for (uint32_t i = 0; i < b.s.flickerPoses; ++i)
+        cams.push_back(
+            poseCamera(scene, b.s.width, b.s.height, orbitPose(scene, p0, i, b.s.flickerOrbit)));
+      passes::FrameSettings f = b.base();
+      f.raysPerTexel = b.s.flickerRpt;
+      f.denoise = true;
+      f.seed = 4000u;
+      std::vector<metrics::FlickerFrame> raw, den, refFrames;
+      double ms = 0.0, refMs = 0.0;  // GPU ms per frame: the raw/denoised run, the reference
+      {
+        passes::Renderer renderer(device, scene, f);
+        Bench::requireDenoiser(renderer);
+        uint32_t frame = 0;
+        for (uint32_t k = 0; k < b.s.flickerSettle; ++k, ++frame) {
+          shader::GpuCamera c = cams[0];
+          c.frame = frame;
+          renderer.renderFrame(c, frame);
+        }
+        for (const shader::GpuCamera& cam0 : cams) {
+          shader::GpuCamera c = cam0;
+          c.frame = frame;
+          for (const vk::ScopeTime& t : renderer.renderFrame(c, frame))
+            ms += t.ms / double(cams.size());
+          ++frame;
+          const image::Layer pos = positionLayer(renderer, b.s.width, b.s.height);
+          raw.push_back({lastCaustics(renderer, false, b.s.width, b.s.height), pos, c.viewProj});
+          den.push_back({lastCaustics(renderer, true, b.s.width, b.s.height), pos, c.viewProj});
+        }
+      }
+      for (size_t i = 0; i < cams.size(); ++i) {
+        passes::FrameSettings rf = b.referenceSettings(mode);
+        rf.seed = 5000u + uint32_t(i);
+        const RunResult r = b.run(scene, rf, cams[i], b.s.flickerRefFrames, 0);
+        refMs += r.totalMs / double(cams.size());
+        refFrames.push_back({metrics::causticLayer(r.image), r.position, cams[i].viewProj});
+      }
+      const metrics::FlickerResult fr = metrics::sequenceFlicker(raw, b.s.width, b.s.height),
+                                   fd = metrics::sequenceFlicker(den, b.s.width, b.s.height),
+                                   ff = metrics::sequenceFlicker(refFrames, b.s.width, b.s.height);
+      const double degrees = 360.0 / double(b.s.flickerOrbit);
+      for (const auto& [series, r] :
+           {std::pair<std::string, const metrics::FlickerResult&>{"raw", fr},
+            {"denoised", fd},
+            {"reference", ff}}) {
+        const double pixels = double(b.s.width) * b.s.height * double(r.pairs);
+        flickerCsv.add(
+            {sceneName, series, num(double(cams.size())), num(degrees),
+             series == "reference" ? num(b.s.flickerRefFrames) : "1", num(b.s.flickerRpt),
+             num(r.meanAbsLuminance), num(r.meanAbsRgb), num(r.meanLuminance),
+             num(r.meanLuminance > 0 ? r.meanAbsLuminance / r.meanLuminance : 0.0),
+             num(double(r.valid) / pixels), num(r.meanAbsLuminance / ff.meanAbsLuminance),
+             num(series == "reference" ? refMs : ms), mode, deviceName});
+        summary["flicker"][sceneName][series] = r.meanAbsLuminance;
+      }
+      summary["flicker"][sceneName]["raw_over_reference"] =
+          fr.meanAbsLuminance / ff.meanAbsLuminance;
+      summary["flicker"][sceneName]["denoised_over_reference"] =
+          fd.meanAbsLuminance / ff.meanAbsLuminance;
+      std::fprintf(stderr,
+                   "caustics-bench: %s flicker (%zu poses, %.1f deg apart): raw %.4g, denoised "
+                   "%.4g, reference %.4g (mean |dY| of the caustic layers; %.0f s)\n",
+                   sceneName.c_str(), cams.size(), degrees, fr.meanAbsLuminance,
+                   fd.meanAbsLuminance, ff.meanAbsLuminance,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      bench::writeText(o.out / "flicker.csv", flickerCsv.text());
+    }
+
     pareto.series.push_back(refSeries);
     for (auto& [k, ser] : sweepSeries)
       pareto.series.push_back(ser);
+    if (!denoisedPareto.x.empty()) pareto.series.push_back(denoisedPareto);
     bench::writeText(o.out / ("pareto_" + sceneName + ".svg"), bench::svgText(pareto));
+    for (auto& [k, ser] : sweepSeriesIllum)
+      paretoIllum.series.push_back(ser);
+    if (refIllum) {
+      bench::writeText(o.out / ("pareto_" + sceneName + "_illumination.svg"),
+                       bench::svgText(paretoIllum));
+    }
     // After each scene, so a run stopped later keeps what it measured.
     bench::writeText(o.out / "settings.csv", settingsCsv.text());
     bench::writeText(o.out / "pareto.csv", paretoCsv.text());
+    bench::writeText(o.out / "pareto_illumination.csv", paretoIllumCsv.text());
   }
 
   // Per-sweep plots: error and caustic ms against the swept value, one series per scene.
@@ -685,7 +1152,8 @@ int main(int argc, char** argv) {
   app.add_option("--tools", o.tools, "folder of caustics-scenegen and caustics-bake");
   app.add_option("--reference-mode", o.referenceMode,
                  "auto (reference mode when the renderer has it), reference, accumulation");
-  app.add_option("--only", o.only, "regex: error scenes / 'lights' / 'culled' to run");
+  app.add_option("--only", o.only,
+                 "regex: error scenes / 'lights' / 'culled' / 'denoise' / 'flicker' to run");
   app.add_option("--width", o.width, "override the sweep's width")->check(CLI::Range(1u, 8192u));
   app.add_option("--height", o.height, "override the sweep's height")->check(CLI::Range(1u, 8192u));
   app.add_option("--frames", o.frames, "override frames per setting")->check(CLI::Range(1u, 4096u));

@@ -1,6 +1,7 @@
 // caustics-render SCENE.gltf --package PKG.cbk --out IMG.png|IMG.exr [options]
-// Renders frames through the frame graph (docs/runtime.md) and writes the image. Exit codes:
-// 0 ok, 1 bad input (missing, stale or corrupt package or glTF; a Vulkan failure), 2 bad command
+// Renders frames through the frame graph (docs/runtime.md) and writes the image; with
+// --camera-path FILE or --orbit N, one image per pose (IMG_0000.png ...). Exit codes: 0 ok, 1 bad
+// input (missing, stale or corrupt package, glTF or camera path; a Vulkan failure), 2 bad command
 // line. A failed run leaves no output behind.
 #include <CLI/CLI.hpp>
 
@@ -8,8 +9,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -54,6 +57,10 @@ struct Options {
   int device = -1;
   float exposure = 1.0f;
   bool validation = false;
+  fs::path cameraPath;  // --camera-path FILE (JSON, docs/runtime.md)
+  uint32_t orbit = 0;   // --orbit N: N poses on a full circle (0: off)
+  bool denoise = false;
+  passes::DenoiseSettings denoiser;
 };
 
 struct UsageError : std::runtime_error {
@@ -84,17 +91,26 @@ std::vector<float> parseLookAt(const std::string& s) {
   return v;
 }
 
-shader::GpuCamera chooseCamera(const Options& o, const scene::GpuScene& s) {
+// A camera pose: camera -> world and vertical field of view (radians); znear 0: derived.
+struct Pose {
+  glm::mat4 toWorld{1.0f};
+  float yfov = 0.8f;
+  float znear = 0.0f;
+};
+
+// The camera of --look-at, --camera I or the default framing; `pivot` is what --orbit circles
+// (the --look-at target, else the bounds' centre).
+Pose chooseCamera(const Options& o, const scene::GpuScene& s, glm::vec3& pivot) {
   const glm::vec3 lo = s.boundsMin(), hi = s.boundsMax();
   const glm::vec3 centre = 0.5f * (lo + hi);
   const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
-  glm::mat4 toWorld;
-  float yfov = 0.8f;
-  float znear = 0.0f;
+  Pose pose;
+  pivot = centre;
   if (!o.lookAt.empty()) {
     const std::vector<float> v = parseLookAt(o.lookAt);
-    toWorld = passes::lookAtCameraToWorld({v[0], v[1], v[2]}, {v[3], v[4], v[5]});
-    yfov = glm::radians(v[6]);
+    pose.toWorld = passes::lookAtCameraToWorld({v[0], v[1], v[2]}, {v[3], v[4], v[5]});
+    pose.yfov = glm::radians(v[6]);
+    pivot = {v[3], v[4], v[5]};
   } else if (!s.package().cameras.empty() || o.camera >= 0) {
     const int index = std::max(o.camera, 0);
     if (static_cast<size_t>(index) >= s.package().cameras.size()) {
@@ -102,21 +118,202 @@ shader::GpuCamera chooseCamera(const Options& o, const scene::GpuScene& s) {
                        std::to_string(s.package().cameras.size()) + " cameras");
     }
     const formats::CameraRecord& c = s.package().cameras[static_cast<size_t>(index)];
-    toWorld = glm::make_mat4(c.transform.data());
-    yfov = c.yfov;
-    znear = c.znear;
+    pose.toWorld = glm::make_mat4(c.transform.data());
+    pose.yfov = c.yfov;
+    pose.znear = c.znear;
   } else {
     // Default framing: look at the bounds' centre from the +z, +y side, the bounding sphere
     // filling the vertical field of view.
-    const float dist = radius / std::sin(0.5f * yfov);
+    const float dist = radius / std::sin(0.5f * pose.yfov);
     const glm::vec3 eye = centre + dist * glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f));
-    toWorld = passes::lookAtCameraToWorld(eye, centre);
+    pose.toWorld = passes::lookAtCameraToWorld(eye, centre);
   }
-  const glm::vec3 eye = glm::vec3(toWorld[3]);
+  return pose;
+}
+
+shader::GpuCamera gpuCamera(const Pose& pose, const Options& o, const scene::GpuScene& s) {
+  const glm::vec3 lo = s.boundsMin(), hi = s.boundsMax();
+  const glm::vec3 centre = 0.5f * (lo + hi);
+  const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+  const glm::vec3 eye = glm::vec3(pose.toWorld[3]);
   const float farthest = glm::length(eye - centre) + radius;
-  if (znear <= 0.0f) znear = std::max(1e-3f * farthest, 1e-4f);
+  const float znear = pose.znear > 0.0f ? pose.znear : std::max(1e-3f * farthest, 1e-4f);
   const float zfar = std::max(2.0f * farthest, 10.0f * znear);
-  return passes::makeCamera(toWorld, yfov, o.width, o.height, znear, zfar);
+  return passes::makeCamera(pose.toWorld, pose.yfov, o.width, o.height, znear, zfar);
+}
+
+// --orbit N: the chosen camera turned about the vertical (+y) axis through `pivot` by 2 pi i / N
+// (same height and distance; pose 0 is the chosen camera; the circle is closed, pose N would be
+// pose 0 again).
+std::vector<Pose> orbitPoses(const Pose& base, glm::vec3 pivot, uint32_t n) {
+  std::vector<Pose> poses;
+  for (uint32_t i = 0; i < n; ++i) {
+    const float a = 2.0f * std::numbers::pi_v<float> * float(i) / float(n);
+    glm::mat4 r(1.0f);  // rotation about +y by a
+    r[0][0] = std::cos(a);
+    r[0][2] = -std::sin(a);
+    r[2][0] = std::sin(a);
+    r[2][2] = std::cos(a);
+    glm::mat4 toPivot(1.0f), back(1.0f);
+    toPivot[3] = glm::vec4(-pivot, 1.0f);
+    back[3] = glm::vec4(pivot, 1.0f);
+    Pose p = base;
+    p.toWorld = back * r * toPivot * base.toWorld;
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+// --camera-path FILE (docs/runtime.md, "caustics-render"):
+//   {"version": 1, "frames": N, "keys": [{"time": t, "position": [x,y,z], "target": [x,y,z],
+//    "yfov_degrees": f, "up": [x,y,z]}, ...]}
+// yfov_degrees (default: the chosen camera's) and up (default +y) are optional. Pose i samples
+// time t0 + (t_last - t0) i / (N - 1), each quantity interpolated linearly between the keys.
+// Errors (std::runtime_error: exit 1) name the file and the key.
+struct PathKey {
+  double time = 0.0;
+  glm::vec3 position{0.0f}, target{0.0f}, up{0.0f, 1.0f, 0.0f};
+  float yfov = -1.0f;  // radians; < 0: the chosen camera's
+};
+struct CameraPath {
+  fs::path file;
+  uint32_t frames = 0;
+  std::vector<PathKey> keys;
+};
+
+CameraPath loadCameraPath(const fs::path& file) {
+  const std::string where = "camera path " + file.string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error(where + ": cannot be read");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(where + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object()) throw std::runtime_error(where + ": the top level must be an object");
+  for (const auto& [k, v] : j.items()) {
+    if (k != "version" && k != "frames" && k != "keys") {
+      throw std::runtime_error(where + ": unknown key '" + k + "'");
+    }
+  }
+  const auto need = [&](const nlohmann::json& obj, const char* key, const std::string& at) {
+    if (!obj.contains(key)) throw std::runtime_error(where + ": " + at + "missing '" + key + "'");
+    return obj.at(key);
+  };
+  const auto number = [&](const nlohmann::json& v, const std::string& what) {
+    if (!v.is_number() || !std::isfinite(v.get<double>())) {
+      throw std::runtime_error(where + ": " + what + " must be a finite number, got " + v.dump());
+    }
+    return v.get<double>();
+  };
+  const auto vec3 = [&](const nlohmann::json& v, const std::string& what) {
+    if (!v.is_array() || v.size() != 3) {
+      throw std::runtime_error(where + ": " + what + " must be [x, y, z], got " + v.dump());
+    }
+    glm::vec3 r;
+    for (int k = 0; k < 3; ++k)
+      r[k] = float(number(v[size_t(k)], what + "[" + std::to_string(k) + "]"));
+    return r;
+  };
+  const nlohmann::json version = need(j, "version", "");
+  if (version != 1) {
+    throw std::runtime_error(where + ": version " + version.dump() + " is not supported (1)");
+  }
+  const nlohmann::json framesJ = need(j, "frames", "");
+  if (!framesJ.is_number_integer() || framesJ.get<int64_t>() < 1 || framesJ.get<int64_t>() > 4096) {
+    throw std::runtime_error(where + ": frames must be an integer in [1, 4096], got " +
+                             framesJ.dump());
+  }
+  const uint32_t frames = framesJ.get<uint32_t>();
+  const nlohmann::json keysJ = need(j, "keys", "");
+  if (!keysJ.is_array() || keysJ.empty()) {
+    throw std::runtime_error(where + ": keys must be a non-empty array");
+  }
+  std::vector<PathKey> keys;
+  for (size_t i = 0; i < keysJ.size(); ++i) {
+    const nlohmann::json& k = keysJ[i];
+    const std::string at = "keys[" + std::to_string(i) + "]";
+    if (!k.is_object()) throw std::runtime_error(where + ": " + at + " must be an object");
+    for (const auto& [name, v] : k.items()) {
+      if (name != "time" && name != "position" && name != "target" && name != "yfov_degrees" &&
+          name != "up") {
+        throw std::runtime_error(where + ": " + at + ": unknown key '" + name + "'");
+      }
+    }
+    PathKey key;
+    key.time = number(need(k, "time", at + ": "), at + ".time");
+    key.position = vec3(need(k, "position", at + ": "), at + ".position");
+    key.target = vec3(need(k, "target", at + ": "), at + ".target");
+    key.up = k.contains("up") ? vec3(k.at("up"), at + ".up") : glm::vec3(0, 1, 0);
+    if (k.contains("yfov_degrees")) {
+      const double f = number(k.at("yfov_degrees"), at + ".yfov_degrees");
+      if (!(f > 0.0 && f < 180.0)) {
+        throw std::runtime_error(where + ": " + at + ".yfov_degrees " + std::to_string(f) +
+                                 " is not in (0, 180)");
+      }
+      key.yfov = glm::radians(float(f));
+    }
+    if (!(glm::length(key.target - key.position) > 1e-6f)) {
+      throw std::runtime_error(where + ": " + at + ": position and target coincide");
+    }
+    // An explicit up must span a view plane (the default +y falls back in lookAtCameraToWorld).
+    if (k.contains("up") &&
+        !(glm::length(glm::cross(glm::normalize(key.target - key.position), key.up)) > 1e-4f)) {
+      throw std::runtime_error(where + ": " + at +
+                               ": up is zero or parallel to the view direction");
+    }
+    if (!keys.empty() && !(key.time > keys.back().time)) {
+      throw std::runtime_error(where + ": " + at + ": time " + std::to_string(key.time) +
+                               " is not greater than keys[" + std::to_string(i - 1) + "]'s " +
+                               std::to_string(keys.back().time) + " (times must increase)");
+    }
+    keys.push_back(key);
+  }
+  return {file, frames, keys};
+}
+
+// The path's poses (keys without yfov_degrees take `defaultYfov`).
+std::vector<Pose> samplePath(const CameraPath& path, float defaultYfov) {
+  const std::string where = "camera path " + path.file.string();
+  std::vector<PathKey> keys = path.keys;
+  for (PathKey& k : keys)
+    if (k.yfov < 0.0f) k.yfov = defaultYfov;
+  const uint32_t frames = path.frames;
+  std::vector<Pose> poses;
+  for (uint32_t i = 0; i < frames; ++i) {
+    const double t = frames == 1 ? keys.front().time
+                                 : keys.front().time + (keys.back().time - keys.front().time) *
+                                                           double(i) / double(frames - 1);
+    size_t k = 0;
+    while (k + 2 < keys.size() && t > keys[k + 1].time)
+      ++k;
+    const PathKey& a = keys[k];
+    const PathKey& b = keys[std::min(k + 1, keys.size() - 1)];
+    const float w =
+        b.time > a.time ? float(std::clamp((t - a.time) / (b.time - a.time), 0.0, 1.0)) : 0.0f;
+    const glm::vec3 eye = glm::mix(a.position, b.position, w);
+    const glm::vec3 target = glm::mix(a.target, b.target, w);
+    const glm::vec3 up = glm::mix(a.up, b.up, w);
+    if (!(glm::length(target - eye) > 1e-6f)) {
+      throw std::runtime_error(where + ": between keys[" + std::to_string(k) + "] and keys[" +
+                               std::to_string(k + 1) + "] position and target meet (pose " +
+                               std::to_string(i) + ")");
+    }
+    Pose p;
+    p.toWorld = passes::lookAtCameraToWorld(eye, target, up);
+    p.yfov = glm::mix(a.yfov, b.yfov, w);
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+// IMG.png -> IMG_0003.png (pose 3 of a path); a single image keeps its name.
+fs::path numbered(const fs::path& out, uint32_t pose, bool path) {
+  if (!path) return out;
+  char digits[16];
+  std::snprintf(digits, sizeof digits, "_%04u", pose);
+  return out.parent_path() / (out.stem().string() + digits + out.extension().string());
 }
 
 std::map<std::string, double> medians(const std::map<std::string, std::vector<double>>& perFrame) {
@@ -172,6 +369,18 @@ int run(const Options& o) {
   if (!(o.raysPerTexel > 0.0f) || o.raysPerTexel > 64.0f) {
     throw UsageError("--rays-per-texel must be in (0, 64]");
   }
+  if (o.orbit > 4096) throw UsageError("--orbit must be in [1, 4096]");
+  if (!o.cameraPath.empty() && o.orbit > 0) {
+    throw UsageError("--camera-path and --orbit exclude each other");
+  }
+  if (o.denoiser.atrousIterations > 8) throw UsageError("--denoise-iterations must be in [0, 8]");
+  if (o.denoiser.maxHistory == 0 || o.denoiser.maxHistory > 1024) {
+    throw UsageError("--denoise-history must be in [1, 1024]");
+  }
+  if (!(o.denoiser.clampSigma >= 0.0f) || o.denoiser.clampSigma > 64.0f) {
+    throw UsageError("--denoise-clamp must be in [0, 64]");
+  }
+  if (o.denoise && o.noCaustics) throw UsageError("--denoise needs the caustic passes");
   if (!o.lookAt.empty()) parseLookAt(o.lookAt);
   if (!o.rig.empty()) {
     if (!fs::exists(o.rig)) throw std::runtime_error(o.rig.string() + ": rig file not found");
@@ -180,6 +389,10 @@ int run(const Options& o) {
                  "lights and camera (baked in)\n",
                  o.rig.string().c_str());
   }
+  // The path is checked before anything is loaded or rendered.
+  CameraPath path;
+  if (!o.cameraPath.empty()) path = loadCameraPath(o.cameraPath);
+  const bool sequence = !o.cameraPath.empty() || o.orbit > 0;
 
   formats::Package package = scene::loadPackage(o.scene, o.package);
 
@@ -209,70 +422,119 @@ int run(const Options& o) {
   settings.seed = o.seed;
   settings.deterministic = o.deterministic;
   settings.traceOnlyBaseline = o.traceOnlyBaseline;
+  settings.denoise = o.denoise;
+  settings.denoiser = o.denoiser;
   passes::Renderer renderer(device, gpuScene, settings);
-  const shader::GpuCamera camera = chooseCamera(o, gpuScene);
+  if (o.denoise) {
+    for (const char* name :
+         {passes::res::kCausticsIlluminationDenoised, passes::res::kCausticsMixedDenoised}) {
+      if (!renderer.resources().has(name)) {
+        throw std::runtime_error("--denoise: the renderer registered no image '" +
+                                 std::string(name) + "' (no denoise pass in this build?)");
+      }
+    }
+  }
 
-  // Warm-up frames (pipeline caches, clocks): rendered as frame 0, neither timed nor averaged, so
-  // the measured frames are the same work with or without them.
+  glm::vec3 pivot;
+  const Pose base = chooseCamera(o, gpuScene, pivot);
+  std::vector<Pose> poses;
+  if (o.orbit > 0) {
+    poses = orbitPoses(base, pivot, o.orbit);
+  } else if (!o.cameraPath.empty()) {
+    poses = samplePath(path, base.yfov);
+  } else {
+    poses = {base};
+  }
+
+  // Warm-up frames (pipeline caches, clocks): rendered at the first pose as frame 0, neither
+  // timed nor averaged, so the measured frames are the same work with or without them.
   for (uint32_t f = 0; f < o.warmup; ++f) {
-    shader::GpuCamera c = camera;
+    shader::GpuCamera c = gpuCamera(poses[0], o, gpuScene);
     c.frame = 0;
     renderer.renderFrame(c, 0);
   }
 
-  std::vector<float> hdr, direct, observation, illum, mixed, position, normal;
+  const uint32_t w = o.width, h = o.height;
   std::map<std::string, double> passMs;
   std::map<std::string, std::vector<double>> passMsPerFrame;
   std::map<std::string, double> stats;
   std::map<std::string, std::vector<double>> statsPerFrame;
-  for (uint32_t f = 0; f < o.frames; ++f) {
-    shader::GpuCamera c = camera;
-    c.frame = f;
-    for (const auto& t : renderer.renderFrame(c, f)) {
-      passMs[t.name] += t.ms / o.frames;
-      passMsPerFrame[t.name].push_back(t.ms);
-    }
-    accumulate(hdr, renderer.readImage(passes::res::kHdr));
-    accumulate(direct, renderer.readImage(passes::res::kDirect));
-    accumulate(observation, renderer.readImage(passes::res::kObservation));
-    accumulate(illum, renderer.readCaustics(passes::res::kCausticsIllumination));
-    accumulate(mixed, renderer.readCaustics(passes::res::kCausticsMixed));
-    for (const auto& [k, v] : renderer.stats()) {
-      stats[k] += v;
-      statsPerFrame[k].push_back(v);
-    }
-  }
-  // Geometry layers do not change between frames.
-  position = renderer.readImage(passes::res::kPosition);
-  normal = renderer.readImage(passes::res::kNormal);
-
-  const uint32_t w = o.width, h = o.height;
-  image::Image img;
-  img.width = w;
-  img.height = h;
-  img.layers.push_back(toLayer("", {"R", "G", "B"}, hdr, 4, o.frames, w, h));
-  img.layers.push_back(toLayer("direct", {"R", "G", "B"}, direct, 4, o.frames, w, h));
-  img.layers.push_back(toLayer("caustics_illumination", {"R", "G", "B"}, illum, 3, o.frames, w, h));
-  img.layers.push_back(toLayer("caustics_mixed", {"R", "G", "B"}, mixed, 3, o.frames, w, h));
-  img.layers.push_back(toLayer("observation", {"R", "G", "B"}, observation, 4, o.frames, w, h));
-  // Depth: linear view depth (0 = background), from the G-buffer position's w.
-  img.layers.push_back(toLayer("depth", {"Z"}, position, 4, 1, w, h, 3));
-  img.layers.push_back(toLayer("normal", {"X", "Y", "Z"}, normal, 4, 1, w, h));
-
+  const uint32_t totalFrames = uint32_t(poses.size()) * o.frames;
+  double illumSum = 0.0;
   std::vector<fs::path> written;
   try {
-    if (ext == ".exr") {
-      image::writeExr(o.out, img);
-    } else {
-      image::ToneMap tm;
-      tm.exposure = o.exposure;
-      image::writePng(o.out, w, h, img.layers[0], tm);
+    for (uint32_t i = 0; i < poses.size(); ++i) {
+      // One pose: --frames frames averaged. Along a path the frame index runs on (pose i, frame f:
+      // i * frames + f), so the noise changes from pose to pose as in a game.
+      std::vector<float> hdr, direct, observation, illum, mixed, illumDenoised, mixedDenoised;
+      const shader::GpuCamera camera = gpuCamera(poses[i], o, gpuScene);
+      for (uint32_t f = 0; f < o.frames; ++f) {
+        shader::GpuCamera c = camera;
+        c.frame = i * o.frames + f;
+        for (const auto& t : renderer.renderFrame(c, c.frame)) {
+          passMs[t.name] += t.ms / totalFrames;
+          passMsPerFrame[t.name].push_back(t.ms);
+        }
+        accumulate(hdr, renderer.readImage(passes::res::kHdr));
+        accumulate(direct, renderer.readImage(passes::res::kDirect));
+        accumulate(observation, renderer.readImage(passes::res::kObservation));
+        accumulate(illum, renderer.readCaustics(passes::res::kCausticsIllumination));
+        accumulate(mixed, renderer.readCaustics(passes::res::kCausticsMixed));
+        if (o.denoise) {
+          accumulate(illumDenoised, renderer.readImage(passes::res::kCausticsIlluminationDenoised));
+          accumulate(mixedDenoised, renderer.readImage(passes::res::kCausticsMixedDenoised));
+        }
+        for (const auto& [k, v] : renderer.stats()) {
+          stats[k] += v;
+          statsPerFrame[k].push_back(v);
+        }
+      }
+      for (float v : illum)
+        illumSum += double(v);
+      // Geometry layers do not change between the frames of a pose.
+      const std::vector<float> position = renderer.readImage(passes::res::kPosition);
+      const std::vector<float> normal = renderer.readImage(passes::res::kNormal);
+
+      image::Image img;
+      img.width = w;
+      img.height = h;
+      img.layers.push_back(toLayer("", {"R", "G", "B"}, hdr, 4, o.frames, w, h));
+      img.layers.push_back(toLayer("direct", {"R", "G", "B"}, direct, 4, o.frames, w, h));
+      // With --denoise the caustic layers are the denoiser's (what the composite summed) and the
+      // raw accumulation buffers are kept beside them.
+      if (o.denoise) {
+        img.layers.push_back(
+            toLayer("caustics_illumination", {"R", "G", "B"}, illumDenoised, 4, o.frames, w, h));
+        img.layers.push_back(
+            toLayer("caustics_mixed", {"R", "G", "B"}, mixedDenoised, 4, o.frames, w, h));
+        img.layers.push_back(
+            toLayer("caustics_illumination_raw", {"R", "G", "B"}, illum, 3, o.frames, w, h));
+        img.layers.push_back(
+            toLayer("caustics_mixed_raw", {"R", "G", "B"}, mixed, 3, o.frames, w, h));
+      } else {
+        img.layers.push_back(
+            toLayer("caustics_illumination", {"R", "G", "B"}, illum, 3, o.frames, w, h));
+        img.layers.push_back(toLayer("caustics_mixed", {"R", "G", "B"}, mixed, 3, o.frames, w, h));
+      }
+      img.layers.push_back(toLayer("observation", {"R", "G", "B"}, observation, 4, o.frames, w, h));
+      // Depth: linear view depth (0 = background), from the G-buffer position's w.
+      img.layers.push_back(toLayer("depth", {"Z"}, position, 4, 1, w, h, 3));
+      img.layers.push_back(toLayer("normal", {"X", "Y", "Z"}, normal, 4, 1, w, h));
+
+      const fs::path out = numbered(o.out, i, sequence);
+      if (ext == ".exr") {
+        image::writeExr(out, img);
+      } else {
+        image::ToneMap tm;
+        tm.exposure = o.exposure;
+        image::writePng(out, w, h, img.layers[0], tm);
+      }
+      written.push_back(out);
     }
-    written.push_back(o.out);
     if (!o.timings.empty()) {
       nlohmann::json j;
       // Pass GPU ms: the mean per measured frame (warm-up frames excluded); every frame's value in
-      // passes_per_frame, in frame order.
+      // passes_per_frame, in frame order (pose by pose along a path).
       j["passes"] = passMs;
       j["passes_ms_is"] = "mean GPU ms per measured frame (warm-up frames excluded)";
       j["passes_per_frame"] = passMsPerFrame;
@@ -283,7 +545,7 @@ int run(const Options& o) {
       nlohmann::json rps = nlohmann::json::object();
       const auto raysPerSecond = [&](const char* pass, const char* counter) {
         if (!passMs.count(pass) || !stats.count(counter) || !(passMs[pass] > 0.0)) return;
-        rps[pass] = stats[counter] / o.frames / (passMs[pass] * 1e-3);
+        rps[pass] = stats[counter] / totalFrames / (passMs[pass] * 1e-3);
       };
       raysPerSecond("caustic_trace", "rays_traced");
       raysPerSecond("caustic_trace_only", "trace_only_rays");
@@ -295,16 +557,12 @@ int run(const Options& o) {
         j["first_segment_rays"] =
             stats.count("first_segment_rays") ? stats["first_segment_rays"] : 0.0;
       }
-      // The caustic layer's mean radiance (all pixels, RGB, averaged frames): ~0 where the camera
-      // sees none of the caustics.
-      double illumSum = 0.0;
-      for (float v : illum)
-        illumSum += double(v);
-      j["caustics_illumination_mean"] =
-          illum.empty() ? 0.0 : illumSum / double(illum.size()) / o.frames;
+      // The raw caustic layer's mean radiance (all pixels, RGB, all frames of all poses): ~0
+      // where the camera sees none of the caustics.
+      j["caustics_illumination_mean"] = illumSum / (double(w) * h * 3.0) / totalFrames;
       // Mixed caustics: inverse-photon-map records per frame (mean over the measured frames).
       j["photon_records"] =
-          stats.count("photon_records") ? stats["photon_records"] / o.frames : 0.0;
+          stats.count("photon_records") ? stats["photon_records"] / totalFrames : 0.0;
       // The sphere-test variant and its list overflows (same traversal; summed over frames).
       j["photon_test"] = o.noMixed ? "none" : o.photonTest;
       j["photon_candidate_overflows"] =
@@ -324,13 +582,34 @@ int run(const Options& o) {
                        {"seed", o.seed},
                        {"deterministic", o.deterministic},
                        {"camera", o.camera},
-                       {"look_at", o.lookAt}};
+                       {"look_at", o.lookAt},
+                       {"camera_path", o.cameraPath.string()},
+                       {"orbit", o.orbit},
+                       {"denoise", o.denoise},
+                       {"denoise_iterations", o.denoiser.atrousIterations},
+                       {"denoise_history", o.denoiser.maxHistory},
+                       {"denoise_clamp", o.denoiser.clampSigma}};
       j["command"] = o.command;
-      j["lights_traced"] = stats.count("lights_traced") ? stats["lights_traced"] / o.frames : 0.0;
+      j["lights_traced"] =
+          stats.count("lights_traced") ? stats["lights_traced"] / totalFrames : 0.0;
       j["lights_skipped"] =
-          stats.count("lights_skipped") ? stats["lights_skipped"] / o.frames : 0.0;
-      j["stats"] = stats;  // every pass counter, summed over the frames
-      j["frames"] = o.frames;
+          stats.count("lights_skipped") ? stats["lights_skipped"] / totalFrames : 0.0;
+      j["stats"] = stats;      // every pass counter, summed over the frames
+      j["frames"] = o.frames;  // per pose
+      j["poses"] = poses.size();
+      j["frames_total"] = totalFrames;
+      nlohmann::json eyes = nlohmann::json::array();
+      for (const Pose& p : poses)
+        eyes.push_back({p.toWorld[3].x, p.toWorld[3].y, p.toWorld[3].z});
+      j["pose_positions"] = eyes;
+      nlohmann::json fovs = nlohmann::json::array();
+      for (const Pose& p : poses)
+        fovs.push_back(glm::degrees(p.yfov));
+      j["pose_yfov_degrees"] = fovs;
+      nlohmann::json outs = nlohmann::json::array();
+      for (const fs::path& p : written)
+        outs.push_back(p.string());
+      j["outputs"] = outs;
       j["width"] = w;
       j["height"] = h;
       j["passes_run"] = renderer.lastPasses();
@@ -351,8 +630,15 @@ int run(const Options& o) {
     }
     throw;
   }
-  std::fprintf(stderr, "caustics-render: wrote %s (%ux%u, %u frame%s)\n", o.out.string().c_str(), w,
-               h, o.frames, o.frames == 1 ? "" : "s");
+  if (sequence) {
+    std::fprintf(stderr, "caustics-render: wrote %zu images %s ... %s (%ux%u, %u frame%s each)\n",
+                 poses.size(), numbered(o.out, 0, true).string().c_str(),
+                 numbered(o.out, uint32_t(poses.size() - 1), true).string().c_str(), w, h, o.frames,
+                 o.frames == 1 ? "" : "s");
+  } else {
+    std::fprintf(stderr, "caustics-render: wrote %s (%ux%u, %u frame%s)\n", o.out.string().c_str(),
+                 w, h, o.frames, o.frames == 1 ? "" : "s");
+  }
   return 0;
 }
 
@@ -369,8 +655,18 @@ int main(int argc, char** argv) {
   app.add_option("--width", o.width, "image width");
   app.add_option("--height", o.height, "image height");
   auto* cam = app.add_option("--camera", o.camera, "package camera index (default 0)");
-  app.add_option("--look-at", o.lookAt, "ex,ey,ez,tx,ty,tz,fov_degrees")->excludes(cam);
-  app.add_option("--frames", o.frames, "frames averaged (and timed)");
+  auto* lookAt =
+      app.add_option("--look-at", o.lookAt, "ex,ey,ez,tx,ty,tz,fov_degrees")->excludes(cam);
+  auto* path = app.add_option("--camera-path", o.cameraPath,
+                              "JSON camera path: one image per pose, IMG_0000.png ... "
+                              "(docs/runtime.md)");
+  path->excludes(cam)->excludes(lookAt);
+  app.add_option("--orbit", o.orbit,
+                 "N poses on a full circle about the vertical axis through the --look-at target "
+                 "or the scene's centre, starting at the chosen camera: IMG_0000.png ...")
+      ->excludes(path)
+      ->check(CLI::Range(1u, 4096u));
+  app.add_option("--frames", o.frames, "frames averaged (and timed) per image");
   app.add_option("--warmup", o.warmup, "frames rendered first, neither timed nor averaged");
   app.add_flag("--trace-only-baseline", o.traceOnlyBaseline,
                "also run caustic_trace_only (caustic_trace's first-segment rays, trace only)");
@@ -395,6 +691,13 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "random seed (same seed: identical image with --deterministic)");
   app.add_flag("--deterministic", o.deterministic,
                "fixed-point caustic accumulation: bit-identical output for a seed");
+  app.add_flag("--denoise", o.denoise,
+               "denoise the caustic layers (temporal accumulation + a-trous; docs/runtime.md)");
+  app.add_option("--denoise-iterations", o.denoiser.atrousIterations,
+                 "a-trous iterations (steps 1, 2, 4 ... px), 0..8");
+  app.add_option("--denoise-history", o.denoiser.maxHistory, "frames of history, 1..1024");
+  app.add_option("--denoise-clamp", o.denoiser.clampSigma,
+                 "history clamp: neighbourhood mean +- this many std, [0, 64]");
   app.add_option("--timings", o.timings, "write pass timings and counters (JSON)");
   app.add_option("--device", o.device, "Vulkan physical device index");
   app.add_option("--exposure", o.exposure, "PNG exposure (linear scale before tone mapping)");

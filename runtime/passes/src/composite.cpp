@@ -15,6 +15,8 @@ PassIo CompositePass::io() const {
   io.inputs.push_back(
       {res::kCausticsIllumination, ResourceKind::Buffer, vk::state::kComputeRead, true});
   io.inputs.push_back({res::kCausticsMixed, ResourceKind::Buffer, vk::state::kComputeRead, true});
+  for (const char* d : {res::kCausticsIlluminationDenoised, res::kCausticsMixedDenoised})
+    io.inputs.push_back({d, ResourceKind::Image, vk::state::kComputeRead, true});
   io.outputs.push_back({res::kHdr, ResourceKind::Image, vk::state::kComputeReadWrite, false});
   return io;
 }
@@ -30,6 +32,7 @@ void CompositePass::setScene(scene::GpuScene& scene, FrameResources& resources,
   b.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   b.name = "composite: no caustics";
   m_dummy = vk::Buffer(device, b);
+  m_dummyImage = makeFrameImage(device, 1, 1, "composite: no denoised caustics");
 
   const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
   const VkDescriptorType img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
@@ -40,13 +43,21 @@ void CompositePass::setScene(scene::GpuScene& scene, FrameResources& resources,
        {kCompositeBindingObservation, img, 1, cs, false, false, "observation"},
        {kCompositeBindingIllumination, buf, 1, cs, false, false, "caustics_illumination"},
        {kCompositeBindingMixed, buf, 1, cs, false, false, "caustics_mixed"},
-       {kCompositeBindingHdr, img, 1, cs, false, false, "hdr"}},
+       {kCompositeBindingHdr, img, 1, cs, false, false, "hdr"},
+       {kCompositeBindingIlluminationDenoised, img, 1, cs, false, false,
+        "caustics_illumination.denoised"},
+       {kCompositeBindingMixedDenoised, img, 1, cs, false, false, "caustics_mixed.denoised"}},
       "composite");
   const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {{&m_setLayout, 1}};
   m_pool = vk::DescriptorPool(device, sets, "composite");
   m_set = m_pool.allocate(m_setLayout, 0, "composite");
   m_hasIllumination = resources.has(res::kCausticsIllumination);
   m_hasMixed = resources.has(res::kCausticsMixed);
+  m_hasIlluminationDenoised = resources.has(res::kCausticsIlluminationDenoised);
+  m_hasMixedDenoised = resources.has(res::kCausticsMixedDenoised);
+  auto denoised = [&](bool has, const char* name) -> vk::Image& {
+    return has ? resources.image(name) : m_dummyImage;
+  };
   vk::DescriptorWriter(m_setLayout)
       .image(kCompositeBindingDirect, resources.image(res::kDirect), VK_IMAGE_LAYOUT_GENERAL)
       .image(kCompositeBindingObservation, resources.image(res::kObservation),
@@ -55,6 +66,11 @@ void CompositePass::setScene(scene::GpuScene& scene, FrameResources& resources,
               m_hasIllumination ? resources.buffer(res::kCausticsIllumination) : m_dummy)
       .buffer(kCompositeBindingMixed, m_hasMixed ? resources.buffer(res::kCausticsMixed) : m_dummy)
       .image(kCompositeBindingHdr, m_hdr, VK_IMAGE_LAYOUT_GENERAL)
+      .image(kCompositeBindingIlluminationDenoised,
+             denoised(m_hasIlluminationDenoised, res::kCausticsIlluminationDenoised),
+             VK_IMAGE_LAYOUT_GENERAL)
+      .image(kCompositeBindingMixedDenoised,
+             denoised(m_hasMixedDenoised, res::kCausticsMixedDenoised), VK_IMAGE_LAYOUT_GENERAL)
       .update(device, m_set);
   const VkDescriptorSetLayout layouts[] = {m_setLayout.handle()};
   const VkPushConstantRange push{cs, 0, sizeof(CompositePush)};
@@ -69,9 +85,19 @@ void CompositePass::setScene(scene::GpuScene& scene, FrameResources& resources,
 }
 
 void CompositePass::execute(FrameContext& ctx) {
-  const shader::CompositePush push{{ctx.settings.width, ctx.settings.height},
-                                   m_hasIllumination && m_causticsActive ? 1u : 0u,
-                                   m_hasMixed && m_causticsActive ? 1u : 0u};
+  using namespace shader;
+  auto source = [&](bool hasBuffer, bool hasDenoised) {
+    if (!hasBuffer || !m_causticsActive) return kCompositeSourceNone;
+    return hasDenoised && m_denoiseActive ? kCompositeSourceDenoised : kCompositeSourceBuffer;
+  };
+  const CompositePush push{{ctx.settings.width, ctx.settings.height},
+                           source(m_hasIllumination, m_hasIlluminationDenoised),
+                           source(m_hasMixed, m_hasMixedDenoised),
+                           ctx.settings.compositeLayers,
+                           0u};
+  // The dummy is bound where a layer has no denoised image: it must be in GENERAL too.
+  ctx.cmd.transition(m_dummyImage, vk::state::kComputeRead);
+  ctx.cmd.flushBarriers();
   ctx.cmd.bindPipeline(m_pipeline);
   ctx.cmd.bindDescriptorSet(m_pipeline, 0, m_set);
   ctx.cmd.pushConstants(m_layout, VK_SHADER_STAGE_COMPUTE_BIT, push);

@@ -5,9 +5,13 @@
 
 namespace caustics::passes {
 namespace {
+// Motion is RG32F: 16-bit floats would quantize a 1000 px offset to 0.5 px. The denoiser reads it
+// with texelFetch (sampling RG32F is mandatory; storage access to RG32F needs an extra feature).
 constexpr VkFormat kColorFormats[] = {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
-                                      VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R16G16B16A16_SFLOAT};
-const char* const kColorNames[] = {res::kPosition, res::kNormal, res::kAlbedo, res::kMaterial};
+                                      VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                      VK_FORMAT_R32G32_SFLOAT};
+const char* const kColorNames[] = {res::kPosition, res::kNormal, res::kAlbedo, res::kMaterial,
+                                   res::kMotion};
 }  // namespace
 
 PassIo GbufferPass::io() const {
@@ -35,8 +39,8 @@ void GbufferPass::setScene(scene::GpuScene& scene, FrameResources& resources,
   m_depth =
       image(VK_FORMAT_D32_SFLOAT,
             VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, res::kDepth);
-  vk::Image* colors[] = {&m_position, &m_normal, &m_albedo, &m_material};
-  for (int i = 0; i < 4; ++i) {
+  vk::Image* colors[] = {&m_position, &m_normal, &m_albedo, &m_material, &m_motion};
+  for (int i = 0; i < 5; ++i) {
     *colors[i] = image(kColorFormats[i],
                        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT |
                            VK_IMAGE_USAGE_SAMPLED_BIT,
@@ -68,7 +72,8 @@ void GbufferPass::execute(FrameContext& ctx) {
   far.depthStencil = {1.0f, 0};
   const vk::RenderingAttachment colors[] = {
       vk::attachment(m_position, zero), vk::attachment(m_normal, noMaterial),
-      vk::attachment(m_albedo, zero), vk::attachment(m_material, noMaterial)};
+      vk::attachment(m_albedo, zero), vk::attachment(m_material, noMaterial),
+      vk::attachment(m_motion, zero)};
   const vk::RenderingAttachment depth = vk::attachment(m_depth, far);
   vk::cmdBeginRendering(ctx.cmd, colors, &depth, extent);
   ctx.cmd.bindPipeline(m_pipeline);

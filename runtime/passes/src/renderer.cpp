@@ -13,6 +13,7 @@
 
 #if CAUSTICS_WITH_CAUSTIC_PASSES
 #include "caustics/passes/caustic_passes.h"
+#include "caustics/passes/denoise_pass.h"
 #endif
 
 namespace caustics::passes {
@@ -38,6 +39,7 @@ shader::GpuCamera makeCamera(const glm::mat4& cameraToWorld, float yfov, uint32_
   c.proj = proj;
   c.projInverse = glm::inverse(proj);
   c.viewProj = proj * c.view;
+  c.prevViewProj = c.viewProj;  // no motion; Renderer::renderFrame sets the previous frame's
   c.position = glm::vec3(cameraToWorld[3]);
   c.tanHalfFovY = t;
   c.resolution = glm::vec2(float(width), float(height));
@@ -85,6 +87,8 @@ Renderer::Renderer(vk::Device& device, scene::GpuScene& scene, const FrameSettin
     fixedPoint = causticsFixedPoint(device, options);
     m_fixedPoint = fixedPoint;
     m_causticPasses = true;
+    // After the caustic passes, before composite (docs/runtime.md, "Denoising").
+    if (settings.denoise) m_denoise = addDenoisePasses(m_graph, fixedPoint);
   }
 #endif
   auto composite = std::make_unique<CompositePass>(fixedPoint);
@@ -98,8 +102,21 @@ Renderer::Renderer(vk::Device& device, scene::GpuScene& scene, const FrameSettin
 
 Renderer::~Renderer() = default;
 
-std::vector<vk::ScopeTime> Renderer::renderFrame(const shader::GpuCamera& camera, uint32_t frame) {
+void Renderer::resetHistory() {
+  m_hasPrevCamera = false;
+#if CAUSTICS_WITH_CAUSTIC_PASSES
+  if (m_denoise) m_denoise->resetPending = true;
+#endif
+}
+
+std::vector<vk::ScopeTime> Renderer::renderFrame(const shader::GpuCamera& cameraIn,
+                                                 uint32_t frame) {
   m_settings.frame = frame;
+  // Motion vectors reproject with the camera rendered last (its own on a first frame).
+  shader::GpuCamera camera = cameraIn;
+  camera.prevViewProj = m_hasPrevCamera ? m_prevViewProj : camera.viewProj;
+  m_prevViewProj = camera.viewProj;
+  m_hasPrevCamera = true;
   // The previous frame completed (submitOnce waits), so the host may rewrite the camera.
   m_camera.write(&camera, sizeof(camera));
   m_device.submitOnce(
@@ -111,6 +128,17 @@ std::vector<vk::ScopeTime> Renderer::renderFrame(const shader::GpuCamera& camera
         }
         m_composite->setCausticsActive(caustics);
         m_causticsRan = caustics;
+        bool denoise = false;
+#if CAUSTICS_WITH_CAUSTIC_PASSES
+        if (m_denoise) {
+          denoise = caustics && m_settings.denoise;
+          m_denoise->active = denoise;
+          // A frame without the denoiser breaks the history: the next one starts afresh.
+          if (!denoise) m_denoise->resetPending = true;
+        }
+#endif
+        m_composite->setDenoiseActive(denoise);
+        m_denoiseRan = denoise;
         if (m_timer) m_timer->cmdReset(cmd);
         m_lastPasses = m_graph.execute(ctx, m_timer.get());
       },
@@ -142,6 +170,13 @@ std::vector<float> Renderer::readImage(const std::string& name) {
         out[i] = float(std::to_integer<uint8_t>(bytes[i])) / 255.0f;
       }
       break;
+    case VK_FORMAT_R32G32_SFLOAT:  // gbuffer.motion: (x, y, 0, 0)
+      for (size_t i = 0; i < pixels; ++i) {
+        std::memcpy(&out[4 * i], bytes.data() + 8 * i, 2 * sizeof(float));
+        out[4 * i + 2] = 0.0f;
+        out[4 * i + 3] = 0.0f;
+      }
+      break;
     default:
       throw std::runtime_error("readImage('" + name + "'): format " +
                                std::to_string(int(image.format())) + " is not an RGBA format");
@@ -160,6 +195,20 @@ std::vector<float> Renderer::readCaustics(const std::string& name) {
   }
 #endif
   return out;
+}
+
+std::vector<float> Renderer::readCausticLayer(const std::string& name) {
+  const std::string denoised = name + ".denoised";
+  if (m_denoiseRan && m_resources.has(denoised)) {
+    const std::vector<float> rgba = readImage(denoised);
+    std::vector<float> out(rgba.size() / 4 * 3);
+    for (size_t i = 0; i < out.size() / 3; ++i) {
+      for (size_t c = 0; c < 3; ++c)
+        out[3 * i + c] = rgba[4 * i + c];
+    }
+    return out;
+  }
+  return readCaustics(name);
 }
 
 std::vector<uint32_t> Renderer::readWords(const std::string& name) {

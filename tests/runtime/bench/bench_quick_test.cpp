@@ -262,11 +262,82 @@ TEST_F(BenchQuick, ParetoHasTheReferenceCurve) {
   EXPECT_GT(speedups, 0u);
 }
 
+// The illumination layer alone: its error follows the Monte Carlo law, so the reference's own
+// time-to-error curve falls at every step and every setting's running mean improves with frames
+// (the sum with the heavy-tailed mixed layer need not: docs/results.md).
+TEST_F(BenchQuick, IlluminationParetoFallsWithTime) {
+  const std::vector<Row> rows = readCsv(s_out / "pareto_illumination.csv");
+  const std::vector<Row> ref = select(rows, "series", "reference");
+  ASSERT_GE(ref.size(), 2u);
+  for (size_t i = 1; i < ref.size(); ++i) {
+    EXPECT_GT(num(ref[i], "time_ms"), num(ref[i - 1], "time_ms"));
+    EXPECT_LT(num(ref[i], "illumination_rmse"), num(ref[i - 1], "illumination_rmse"));
+  }
+  for (const char* series : {"rpt=0.25", "rpt=1", "rpt=4"}) {
+    const std::vector<Row> s = select(rows, "series", series);
+    ASSERT_GE(s.size(), 2u) << series;
+    EXPECT_LT(num(s.back(), "illumination_rmse"), num(s.front(), "illumination_rmse")) << series;
+    EXPECT_FALSE(s.back().at("speedup_at_equal_error").empty()) << series;
+  }
+  EXPECT_TRUE(fs::exists(s_out / "pareto_glass_sphere_illumination.svg"));
+}
+
+// One test for the denoise sweep and the flicker rows: ctest runs each test of this suite as its
+// own process, each of which runs the whole quick sweep.
+TEST_F(BenchQuick, DenoiserLowersTheErrorAndTheFlicker) {
+  // The denoise sweep: every rays-per-texel setting once raw, once denoised (the last frame's
+  // image of the same run), error against the reference.
+  const std::vector<Row> rows = readCsv(s_out / "denoise.csv");
+  ASSERT_EQ(rows.size(), 10u);
+  const Row *raw = nullptr, *den = nullptr;
+  for (const Row& r : rows) {
+    EXPECT_GT(num(r, "gpu_ms"), 0.0);
+    EXPECT_TRUE(std::isfinite(num(r, "caustic_rmse"))) << r.at("variant");
+    if (r.at("variant") == "denoised") {
+      EXPECT_GT(num(r, "denoise_ms"), 0.0);
+      EXPECT_FALSE(r.at("raw_rmse_at_equal_gpu_ms").empty()) << "no equal-time raw error";
+    }
+    if (num(r, "rays_per_texel") == 0.5) (r.at("variant") == "raw" ? raw : den) = &r;
+  }
+  ASSERT_NE(raw, nullptr);
+  ASSERT_NE(den, nullptr);
+  EXPECT_LT(num(*den, "caustic_rmse"), num(*raw, "caustic_rmse"));
+  // relMSE weighs every pixel by its reference brightness (the halo as much as the focus).
+  EXPECT_LT(num(*den, "caustic_rel_mse"), 0.5 * num(*raw, "caustic_rel_mse"));
+  std::printf("0.5 rays per texel, caustic RMSE: raw %s, denoised %s\n",
+              raw->at("caustic_rmse").c_str(), den->at("caustic_rmse").c_str());
+  const std::vector<Row> summary = readCsv(s_out / "denoise_summary.csv");
+  ASSERT_GE(summary.size(), 1u);
+  EXPECT_EQ(summary[0].at("comparison"), "at_0.5_rpt");
+  EXPECT_EQ(num(summary[0], "denoised_rmse"), num(*den, "caustic_rmse"));
+
+  // Flicker along the short orbit: raw and denoised frames of one run, the reference per pose.
+  const std::vector<Row> flicker = readCsv(s_out / "flicker.csv");
+  ASSERT_EQ(flicker.size(), 3u);
+  std::map<std::string, Row> by;
+  for (const Row& r : flicker)
+    by[r.at("series")] = r;
+  ASSERT_EQ(by.size(), 3u);
+  for (const auto& [series, r] : by) {
+    EXPECT_GT(num(r, "flicker_luminance"), 0.0) << series;
+    // The same path for all three: the same pixels compared.
+    EXPECT_EQ(r.at("valid_share"), by.at("raw").at("valid_share")) << series;
+    EXPECT_GT(num(r, "valid_share"), 0.3) << series;
+  }
+  EXPECT_LT(num(by.at("denoised"), "flicker_luminance"), num(by.at("raw"), "flicker_luminance"));
+  // Relative to the layer's brightness too (a darker image flickers less in absolute terms).
+  EXPECT_LT(num(by.at("denoised"), "relative_flicker"), num(by.at("raw"), "relative_flicker"));
+  // The converged reference flickers less than raw 0.5-rays-per-texel frames.
+  EXPECT_LT(num(by.at("reference"), "flicker_luminance"), num(by.at("raw"), "flicker_luminance"));
+  EXPECT_DOUBLE_EQ(num(by.at("reference"), "over_reference"), 1.0);
+}
+
 TEST_F(BenchQuick, SvgPlotsAreWellFormed) {
   size_t n = 0;
   for (const char* name :
        {"rays_per_texel_error.svg", "rays_per_texel_ms.svg", "max_depth_error.svg",
-        "map_res_error.svg", "lights_ms.svg", "culled_ms.svg", "pareto_glass_sphere.svg"}) {
+        "map_res_error.svg", "lights_ms.svg", "culled_ms.svg", "pareto_glass_sphere.svg",
+        "denoise_error_glass_sphere.svg", "denoise_time_glass_sphere.svg"}) {
     const std::string t = readAll(s_out / name);
     ASSERT_FALSE(t.empty()) << name;
     EXPECT_EQ(t.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u) << name;
@@ -282,7 +353,9 @@ TEST_F(BenchQuick, SvgPlotsAreWellFormed) {
     EXPECT_EQ(t.find("nan"), std::string::npos) << name;
     ++n;
   }
-  EXPECT_EQ(n, 7u);
+  EXPECT_EQ(n, 9u);
+  // The Pareto plot has the denoised curve.
+  EXPECT_NE(readAll(s_out / "pareto_glass_sphere.svg").find("denoised"), std::string::npos);
 }
 
 }  // namespace

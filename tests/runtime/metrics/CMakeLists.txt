@@ -1,1 +1,2 @@
 caustics_add_test(metrics_test SOURCES metrics_test.cpp LIBS caustics_metrics caustics_image)
+caustics_add_test(flicker_test SOURCES flicker_test.cpp LIBS caustics_metrics caustics_image)

@@ -28,3 +28,20 @@ if(TARGET caustics_bake_core)
     CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}" CAUSTICS_RENDER_EXE="$<TARGET_FILE:caustics-render>")
   add_dependencies(render_features_test caustics-render caustics_pass_shaders)
 endif()
+
+if(TARGET caustics_bake_core)
+  # caustics-render --orbit / --camera-path / --denoise (render_path_test.cpp).
+  caustics_add_test(render_path_test
+    SOURCES ${CMAKE_SOURCE_DIR}/tests/runtime/vk_test_env.cpp render_path_test.cpp
+            render_test_scenes.cpp
+    LIBS caustics_passes caustics_scene caustics_image caustics_bake_core
+         nlohmann_json::nlohmann_json)
+  target_include_directories(render_path_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/runtime)
+  target_compile_definitions(render_path_test PRIVATE
+    CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}" CAUSTICS_RENDER_EXE="$<TARGET_FILE:caustics-render>")
+  add_dependencies(render_path_test caustics-render caustics_pass_shaders)
+  if(TARGET caustics_metrics)  # the flicker metric on the renderer's G-buffer
+    target_link_libraries(render_path_test PRIVATE caustics_metrics)
+    target_compile_definitions(render_path_test PRIVATE CAUSTICS_HAVE_METRICS)
+  endif()
+endif()

@@ -33,12 +33,23 @@ inline constexpr const char* kPosition = "gbuffer.position";  // RGBA32F world p
 inline constexpr const char* kNormal = "gbuffer.normal";      // RGBA16F world normal, material
 inline constexpr const char* kAlbedo = "gbuffer.albedo";      // RGBA8 base colour
 inline constexpr const char* kMaterial = "gbuffer.material";  // RGBA16F metal, rough, trans, class
-inline constexpr const char* kDirect = "direct";              // RGBA32F
-inline constexpr const char* kObservation = "observation";    // RGBA32F
+// RG32F: current pixel position minus the pixel position of the same world point in the previous
+// frame (pixels; 0 on the background).
+inline constexpr const char* kMotion = "gbuffer.motion";
+inline constexpr const char* kDirect = "direct";            // RGBA32F
+inline constexpr const char* kObservation = "observation";  // RGBA32F
 // Caustic accumulation buffers: per pixel RGB, float or fixed-point (shaders/shared/caustics.h).
 inline constexpr const char* kCausticsIllumination = "caustics_illumination";  // buffer
 inline constexpr const char* kCausticsMixed = "caustics_mixed";                // buffer
 inline constexpr const char* kHdr = "hdr";                                     // RGBA32F composite
+// The denoiser's outputs (denoise_pass.h): RGBA32F, rgb = denoised caustic radiance, a = its
+// filtered luminance variance.
+inline constexpr const char* kCausticsIlluminationDenoised = "caustics_illumination.denoised";
+inline constexpr const char* kCausticsMixedDenoised = "caustics_mixed.denoised";
+// The denoiser's history after the last frame (RGBA32F: rgb temporal result, a = history length
+// in frames, 1 where the history was rejected or reset); for tests and debugging.
+inline constexpr const char* kCausticsIlluminationHistory = "caustics_illumination.history";
+inline constexpr const char* kCausticsMixedHistory = "caustics_mixed.history";
 }  // namespace res
 
 enum class ResourceKind { Image, Buffer };
@@ -79,6 +90,14 @@ struct DenoiseSettings {
   uint32_t atrousIterations = 4;  // a-trous steps 1, 2, 4, 8 px
   uint32_t maxHistory = 32;       // frames of history (NRD's 32)
   float clampSigma = 2.0f;        // history clamped to the neighbourhood's mean +- sigma * std
+  // Edge-stopping of the a-trous weights (SVGF eq. 3-5): luminance difference in units of the
+  // filtered std of the mean, normal-cosine exponent, plane distance relative to depth.
+  float sigmaLuminance = 4.0f;
+  float sigmaNormal = 128.0f;
+  float sigmaPlane = 0.02f;
+  // A pixel whose std of the mean is below this fraction of its luminance stops filtering
+  // (converged focus lines keep their sharpness).
+  float skipRelativeStd = 0.1f;
 };
 
 // Bits of FrameSettings::compositeLayers.

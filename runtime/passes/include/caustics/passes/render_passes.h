@@ -19,7 +19,7 @@ inline constexpr vk::ResourceState kGraphicsRead{
     VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
     VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_UNDEFINED};
 
-// Rasterizes every instance into depth (D32) + position, normal, albedo, material.
+// Rasterizes every instance into depth (D32) + position, normal, albedo, material, motion.
 class GbufferPass : public Pass {
  public:
   std::string_view name() const override { return "gbuffer"; }
@@ -29,7 +29,7 @@ class GbufferPass : public Pass {
   void execute(FrameContext& ctx) override;
 
  private:
-  vk::Image m_depth, m_position, m_normal, m_albedo, m_material;
+  vk::Image m_depth, m_position, m_normal, m_albedo, m_material, m_motion;
   SceneSet m_sceneSet;
   vk::PipelineLayout m_layout;
   vk::Pipeline m_pipeline;
@@ -65,7 +65,8 @@ std::unique_ptr<Pass> makeShadingPass();
 // Observation caustics through mirrors and glass -> `observation`.
 std::unique_ptr<Pass> makeObservationPass();
 
-// hdr = direct + observation (+ the caustic buffers when present and written this frame).
+// hdr = direct + observation (+ the caustic buffers when present and written this frame, or the
+// denoiser's images when it ran), each layer only where FrameSettings::compositeLayers says.
 class CompositePass : public Pass {
  public:
   // `causticsFixedPoint`: how the caustic buffers encode their words (shared/caustics.h).
@@ -77,13 +78,18 @@ class CompositePass : public Pass {
   void execute(FrameContext& ctx) override;
   // Whether the caustic passes ran this frame (else their buffers are read as 0).
   void setCausticsActive(bool active) { m_causticsActive = active; }
+  // Whether the denoiser ran this frame (its images then replace the raw caustic buffers).
+  void setDenoiseActive(bool active) { m_denoiseActive = active; }
 
  private:
   bool m_fixedPoint;
   bool m_causticsActive = false;
+  bool m_denoiseActive = false;
   bool m_hasIllumination = false, m_hasMixed = false;
+  bool m_hasIlluminationDenoised = false, m_hasMixedDenoised = false;
   vk::Image m_hdr;
   vk::Buffer m_dummy;
+  vk::Image m_dummyImage;
   vk::DescriptorSetLayout m_setLayout;
   vk::DescriptorPool m_pool;
   VkDescriptorSet m_set = VK_NULL_HANDLE;

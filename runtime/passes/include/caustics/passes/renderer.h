@@ -18,6 +18,7 @@
 namespace caustics::passes {
 
 class CompositePass;
+struct DenoiseState;
 
 // A pinhole camera: camera -> world transform (looking down local -z, +y up), vertical field of
 // view, image size. Vulkan clip space (depth 0..1) with y flipped so image row 0 is the top.
@@ -37,15 +38,25 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Records, submits and waits for one frame (settings.frame = frame). Returns GPU times per pass.
+  // camera.prevViewProj is replaced by the viewProj of the camera rendered last (its own viewProj
+  // on the first frame and after resetHistory()): callers pass successive cameras.
   std::vector<vk::ScopeTime> renderFrame(const shader::GpuCamera& camera, uint32_t frame);
+  // The next frame has no history: zero motion, and the denoiser starts afresh (disocclusion
+  // everywhere). For camera cuts.
+  void resetHistory();
+  // Whether the denoiser (settings.denoise) ran in the last frame.
+  bool denoiseRan() const { return m_denoiseRan; }
   // The passes that ran in the last frame.
   const std::vector<std::string>& lastPasses() const { return m_lastPasses; }
-  // An RGBA image resource read back as 4 floats per pixel (RGBA32F, RGBA16F or RGBA8 UNORM),
-  // row 0 at the top.
+  // An image resource read back as 4 floats per pixel (RGBA32F, RGBA16F or RGBA8 UNORM; RG32F
+  // as (x, y, 0, 0)), row 0 at the top.
   std::vector<float> readImage(const std::string& name);
   // A caustic accumulation buffer (res::kCausticsIllumination / kCausticsMixed) decoded to 3
   // floats per pixel; all zeros when the buffer is absent or the caustic passes did not run.
   std::vector<float> readCaustics(const std::string& name);
+  // A caustic layer as composite summed it in the last frame, 3 floats per pixel: the denoised
+  // image (rgb of "<name>.denoised") when the denoiser ran, else readCaustics(name).
+  std::vector<float> readCausticLayer(const std::string& name);
   // A buffer resource read back as 32-bit words.
   std::vector<uint32_t> readWords(const std::string& name);
   // Every pass's stats() merged (sums for equal keys).
@@ -55,6 +66,21 @@ class Renderer {
   FrameGraph& graph() { return m_graph; }
   FrameResources& resources() { return m_resources; }
   const FrameSettings& settings() const { return m_settings; }
+  // The viewer's live controls: copies only the fields the passes read per frame (raysPerTexel,
+  // maxDepth, caustics and mixedCaustics on/off, photonRadiusScale, seed, denoise, denoiser,
+  // compositeLayers). Size, mapResolution and the other fields are structural: a new Renderer.
+  // Turning caustics on in a renderer built without the caustic passes changes nothing.
+  void setFrameSettings(const FrameSettings& s) {
+    m_settings.raysPerTexel = s.raysPerTexel;
+    m_settings.maxDepth = s.maxDepth;
+    m_settings.caustics = s.caustics;
+    m_settings.mixedCaustics = s.mixedCaustics;
+    m_settings.photonRadiusScale = s.photonRadiusScale;
+    m_settings.seed = s.seed;
+    m_settings.denoise = s.denoise;
+    m_settings.denoiser = s.denoiser;
+    m_settings.compositeLayers = s.compositeLayers;
+  }
 
  private:
   vk::Device& m_device;
@@ -69,6 +95,10 @@ class Renderer {
   bool m_fixedPoint = false;
   std::unique_ptr<vk::GpuTimer> m_timer;
   std::vector<std::string> m_lastPasses;
+  std::shared_ptr<DenoiseState> m_denoise;  // null without the denoiser
+  bool m_denoiseRan = false;
+  glm::mat4 m_prevViewProj{1.0f};
+  bool m_hasPrevCamera = false;
 };
 
 }  // namespace caustics::passes

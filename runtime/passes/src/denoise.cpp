@@ -1,0 +1,293 @@
+#include "caustics/passes/denoise_pass.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "caustics/passes/scene_set.h"
+#include "caustics/scene/gpu_scene.h"
+#include "caustics/vk/device.h"
+#include "shared/caustics.h"
+#include "shared/denoise.h"
+
+namespace caustics::passes {
+namespace {
+
+constexpr const char* kLayerBuffers[DenoiseState::kLayers] = {res::kCausticsIllumination,
+                                                              res::kCausticsMixed};
+constexpr const char* kLayerOutputs[DenoiseState::kLayers] = {res::kCausticsIlluminationDenoised,
+                                                              res::kCausticsMixedDenoised};
+constexpr const char* kLayerHistories[DenoiseState::kLayers] = {res::kCausticsIlluminationHistory,
+                                                                res::kCausticsMixedHistory};
+constexpr uint32_t kMaxAtrousIterations = 8;  // step 2^7 = 128 px
+
+void checkSettings(const DenoiseSettings& s) {
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("denoiser settings: " + what);
+  };
+  if (s.maxHistory < 1) fail("maxHistory " + std::to_string(s.maxHistory) + " < 1");
+  if (s.atrousIterations > kMaxAtrousIterations) {
+    fail("atrousIterations " + std::to_string(s.atrousIterations) + " > " +
+         std::to_string(kMaxAtrousIterations));
+  }
+  if (!(s.clampSigma >= 0.0f)) fail("clampSigma " + std::to_string(s.clampSigma) + " < 0");
+  if (!(s.sigmaLuminance > 0.0f) || !(s.sigmaNormal >= 0.0f) || !(s.sigmaPlane > 0.0f)) {
+    fail("sigmaLuminance " + std::to_string(s.sigmaLuminance) + ", sigmaNormal " +
+         std::to_string(s.sigmaNormal) + ", sigmaPlane " + std::to_string(s.sigmaPlane) +
+         ": need > 0, >= 0, > 0");
+  }
+  if (!(s.skipRelativeStd >= 0.0f))
+    fail("skipRelativeStd " + std::to_string(s.skipRelativeStd) + " < 0");
+}
+
+}  // namespace
+
+int atrousSetIndex(int src, int dst) {
+  if (dst == 3) {
+    if (src < 0 || src > 2) throw std::logic_error("atrousSetIndex: source " + std::to_string(src));
+    return 3 + src;
+  }
+  if (src == 0 && dst == 1) return 0;
+  if (src == 1 && dst == 2) return 1;
+  if (src == 2 && dst == 1) return 2;
+  throw std::logic_error("atrousSetIndex: no set for " + std::to_string(src) + " -> " +
+                         std::to_string(dst));
+}
+
+int atrousTarget(uint32_t iteration, uint32_t iterations) {
+  return iteration + 1 >= iterations ? 3 : 1 + int(iteration % 2);
+}
+
+PassIo DenoiseTemporalPass::io() const {
+  PassIo io;
+  for (const char* b : kLayerBuffers)
+    io.inputs.push_back({b, ResourceKind::Buffer, vk::state::kComputeRead, true});
+  for (const char* i : {res::kPosition, res::kNormal, res::kMotion})
+    io.inputs.push_back({i, ResourceKind::Image, vk::state::kComputeRead, false});
+  return io;
+}
+
+void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resources,
+                                   const FrameSettings& settings) {
+  using namespace shader;
+  checkSettings(settings.denoiser);
+  DenoiseState& s = *m_state;
+  vk::Device& device = scene.device();
+  s.width = settings.width;
+  s.height = settings.height;
+  auto image = [&](const std::string& name) {
+    return makeFrameImage(device, settings.width, settings.height, "denoise: " + name);
+  };
+  for (int i = 0; i < 2; ++i) {
+    s.prevPosition[i] = image("position " + std::to_string(i));
+    s.prevNormal[i] = image("normal " + std::to_string(i));
+  }
+  vk::SamplerDesc sd;
+  sd.filter = VK_FILTER_NEAREST;
+  sd.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  sd.addressMode = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  sd.name = "denoise: motion";
+  s.nearest = vk::Sampler(device, sd);
+
+  const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
+  const VkDescriptorType img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+  s.temporalSetLayout = vk::DescriptorSetLayout(
+      device,
+      {{kDenoiseTemporalBindingCaustics, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, false, false,
+        "caustics"},
+       {kDenoiseTemporalBindingPosition, img, 1, cs, false, false, "position"},
+       {kDenoiseTemporalBindingNormal, img, 1, cs, false, false, "normal"},
+       {kDenoiseTemporalBindingMotion, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, false,
+        false, "motion"},
+       {kDenoiseTemporalBindingPrevPosition, img, 1, cs, false, false, "prev position"},
+       {kDenoiseTemporalBindingPrevNormal, img, 1, cs, false, false, "prev normal"},
+       {kDenoiseTemporalBindingCurPosition, img, 1, cs, false, false, "cur position"},
+       {kDenoiseTemporalBindingCurNormal, img, 1, cs, false, false, "cur normal"},
+       {kDenoiseTemporalBindingPrevColor, img, 1, cs, false, false, "prev color"},
+       {kDenoiseTemporalBindingPrevMoments, img, 1, cs, false, false, "prev moments"},
+       {kDenoiseTemporalBindingCurColor, img, 1, cs, false, false, "cur color"},
+       {kDenoiseTemporalBindingCurMoments, img, 1, cs, false, false, "cur moments"},
+       {kDenoiseTemporalBindingOutput, img, 1, cs, false, false, "output"}},
+      "denoise_temporal");
+  s.atrousSetLayout = vk::DescriptorSetLayout(
+      device,
+      {{kDenoiseAtrousBindingInput, img, 1, cs, false, false, "input"},
+       {kDenoiseAtrousBindingOutput, img, 1, cs, false, false, "output"},
+       {kDenoiseAtrousBindingPosition, img, 1, cs, false, false, "position"},
+       {kDenoiseAtrousBindingNormal, img, 1, cs, false, false, "normal"}},
+      "denoise_atrous");
+  const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {
+      {&s.temporalSetLayout, 2 * DenoiseState::kLayers},
+      {&s.atrousSetLayout, 6 * DenoiseState::kLayers}};
+  s.pool = vk::DescriptorPool(device, sets, "denoise");
+
+  const VkImageLayout general = VK_IMAGE_LAYOUT_GENERAL;
+  vk::Image& position = resources.image(res::kPosition);
+  vk::Image& normal = resources.image(res::kNormal);
+  vk::Image& motion = resources.image(res::kMotion);
+  for (int l = 0; l < DenoiseState::kLayers; ++l) {
+    s.present[l] = resources.has(kLayerBuffers[l]);
+    if (!s.present[l]) continue;
+    DenoiseState::Layer& L = s.layers[l];
+    const std::string layer = kLayerBuffers[l];
+    for (int i = 0; i < 2; ++i) {
+      L.color[i] = image(layer + " color " + std::to_string(i));
+      L.moments[i] = image(layer + " moments " + std::to_string(i));
+      L.scratch[i] = image(layer + " scratch " + std::to_string(i));
+    }
+    L.temporal = image(layer + " temporal");
+    L.output = makeFrameImage(device, settings.width, settings.height, kLayerOutputs[l]);
+    resources.set(kLayerOutputs[l], L.output);
+    resources.set(kLayerHistories[l], L.color[0]);
+    vk::Buffer& words = resources.buffer(kLayerBuffers[l]);
+    for (int cur = 0; cur < 2; ++cur) {
+      const int prev = 1 - cur;
+      L.temporalSets[cur] = s.pool.allocate(s.temporalSetLayout, 0, "denoise_temporal");
+      vk::DescriptorWriter(s.temporalSetLayout)
+          .buffer(kDenoiseTemporalBindingCaustics, words)
+          .image(kDenoiseTemporalBindingPosition, position, general)
+          .image(kDenoiseTemporalBindingNormal, normal, general)
+          .image(kDenoiseTemporalBindingMotion, motion, general, s.nearest.handle())
+          .image(kDenoiseTemporalBindingPrevPosition, s.prevPosition[prev], general)
+          .image(kDenoiseTemporalBindingPrevNormal, s.prevNormal[prev], general)
+          .image(kDenoiseTemporalBindingCurPosition, s.prevPosition[cur], general)
+          .image(kDenoiseTemporalBindingCurNormal, s.prevNormal[cur], general)
+          .image(kDenoiseTemporalBindingPrevColor, L.color[prev], general)
+          .image(kDenoiseTemporalBindingPrevMoments, L.moments[prev], general)
+          .image(kDenoiseTemporalBindingCurColor, L.color[cur], general)
+          .image(kDenoiseTemporalBindingCurMoments, L.moments[cur], general)
+          .image(kDenoiseTemporalBindingOutput, L.temporal, general)
+          .update(device, L.temporalSets[cur]);
+    }
+    const vk::Image* chain[4] = {&L.temporal, &L.scratch[0], &L.scratch[1], &L.output};
+    const std::pair<int, int> pairs[6] = {{0, 1}, {1, 2}, {2, 1}, {0, 3}, {1, 3}, {2, 3}};
+    for (const auto& [src, dst] : pairs) {
+      VkDescriptorSet& set = L.atrousSets[atrousSetIndex(src, dst)];
+      set = s.pool.allocate(s.atrousSetLayout, 0, "denoise_atrous");
+      vk::DescriptorWriter(s.atrousSetLayout)
+          .image(kDenoiseAtrousBindingInput, *chain[src], general)
+          .image(kDenoiseAtrousBindingOutput, *chain[dst], general)
+          .image(kDenoiseAtrousBindingPosition, position, general)
+          .image(kDenoiseAtrousBindingNormal, normal, general)
+          .update(device, set);
+    }
+  }
+
+  const VkDescriptorSetLayout temporalSets[] = {s.temporalSetLayout.handle()};
+  const VkPushConstantRange temporalPush{cs, 0, sizeof(DenoiseTemporalPush)};
+  s.temporalLayout =
+      vk::PipelineLayout(device, temporalSets, std::span(&temporalPush, 1), "denoise_temporal");
+  const VkDescriptorSetLayout atrousSets[] = {s.atrousSetLayout.handle()};
+  const VkPushConstantRange atrousPush{cs, 0, sizeof(DenoiseAtrousPush)};
+  s.atrousLayout =
+      vk::PipelineLayout(device, atrousSets, std::span(&atrousPush, 1), "denoise_atrous");
+  vk::SpecializationConstants constants;
+  constants.set(kCausticsFixedPointConstantId, s.fixedPoint ? 1u : 0u);
+  s.temporalPipeline = vk::createComputePipeline(
+      device, s.temporalLayout,
+      vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_temporal.comp.spv"),
+      "denoise_temporal", &constants);
+  s.atrousPipeline = vk::createComputePipeline(
+      device, s.atrousLayout,
+      vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_atrous.comp.spv"),
+      "denoise_atrous");
+  s.resetPending = true;
+}
+
+bool DenoiseTemporalPass::enabled(const FrameContext& ctx) const {
+  return ctx.settings.denoise && m_state->active && (m_state->present[0] || m_state->present[1]);
+}
+
+void DenoiseTemporalPass::execute(FrameContext& ctx) {
+  DenoiseState& s = *m_state;
+  const uint32_t cur = s.parity, prev = 1 - s.parity;
+  const auto& d = ctx.settings.denoiser;
+  vk::CommandBuffer& cmd = ctx.cmd;
+  cmd.transition(s.prevPosition[prev], vk::state::kComputeRead);
+  cmd.transition(s.prevNormal[prev], vk::state::kComputeRead);
+  cmd.transition(s.prevPosition[cur], vk::state::kComputeReadWrite);
+  cmd.transition(s.prevNormal[cur], vk::state::kComputeReadWrite);
+  if (s.resetPending) ++s.historyResets;
+  bool first = true;
+  for (int l = 0; l < DenoiseState::kLayers; ++l) {
+    if (!s.present[l]) continue;
+    DenoiseState::Layer& L = s.layers[l];
+    cmd.transition(L.color[prev], vk::state::kComputeRead);
+    cmd.transition(L.moments[prev], vk::state::kComputeRead);
+    cmd.transition(L.color[cur], vk::state::kComputeReadWrite);
+    cmd.transition(L.moments[cur], vk::state::kComputeReadWrite);
+    cmd.transition(L.temporal, vk::state::kComputeReadWrite);
+    cmd.flushBarriers();
+    const shader::DenoiseTemporalPush push{{s.width, s.height},
+                                           d.maxHistory,
+                                           d.clampSigma,
+                                           s.resetPending ? 1u : 0u,
+                                           first ? 1u : 0u,
+                                           0u,
+                                           0u};
+    first = false;
+    cmd.bindPipeline(s.temporalPipeline);
+    cmd.bindDescriptorSet(s.temporalPipeline, 0, L.temporalSets[cur]);
+    cmd.pushConstants(s.temporalLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
+    cmd.dispatch((s.width + 7) / 8, (s.height + 7) / 8);
+    ctx.resources.set(kLayerHistories[l], L.color[cur]);  // readback names this frame's
+  }
+  s.resetPending = false;
+  s.parity = prev;  // this frame's history is next frame's previous one
+}
+
+std::map<std::string, double> DenoiseTemporalPass::stats() const {
+  return {{"denoise_history_resets", double(m_state->historyResets)}};
+}
+
+PassIo DenoiseAtrousPass::io() const {
+  PassIo io;
+  for (const char* i : {res::kPosition, res::kNormal})
+    io.inputs.push_back({i, ResourceKind::Image, vk::state::kComputeRead, false});
+  for (const char* o : kLayerOutputs)
+    io.outputs.push_back({o, ResourceKind::Image, vk::state::kComputeReadWrite, true});
+  return io;
+}
+
+bool DenoiseAtrousPass::enabled(const FrameContext& ctx) const {
+  return ctx.settings.denoise && m_state->active && (m_state->present[0] || m_state->present[1]);
+}
+
+void DenoiseAtrousPass::execute(FrameContext& ctx) {
+  DenoiseState& s = *m_state;
+  const auto& d = ctx.settings.denoiser;
+  vk::CommandBuffer& cmd = ctx.cmd;
+  // 0 iterations: one copy dispatch, so the output always holds this frame's result.
+  const uint32_t dispatches = std::max(d.atrousIterations, 1u);
+  cmd.bindPipeline(s.atrousPipeline);
+  for (int l = 0; l < DenoiseState::kLayers; ++l) {
+    if (!s.present[l]) continue;
+    DenoiseState::Layer& L = s.layers[l];
+    vk::Image* chain[4] = {&L.temporal, &L.scratch[0], &L.scratch[1], &L.output};
+    int src = 0;
+    for (uint32_t i = 0; i < dispatches; ++i) {
+      const int dst = atrousTarget(i, dispatches);
+      cmd.transition(*chain[src], vk::state::kComputeRead);
+      cmd.transition(*chain[dst], vk::state::kComputeReadWrite);
+      cmd.flushBarriers();
+      const shader::DenoiseAtrousPush push{
+          {s.width, s.height}, 1u << i,       d.atrousIterations == 0 ? 1u : 0u,
+          d.sigmaLuminance,    d.sigmaNormal, d.sigmaPlane,
+          d.skipRelativeStd};
+      cmd.bindDescriptorSet(s.atrousPipeline, 0, L.atrousSets[atrousSetIndex(src, dst)]);
+      cmd.pushConstants(s.atrousLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
+      cmd.dispatch((s.width + 7) / 8, (s.height + 7) / 8);
+      src = dst;
+    }
+  }
+}
+
+std::shared_ptr<DenoiseState> addDenoisePasses(FrameGraph& graph, bool causticsFixedPoint) {
+  auto state = std::make_shared<DenoiseState>();
+  state->fixedPoint = causticsFixedPoint;
+  graph.add(std::make_unique<DenoiseTemporalPass>(state));
+  graph.add(std::make_unique<DenoiseAtrousPass>(state));
+  return state;
+}
+
+}  // namespace caustics::passes
