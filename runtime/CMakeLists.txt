@@ -21,6 +21,13 @@ if(TARGET caustics_metrics)
     add_subdirectory(${CMAKE_SOURCE_DIR}/tests/runtime/bench ${CMAKE_BINARY_DIR}/tests/runtime/bench)
   endif()
 endif()
+# caustics-viewer (needs GLFW + imgui: caustics_vk_window, and the baker for on-the-fly bakes).
+if(TARGET caustics_vk_window AND TARGET caustics_bake_core)
+  add_subdirectory(apps/viewer)
+  if(CAUSTICS_BUILD_TESTS)
+    add_subdirectory(${CMAKE_SOURCE_DIR}/tests/runtime/viewer ${CMAKE_BINARY_DIR}/tests/runtime/viewer)
+  endif()
+endif()
 # The render tests live in tests/runtime/render (tests/runtime/CMakeLists.txt is the Vulkan layer's).
 if(CAUSTICS_BUILD_TESTS)
   add_subdirectory(${CMAKE_SOURCE_DIR}/tests/runtime/render ${CMAKE_BINARY_DIR}/tests/runtime/render)

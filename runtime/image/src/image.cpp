@@ -191,6 +191,20 @@ void writePng(const std::filesystem::path& path, uint32_t width, uint32_t height
   });
 }
 
+void writePngRgb8(const std::filesystem::path& path, uint32_t width, uint32_t height,
+                  const std::vector<uint8_t>& rgb) {
+  if (width == 0 || height == 0 || rgb.size() != static_cast<size_t>(width) * height * 3) {
+    throw std::runtime_error(path.string() + ": writePngRgb8: " + std::to_string(rgb.size()) +
+                             " bytes for " + std::to_string(width) + "x" + std::to_string(height) +
+                             " RGB texels");
+  }
+  writeAtomically(path, [&](const std::filesystem::path& tmp) {
+    if (!stbi_write_png(tmp.c_str(), static_cast<int>(width), static_cast<int>(height), 3,
+                        rgb.data(), static_cast<int>(width * 3)))
+      throw std::runtime_error("stbi_write_png failed");
+  });
+}
+
 std::vector<uint8_t> readPng(const std::filesystem::path& path, uint32_t& width, uint32_t& height,
                              int& channels) {
   int w = 0, h = 0, n = 0;

@@ -417,6 +417,11 @@ Submission Device::submit(CommandBuffer&& commands) {
   return Submission(*this, commands.release(), fence);
 }
 
+VkResult Device::present(const VkPresentInfoKHR& info) {
+  std::lock_guard lock(m_poolMutex);  // the same queue as submit()
+  return vkQueuePresentKHR(m_queue, &info);
+}
+
 void Device::submitOnce(const std::function<void(CommandBuffer&)>& record, std::string_view name) {
   CommandBuffer commands = beginCommands(name);
   record(commands);

@@ -306,6 +306,15 @@ Device::Device(Instance& instance, const DeviceDesc& desc)
     vkGetPhysicalDeviceProperties(devices[i], &props);
     Candidate c{i, devices[i], querySupport(devices[i]), {}, props.deviceName, props.deviceType};
     c.missing = missingRequirements(c.support, desc.extensions);
+    if (desc.presentSurface != VK_NULL_HANDLE) {
+      const int family = findUniversalQueueFamily(devices[i], nullptr);
+      VkBool32 canPresent = VK_FALSE;
+      if (family >= 0) {
+        CAUSTICS_VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(
+            devices[i], static_cast<uint32_t>(family), desc.presentSurface, &canPresent));
+      }
+      if (!canPresent) c.missing.push_back("presentation to the window from the graphics queue");
+    }
     candidates.push_back(std::move(c));
   }
   const Candidate* chosen = nullptr;

@@ -55,6 +55,11 @@ uint8_t toneMapChannel(float linear, const ToneMap& tm);
 void writePng(const std::filesystem::path& path, uint32_t width, uint32_t height, const Layer& rgb,
               const ToneMap& tm = {});
 
+// Writes already-encoded 8-bit sRGB RGB texels (width * height * 3 bytes, row 0 at the top; e.g. a
+// swapchain read back by the viewer). Atomic; throws naming the path.
+void writePngRgb8(const std::filesystem::path& path, uint32_t width, uint32_t height,
+                  const std::vector<uint8_t>& rgb);
+
 // Reads an 8-bit PNG (tests and tools). Throws naming the path.
 std::vector<uint8_t> readPng(const std::filesystem::path& path, uint32_t& width, uint32_t& height,
                              int& channels);

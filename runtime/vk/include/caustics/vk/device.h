@@ -120,6 +120,9 @@ struct DeviceDesc {
   int deviceIndex = -1;
   // Extra required device extensions (e.g. VK_KHR_swapchain for a viewer).
   std::vector<std::string> extensions;
+  // Opt-in (the viewer): the universal queue must also present to this surface; devices whose
+  // graphics + compute family cannot are refused, naming it. VK_NULL_HANDLE: no presentation.
+  VkSurfaceKHR presentSurface = VK_NULL_HANDLE;
   // Prints "caustics: device 0 'NAME' (discrete GPU), driver ..." to stderr.
   bool printSelection = true;
   // A submission that takes longer is reported as a hang (VulkanError VK_TIMEOUT). Generous by
@@ -207,6 +210,9 @@ class Device {
   // Records with `record`, submits, and waits for completion (uploads, AS builds, tests).
   void submitOnce(const std::function<void(CommandBuffer&)>& record, std::string_view name = {});
   void waitIdle() const;
+  // vkQueuePresentKHR on the device's queue, serialized with submit() (queue access must be
+  // externally synchronized). Returns the result; callers handle OUT_OF_DATE / SUBOPTIMAL.
+  VkResult present(const VkPresentInfoKHR& info);
 
   // Internal (CommandBuffer/Submission).
   void freeCommandBuffer(VkCommandBuffer cmd);
