@@ -11,6 +11,7 @@
 #   oov_k{4,8,12,16}        the same scenes, a camera that sees none of the caustics (--look-at)
 #   atrium_nocaustics       atrium without the caustic passes
 #   pool_d3                 pool, depth 3, with the trace-only baseline
+#   denoise_atrium(_half)   atrium, depth 3, --denoise at 1 / 0.5 rays per texel (issue 6 §6)
 # Each run: WARMUP frames (neither timed nor averaged), then FRAMES timed frames; pass ms in the
 # JSON are the mean per timed frame, every frame's value in passes_per_frame.
 #
@@ -87,6 +88,10 @@ run() {  # name scene-dir gltf-stem extra-args...
 C=(--map-res "$MAP" --rays-per-texel "$RPT")
 run atrium_d1 atrium atrium "${C[@]}" --max-depth 1 --trace-only-baseline
 run atrium_d3 atrium atrium "${C[@]}" --max-depth 3 --trace-only-baseline
+# Issue 6 §6: the denoiser's cost at 1920x1080 (denoise_temporal + denoise_atrous, both layers),
+# beside NRD's ~5 ms; at 1 and at 0.5 rays per texel (the paper's filtered setting).
+run denoise_atrium atrium atrium "${C[@]}" --max-depth 3 --denoise
+run denoise_atrium_half atrium atrium --map-res "$MAP" --rays-per-texel 0.5 --max-depth 3 --denoise
 for k in 4 8 12 16; do
   d="atrium_k$k"
   [ -d "$S/$d" ] || d=atrium  # device_bundle.sh: K = 4 is the shipped atrium
