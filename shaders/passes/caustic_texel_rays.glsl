@@ -28,6 +28,9 @@ uint traceTexelRays(uvec3 id) {
   t.view = layerViews[id.z];
   if (t.view == kCausticNoView) return 0u;
   t.v = lightViews[t.view];
+  // A light that emits nothing (intensity 0: switched off, e.g. the viewer's light toggle)
+  // deposits nothing: trace none of its rays.
+  if (all(equal(lights[t.v.light].intensity, vec3(0.0)))) return 0u;
   // Reference mode (pc.reference): every texel of every view, so no light the mask misses (a
   // surface edge the texel centre misses, a view the baker gave no budget) is lost; a ray that
   // does not land on a specular instance of the view carries nothing (traceTexelRay).

@@ -302,6 +302,29 @@ TEST_F(CausticsTest, ZeroRayBudgetDispatchesNothing) {
   EXPECT_TRUE(std::all_of(img.begin(), img.end(), [](glm::vec3 v) { return v == glm::vec3(0); }));
 }
 
+// A light switched off after the bake (intensity 0 in the light buffer, as the viewer's toggle
+// does) keeps its view but traces no ray (caustic_texel_rays.glsl): it costs nothing.
+TEST_F(CausticsTest, SwitchedOffLightTracesNoRays) {
+  const auto gltf = writeMirrorScene(tempDir("mirror_off"));
+  const auto settings = baseSettings();
+  formats::Package pkg = bake(gltf);
+  ASSERT_FALSE(pkg.lightViews.empty());
+  ASSERT_GT(pkg.lightViews[0].rayBudget, 0u);
+  {
+    formats::Package lit = pkg;
+    CausticHarness h(device(), std::move(lit), gltf, mirrorCamera(), settings);
+    h.frame(settings);
+    ASSERT_GT(h.stats().at("rays_traced"), 0.0) << "the lit light must trace rays";
+  }
+  for (auto& l : pkg.lights)
+    l.intensity = 0.0f;
+  CausticHarness h(device(), std::move(pkg), gltf, mirrorCamera(), settings);
+  const auto img = h.frame(settings);
+  const auto stats = h.stats();
+  EXPECT_EQ(stats.at("rays_traced"), 0.0);
+  EXPECT_TRUE(std::all_of(img.begin(), img.end(), [](glm::vec3 v) { return v == glm::vec3(0); }));
+}
+
 // FrameSettings::caustics = false skips both passes; the buffer holds zeros.
 TEST_F(CausticsTest, CausticsOffSkipsPasses) {
   const auto gltf = writeMirrorScene(tempDir("mirror_off"));

@@ -820,6 +820,11 @@ TEST_F(StressTest, LightIntensityZeroAndHuge) {
   expectSane(zero, 0.0, "intensity 0");
   EXPECT_EQ(sum(zero.illumination), 0.0);
   EXPECT_EQ(sum(zero.mixed), 0.0);
+  // A light that emits nothing is traced by no ray (caustic_texel_rays.glsl), whether or not the
+  // bake gave it a view: a switched-off light costs nothing (the viewer's light toggle).
+  std::cout << "[stress] intensity 0: lights_traced " << stat(zero, "lights_traced")
+            << ", rays_traced " << stat(zero, "rays_traced") << "\n";
+  EXPECT_EQ(stat(zero, "rays_traced"), 0.0);
   const Baked one = scene("intensity_1", 1.0f), huge = scene("intensity_1e9", 1e9f);
   const Result a = render(one, kMirrorView, o);
   const Result b = render(huge, kMirrorView, o);
