@@ -303,19 +303,6 @@ TEST_F(RenderTest, NoNanOrInfInAnyLayerAndSameSeedIsBitIdentical) {
 
 // --- caustics-render --------------------------------------------------------------------------
 
-int runRender(const std::string& args, std::string* output) {
-  const std::string cmd = std::string(CAUSTICS_RENDER_EXE) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return -1;
-  char buf[512];
-  std::string out;
-  while (fgets(buf, sizeof buf, pipe))
-    out += buf;
-  const int status = pclose(pipe);
-  if (output) *output = out;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 TEST_F(RenderTest, CliRefusesAStalePackageNamingTheChangedFile) {
   const fs::path dir = s_dir / "stale";
   fs::create_directories(dir);

@@ -358,26 +358,6 @@ TEST_F(RenderFeaturesTest, CameraInsideGlassSeesTheOutsideThroughTheFresnelTrans
 
 // --- caustics-render --deterministic ----------------------------------------------------------
 
-int runRender(const std::string& args, std::string* output) {
-  const std::string cmd = std::string(CAUSTICS_RENDER_EXE) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return -1;
-  char buf[512];
-  std::string out;
-  while (fgets(buf, sizeof buf, pipe))
-    out += buf;
-  const int status = pclose(pipe);
-  if (output) *output = out;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // With the caustic passes, --deterministic (fixed-point accumulation) gives bit-identical EXRs for
 // a seed, whatever the device's float atomics do.
 TEST_F(RenderFeaturesTest, CliDeterministicCausticRendersAreBitIdentical) {

@@ -29,26 +29,6 @@ namespace fs = std::filesystem;
 namespace caustics::test {
 namespace {
 
-int runRender(const std::string& args, std::string* output) {
-  const std::string cmd = std::string(CAUSTICS_RENDER_EXE) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return -1;
-  char buf[512];
-  std::string out;
-  while (fgets(buf, sizeof buf, pipe))
-    out += buf;
-  const int status = pclose(pipe);
-  if (output) *output = out;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::vector<std::string> filesIn(const fs::path& dir) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir))

@@ -4,11 +4,14 @@
 
 #include <cmath>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -180,6 +183,26 @@ image::Image expectBitIdenticalExrLayers(const std::filesystem::path& a,
     EXPECT_EQ(nonFinite, 0u) << "layer '" << name << "'";
   }
   return ia;
+}
+
+int runRender(const std::string& args, std::string* output) {
+  const std::string cmd = std::string(CAUSTICS_RENDER_EXE) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return -1;
+  char buf[512];
+  std::string out;
+  while (fgets(buf, sizeof buf, pipe))
+    out += buf;
+  const int status = pclose(pipe);
+  if (output) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string readBytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace caustics::test

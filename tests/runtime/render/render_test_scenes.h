@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include <glm/glm.hpp>
 
@@ -33,5 +34,10 @@ std::filesystem::path freshTempDir(const std::string& name);
 // failures name the layer). Returns `a`.
 image::Image expectBitIdenticalExrLayers(const std::filesystem::path& a,
                                          const std::filesystem::path& b);
+// Runs caustics-render (CAUSTICS_RENDER_EXE, defined by each test target) with `args`; stdout and
+// stderr go to *output when given. Returns the exit status (-1 if it did not exit normally).
+int runRender(const std::string& args, std::string* output);
+// A file's bytes ("" when it cannot be read).
+std::string readBytes(const std::filesystem::path& p);
 
 }  // namespace caustics::test
