@@ -202,9 +202,6 @@ struct Pose {
 
 // caustics-render's choice: --look-at, else package camera 0, else the default framing.
 Pose packagePose(const scene::GpuScene& s, const float* lookAt) {
-  const glm::vec3 lo = s.boundsMin(), hi = s.boundsMax();
-  const glm::vec3 centre = 0.5f * (lo + hi);
-  const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
   Pose p;
   if (lookAt) {
     p.toWorld = passes::lookAtCameraToWorld({lookAt[0], lookAt[1], lookAt[2]},
@@ -215,22 +212,14 @@ Pose packagePose(const scene::GpuScene& s, const float* lookAt) {
     p.toWorld = glm::make_mat4(c.transform.data());
     p.yfov = c.yfov;
     p.znear = c.znear;
-  } else {  // caustics-render's default framing
-    const float dist = radius / std::sin(0.5f * p.yfov);
-    p.toWorld = passes::lookAtCameraToWorld(
-        centre + dist * glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f)), centre);
+  } else {
+    p.toWorld = passes::framingCameraToWorld(s.boundsMin(), s.boundsMax(), p.yfov);
   }
   return p;
 }
 
 shader::GpuCamera poseCamera(const scene::GpuScene& s, uint32_t w, uint32_t h, const Pose& p) {
-  const glm::vec3 lo = s.boundsMin(), hi = s.boundsMax();
-  const glm::vec3 centre = 0.5f * (lo + hi);
-  const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
-  const float farthest = glm::length(glm::vec3(p.toWorld[3]) - centre) + radius;
-  const float znear = p.znear > 0.0f ? p.znear : std::max(1e-3f * farthest, 1e-4f);
-  return passes::makeCamera(p.toWorld, p.yfov, w, h, znear,
-                            std::max(2.0f * farthest, 10.0f * znear));
+  return passes::makeSceneCamera(p.toWorld, p.yfov, p.znear, s.boundsMin(), s.boundsMax(), w, h);
 }
 
 shader::GpuCamera packageCamera(const scene::GpuScene& s, uint32_t w, uint32_t h,
@@ -241,17 +230,9 @@ shader::GpuCamera packageCamera(const scene::GpuScene& s, uint32_t w, uint32_t h
 // caustics-render --orbit's pose i of n: `p` turned by 2 pi i / n about the vertical axis through
 // the bounds' centre.
 Pose orbitPose(const scene::GpuScene& s, const Pose& p, uint32_t i, uint32_t n) {
-  const glm::vec3 pivot = 0.5f * (s.boundsMin() + s.boundsMax());
   const float a = 2.0f * std::numbers::pi_v<float> * float(i) / float(n);
-  glm::mat4 r(1.0f), toPivot(1.0f), back(1.0f);
-  r[0][0] = std::cos(a);
-  r[0][2] = -std::sin(a);
-  r[2][0] = std::sin(a);
-  r[2][2] = std::cos(a);
-  toPivot[3] = glm::vec4(-pivot, 1.0f);
-  back[3] = glm::vec4(pivot, 1.0f);
   Pose q = p;
-  q.toWorld = back * r * toPivot * p.toWorld;
+  q.toWorld = passes::orbitCameraToWorld(p.toWorld, 0.5f * (s.boundsMin() + s.boundsMax()), a);
   return q;
 }
 

@@ -101,11 +101,8 @@ struct Pose {
 // The camera of --look-at, --camera I or the default framing; `pivot` is what --orbit circles
 // (the --look-at target, else the bounds' centre).
 Pose chooseCamera(const Options& o, const scene::GpuScene& s, glm::vec3& pivot) {
-  const glm::vec3 lo = s.boundsMin(), hi = s.boundsMax();
-  const glm::vec3 centre = 0.5f * (lo + hi);
-  const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
   Pose pose;
-  pivot = centre;
+  pivot = 0.5f * (s.boundsMin() + s.boundsMax());
   if (!o.lookAt.empty()) {
     const std::vector<float> v = parseLookAt(o.lookAt);
     pose.toWorld = passes::lookAtCameraToWorld({v[0], v[1], v[2]}, {v[3], v[4], v[5]});
@@ -122,24 +119,14 @@ Pose chooseCamera(const Options& o, const scene::GpuScene& s, glm::vec3& pivot) 
     pose.yfov = c.yfov;
     pose.znear = c.znear;
   } else {
-    // Default framing: look at the bounds' centre from the +z, +y side, the bounding sphere
-    // filling the vertical field of view.
-    const float dist = radius / std::sin(0.5f * pose.yfov);
-    const glm::vec3 eye = centre + dist * glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f));
-    pose.toWorld = passes::lookAtCameraToWorld(eye, centre);
+    pose.toWorld = passes::framingCameraToWorld(s.boundsMin(), s.boundsMax(), pose.yfov);
   }
   return pose;
 }
 
 shader::GpuCamera gpuCamera(const Pose& pose, const Options& o, const scene::GpuScene& s) {
-  const glm::vec3 lo = s.boundsMin(), hi = s.boundsMax();
-  const glm::vec3 centre = 0.5f * (lo + hi);
-  const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
-  const glm::vec3 eye = glm::vec3(pose.toWorld[3]);
-  const float farthest = glm::length(eye - centre) + radius;
-  const float znear = pose.znear > 0.0f ? pose.znear : std::max(1e-3f * farthest, 1e-4f);
-  const float zfar = std::max(2.0f * farthest, 10.0f * znear);
-  return passes::makeCamera(pose.toWorld, pose.yfov, o.width, o.height, znear, zfar);
+  return passes::makeSceneCamera(pose.toWorld, pose.yfov, pose.znear, s.boundsMin(), s.boundsMax(),
+                                 o.width, o.height);
 }
 
 // --orbit N: the chosen camera turned about the vertical (+y) axis through `pivot` by 2 pi i / N
@@ -149,16 +136,8 @@ std::vector<Pose> orbitPoses(const Pose& base, glm::vec3 pivot, uint32_t n) {
   std::vector<Pose> poses;
   for (uint32_t i = 0; i < n; ++i) {
     const float a = 2.0f * std::numbers::pi_v<float> * float(i) / float(n);
-    glm::mat4 r(1.0f);  // rotation about +y by a
-    r[0][0] = std::cos(a);
-    r[0][2] = -std::sin(a);
-    r[2][0] = std::sin(a);
-    r[2][2] = std::cos(a);
-    glm::mat4 toPivot(1.0f), back(1.0f);
-    toPivot[3] = glm::vec4(-pivot, 1.0f);
-    back[3] = glm::vec4(pivot, 1.0f);
     Pose p = base;
-    p.toWorld = back * r * toPivot * base.toWorld;
+    p.toWorld = passes::orbitCameraToWorld(base.toWorld, pivot, a);
     poses.push_back(p);
   }
   return poses;

@@ -243,20 +243,16 @@ void Viewer::resetCamera() {
            std::to_string(cameras.size()) + " cameras; framing the scene instead");
     }
     m_yfov = 0.8f;
-    const float dist = m_sceneRadius / std::sin(0.5f * m_yfov);
-    m_camera.setLookAt(centre + dist * glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f)), centre);
+    const glm::mat4 toWorld = passes::framingCameraToWorld(lo, hi, m_yfov);
+    m_camera.setLookAt(glm::vec3(toWorld[3]), centre);
   }
   m_frame = 0;
   if (m_renderer) m_renderer->resetHistory();  // a camera cut: no reprojection from the old view
 }
 
 shader::GpuCamera Viewer::gpuCamera(uint32_t frame) const {
-  const glm::vec3 centre = 0.5f * (m_scene->boundsMin() + m_scene->boundsMax());
-  const float farthest = glm::length(m_camera.eye() - centre) + m_sceneRadius;
-  const float znear = m_znear > 0.0f ? m_znear : std::max(1e-3f * farthest, 1e-4f);
-  const float zfar = std::max(2.0f * farthest, 10.0f * znear);
-  return passes::makeCamera(m_camera.cameraToWorld(), m_yfov, m_renderW, m_renderH, znear, zfar,
-                            frame);
+  return passes::makeSceneCamera(m_camera.cameraToWorld(), m_yfov, m_znear, m_scene->boundsMin(),
+                                 m_scene->boundsMax(), m_renderW, m_renderH, frame);
 }
 
 // Direct light follows the panel at once: the shown lights (moved, switched off = intensity 0)

@@ -1,5 +1,6 @@
 #include "caustics/passes/renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -59,6 +60,41 @@ glm::mat4 lookAtCameraToWorld(const glm::vec3& eye, const glm::vec3& target, con
   m[2] = glm::vec4(back, 0.0f);
   m[3] = glm::vec4(eye, 1.0f);
   return m;
+}
+
+namespace {
+float boundingRadius(const glm::vec3& lo, const glm::vec3& hi) {
+  return std::max(0.5f * glm::length(hi - lo), 1e-3f);
+}
+}  // namespace
+
+glm::mat4 framingCameraToWorld(const glm::vec3& boundsMin, const glm::vec3& boundsMax, float yfov) {
+  const glm::vec3 centre = 0.5f * (boundsMin + boundsMax);
+  const float dist = boundingRadius(boundsMin, boundsMax) / std::sin(0.5f * yfov);
+  return lookAtCameraToWorld(centre + dist * glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f)), centre);
+}
+
+shader::GpuCamera makeSceneCamera(const glm::mat4& cameraToWorld, float yfov, float znear,
+                                  const glm::vec3& boundsMin, const glm::vec3& boundsMax,
+                                  uint32_t width, uint32_t height, uint32_t frame) {
+  const glm::vec3 centre = 0.5f * (boundsMin + boundsMax);
+  const float farthest =
+      glm::length(glm::vec3(cameraToWorld[3]) - centre) + boundingRadius(boundsMin, boundsMax);
+  const float near = znear > 0.0f ? znear : std::max(1e-3f * farthest, 1e-4f);
+  return makeCamera(cameraToWorld, yfov, width, height, near,
+                    std::max(2.0f * farthest, 10.0f * near), frame);
+}
+
+glm::mat4 orbitCameraToWorld(const glm::mat4& cameraToWorld, const glm::vec3& pivot, float angle) {
+  glm::mat4 r(1.0f);  // rotation about +y by angle
+  r[0][0] = std::cos(angle);
+  r[0][2] = -std::sin(angle);
+  r[2][0] = std::sin(angle);
+  r[2][2] = std::cos(angle);
+  glm::mat4 toPivot(1.0f), back(1.0f);
+  toPivot[3] = glm::vec4(-pivot, 1.0f);
+  back[3] = glm::vec4(pivot, 1.0f);
+  return back * r * toPivot * cameraToWorld;
 }
 
 Renderer::Renderer(vk::Device& device, scene::GpuScene& scene, const FrameSettings& settings)

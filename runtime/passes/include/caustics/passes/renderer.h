@@ -28,6 +28,18 @@ shader::GpuCamera makeCamera(const glm::mat4& cameraToWorld, float yfov, uint32_
 // Camera -> world of a camera at `eye` looking at `target` (up: +y unless parallel).
 glm::mat4 lookAtCameraToWorld(const glm::vec3& eye, const glm::vec3& target,
                               const glm::vec3& up = {0, 1, 0});
+// The default framing of a scene (caustics-render, caustics-bench, the viewer): looking at the
+// bounds' centre from the +z, +y side, the bounding sphere filling the vertical field of view.
+glm::mat4 framingCameraToWorld(const glm::vec3& boundsMin, const glm::vec3& boundsMax, float yfov);
+// makeCamera with clip planes fitted to the scene bounds: with R the bounding-sphere radius and F
+// the eye's distance to the bounds' centre + R, znear (0: 1e-3 F, at least 1e-4) and
+// zfar = max(2 F, 10 znear).
+shader::GpuCamera makeSceneCamera(const glm::mat4& cameraToWorld, float yfov, float znear,
+                                  const glm::vec3& boundsMin, const glm::vec3& boundsMax,
+                                  uint32_t width, uint32_t height, uint32_t frame = 0);
+// `cameraToWorld` turned by `angle` radians about the vertical (+y) axis through `pivot`: an
+// orbit at the same height and distance (caustics-render --orbit, caustics-bench's flicker arc).
+glm::mat4 orbitCameraToWorld(const glm::mat4& cameraToWorld, const glm::vec3& pivot, float angle);
 
 class Renderer {
  public:
