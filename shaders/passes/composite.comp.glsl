@@ -24,9 +24,7 @@ layout(set = 0, binding = kCompositeBindingIllumination, scalar) readonly buffer
 layout(set = 0, binding = kCompositeBindingMixed, scalar) readonly buffer Mixed { uint mixed[]; };
 layout(constant_id = kCausticsFixedPointConstantId) const uint kFixedPoint = 0u;
 
-float decodeWord(uint w) {
-  return kFixedPoint != 0u ? float(w) * kCausticFixedScale : uintBitsToFloat(w);
-}
+float decodeWord(uint w) { return decodeCausticWord(w, kFixedPoint != 0u); }
 layout(set = 0, binding = kCompositeBindingHdr, rgba32f) uniform writeonly image2D hdr;
 layout(set = 0, binding = kCompositeBindingIlluminationDenoised, rgba32f) uniform readonly image2D
     illuminationDenoised;

@@ -46,9 +46,7 @@ layout(set = 0, binding = kDenoiseTemporalBindingOutput, rgba32f) uniform writeo
     outColor;
 layout(constant_id = kCausticsFixedPointConstantId) const uint kFixedPoint = 0u;
 
-float decodeWord(uint w) {
-  return kFixedPoint != 0u ? float(w) * kCausticFixedScale : uintBitsToFloat(w);
-}
+float decodeWord(uint w) { return decodeCausticWord(w, kFixedPoint != 0u); }
 
 // This frame's caustic radiance at q; non-finite or negative words read as 0 (never propagate).
 vec3 loadCaustic(ivec2 q) {

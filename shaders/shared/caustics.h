@@ -132,6 +132,12 @@ inline float decodeCausticWord(uint32_t word, bool fixedPoint) {
   return f;
 }
 }  // namespace caustics::shader
+#else
+// The same decoder on the GPU (composite, denoise_temporal); fixedPoint: the passes'
+// kCausticsFixedPointConstantId specialization constant.
+float decodeCausticWord(uint word, bool fixedPoint) {
+  return fixedPoint ? float(word) * kCausticFixedScale : uintBitsToFloat(word);
+}
 #endif
 
 #endif  // CAUSTICS_SHADERS_SHARED_CAUSTICS_H
