@@ -534,6 +534,72 @@ double refTimeAtError(const std::vector<std::pair<double, double>>& curve, doubl
   return std::exp((le - a) / b);
 }
 
+// One time-to-error comparison against the reference (the caustic layers' sum, or the
+// illumination layer alone): the reference's own curve, each setting's running error, the CSV
+// rows (`csv`: scene, series, frames, time_ms, error, reference time at equal error, speed-up,
+// extrapolated, reference mode) and the Pareto plot's series.
+struct ParetoLayer {
+  bench::Csv& csv;
+  std::string scene, mode;
+  std::vector<std::pair<double, double>> refCurve;  // (time ms, RMSE)
+  std::map<std::string, bench::Series> sweeps;      // one scatter series per sweep
+
+  // The reference's own time-to-error: the mean of its first n frames against all R frames
+  // (n <= R/8, so the shared frames bias the error low by at most sqrt(1 - 1/8), ~6%).
+  void addReference(const std::vector<std::pair<uint32_t, image::Layer>>& prefix,
+                    const image::Layer& all, uint32_t refFrames, double frameMs) {
+    for (const auto& [n, layer] : prefix) {
+      if (n > refFrames / 8) continue;
+      const double t = double(n) * frameMs, e = metrics::compare(layer, all).rmse;
+      refCurve.emplace_back(t, e);
+      csv.add({scene, "reference", num(n), num(t), num(e), num(t), "1", "0", mode});
+    }
+  }
+  // A CSV row at (t, e), with the reference's time at error e.
+  void addPoint(const std::string& label, uint32_t frames, double t, double e) {
+    bool extra = true;
+    const double rt = refTimeAtError(refCurve, e, extra);
+    csv.add({scene, label, num(frames), num(t), num(e), rt > 0 ? num(rt) : "",
+             rt > 0 ? num(rt / t) : "", extra ? "1" : "0", mode});
+  }
+  // A setting's running mean after n frames (`prefix`, against `all` of the reference) and its
+  // error after all `frames` frames; the last point goes on the sweep's series.
+  void addSetting(const std::string& sweep, const std::string& label,
+                  const std::vector<std::pair<uint32_t, image::Layer>>& prefix,
+                  const image::Layer& all, uint32_t frames, double finalError, double frameMs) {
+    std::vector<std::pair<uint32_t, double>> curve;
+    for (const auto& [n, layer] : prefix)
+      curve.emplace_back(n, metrics::compare(layer, all).rmse);
+    curve.emplace_back(frames, finalError);
+    bench::Series& ser = sweeps[sweep];
+    ser.name = sweep + " (" + num(frames) + " frames)";
+    ser.line = false;
+    for (const auto& [n, e] : curve) {
+      addPoint(label, n, double(n) * frameMs, e);
+      if (n == frames) {
+        ser.x.push_back(double(n) * frameMs);
+        ser.y.push_back(e);
+      }
+    }
+  }
+  // The Pareto plot: the reference's curve (dashed), then the sweeps, then `extra` series.
+  bench::Plot plot(const std::string& title, const std::string& yLabel,
+                   const std::vector<bench::Series>& extra = {}) const {
+    bench::Plot p{scene + ": " + title, "GPU time ms", yLabel, true, true, {}};
+    bench::Series ref{"reference " + mode.substr(0, mode.find('(')), {}, {}, true, true, true};
+    for (const auto& [t, e] : refCurve) {
+      ref.x.push_back(t);
+      ref.y.push_back(e);
+    }
+    p.series.push_back(ref);
+    for (const auto& [k, ser] : sweeps)
+      p.series.push_back(ser);
+    for (const bench::Series& ser : extra)
+      if (!ser.x.empty()) p.series.push_back(ser);
+    return p;
+  }
+};
+
 int runBench(Options& o) {
   if (o.referenceMode != "auto" && o.referenceMode != "reference" &&
       o.referenceMode != "accumulation") {
@@ -646,54 +712,14 @@ int runBench(Options& o) {
                     ref.image.layers[0]);
     image::writePng(o.out / (sceneName + "_reference_caustics.png"), b.s.width, b.s.height,
                     metrics::causticLayer(ref.image));
-    // The reference's own time-to-error: the mean of its first n frames against all R frames
-    // (n <= R/8, so the shared frames bias the error low by at most sqrt(1 - 1/8), ~6%).
     const image::Layer refCaustic = metrics::causticLayer(ref.image);
-    std::vector<std::pair<double, double>> refCurve;
-    for (const auto& [n, layer] : ref.prefix) {
-      if (n > b.s.refFrames / 8) continue;
-      const metrics::Metrics m = metrics::compare(layer, refCaustic);
-      refCurve.emplace_back(double(n) * ref.totalMs, m.rmse);
-      paretoCsv.add({sceneName, "reference", num(n), num(double(n) * ref.totalMs), num(m.rmse),
-                     num(double(n) * ref.totalMs), "1", "0", mode});
-    }
     const image::Layer* refIllum = ref.image.find("caustics_illumination");
-    std::vector<std::pair<double, double>> refCurveIllum;
-    for (const auto& [n, layer] : ref.prefixIllumination) {
-      if (n > b.s.refFrames / 8 || !refIllum) continue;
-      const metrics::Metrics m = metrics::compare(layer, *refIllum);
-      refCurveIllum.emplace_back(double(n) * ref.totalMs, m.rmse);
-      paretoIllumCsv.add({sceneName, "reference", num(n), num(double(n) * ref.totalMs), num(m.rmse),
-                          num(double(n) * ref.totalMs), "1", "0", mode});
+    ParetoLayer pareto{paretoCsv, sceneName, mode, {}, {}};
+    ParetoLayer paretoIllum{paretoIllumCsv, sceneName, mode, {}, {}};
+    pareto.addReference(ref.prefix, refCaustic, b.s.refFrames, ref.totalMs);
+    if (refIllum) {
+      paretoIllum.addReference(ref.prefixIllumination, *refIllum, b.s.refFrames, ref.totalMs);
     }
-    bench::Plot paretoIllum{sceneName + ": time to error (illumination caustics)",
-                            "GPU time ms",
-                            "illumination RMSE",
-                            true,
-                            true,
-                            {}};
-    {
-      bench::Series rs{"reference " + mode.substr(0, mode.find('(')), {}, {}, true, true, true};
-      for (const auto& [t, e] : refCurveIllum) {
-        rs.x.push_back(t);
-        rs.y.push_back(e);
-      }
-      paretoIllum.series.push_back(rs);
-    }
-    std::map<std::string, bench::Series> sweepSeriesIllum;
-    bench::Plot pareto{sceneName + ": time to error (caustic layers)",
-                       "GPU time ms",
-                       "caustic RMSE",
-                       true,
-                       true,
-                       {}};
-    bench::Series refSeries{
-        "reference " + mode.substr(0, mode.find('(')), {}, {}, true, true, true};
-    for (const auto& [t, e] : refCurve) {
-      refSeries.x.push_back(t);
-      refSeries.y.push_back(e);
-    }
-    std::map<std::string, bench::Series> sweepSeries;
 
     struct Setting {
       std::string sweep;
@@ -755,43 +781,10 @@ int runBench(Options& o) {
       const std::string label = st.sweep == "rays_per_texel" ? "rpt=" + num(st.rpt)
                                 : st.sweep == "max_depth"    ? "depth=" + num(st.depth)
                                                              : "map=" + num(st.map);
-      std::vector<std::pair<uint32_t, double>> curve;
-      for (const auto& [n, layer] : r.prefix)
-        curve.emplace_back(n, metrics::compare(layer, refCaustic).rmse);
-      curve.emplace_back(b.s.frames, mc.rmse);
+      pareto.addSetting(st.sweep, label, r.prefix, refCaustic, b.s.frames, mc.rmse, r.totalMs);
       if (refIllum) {
-        std::vector<std::pair<uint32_t, double>> curveIllum;
-        for (const auto& [n, layer] : r.prefixIllumination)
-          curveIllum.emplace_back(n, metrics::compare(layer, *refIllum).rmse);
-        curveIllum.emplace_back(b.s.frames, mIllum.rmse);
-        bench::Series& si = sweepSeriesIllum[st.sweep];
-        si.name = st.sweep + " (" + num(b.s.frames) + " frames)";
-        si.line = false;
-        for (const auto& [n, e] : curveIllum) {
-          const double t = double(n) * r.totalMs;
-          bool extra = true;
-          const double rt = refTimeAtError(refCurveIllum, e, extra);
-          paretoIllumCsv.add({sceneName, label, num(n), num(t), num(e), rt > 0 ? num(rt) : "",
-                              rt > 0 ? num(rt / t) : "", extra ? "1" : "0", mode});
-          if (n == b.s.frames) {
-            si.x.push_back(t);
-            si.y.push_back(e);
-          }
-        }
-      }
-      bench::Series& ser = sweepSeries[st.sweep];
-      ser.name = st.sweep + " (" + num(b.s.frames) + " frames)";
-      ser.line = false;
-      for (const auto& [n, e] : curve) {
-        const double t = double(n) * r.totalMs;
-        bool extra = true;
-        const double rt = refTimeAtError(refCurve, e, extra);
-        paretoCsv.add({sceneName, label, num(n), num(t), num(e), rt > 0 ? num(rt) : "",
-                       rt > 0 ? num(rt / t) : "", extra ? "1" : "0", mode});
-        if (n == b.s.frames) {
-          ser.x.push_back(t);
-          ser.y.push_back(e);
-        }
+        paretoIllum.addSetting(st.sweep, label, r.prefixIllumination, *refIllum, b.s.frames,
+                               mIllum.rmse, r.totalMs);
       }
       std::fprintf(stderr,
                    "caustics-bench: %s %s: caustic %.3f ms, total %.3f ms, rays %.0f, "
@@ -885,12 +878,8 @@ int runBench(Options& o) {
             // Time to error: the denoised frame used the GPU time of all its history frames.
             denoisedPareto.x.push_back(double(b.s.denoiseFrames) * r.totalMs);
             denoisedPareto.y.push_back(r.mc.rmse);
-            bool e2 = true;
-            const double rt = refTimeAtError(refCurve, r.mc.rmse, e2);
-            const double t = double(b.s.denoiseFrames) * r.totalMs;
-            paretoCsv.add({sceneName, "denoised rpt=" + num(r.rpt), num(b.s.denoiseFrames), num(t),
-                           num(r.mc.rmse), rt > 0 ? num(rt) : "", rt > 0 ? num(rt / t) : "",
-                           e2 ? "1" : "0", mode});
+            pareto.addPoint("denoised rpt=" + num(r.rpt), b.s.denoiseFrames,
+                            double(b.s.denoiseFrames) * r.totalMs, r.mc.rmse);
           }
         }
         pe.series.push_back(se);
@@ -1000,16 +989,13 @@ int runBench(Options& o) {
       bench::writeText(o.out / "flicker.csv", flickerCsv.text());
     }
 
-    pareto.series.push_back(refSeries);
-    for (auto& [k, ser] : sweepSeries)
-      pareto.series.push_back(ser);
-    if (!denoisedPareto.x.empty()) pareto.series.push_back(denoisedPareto);
-    bench::writeText(o.out / ("pareto_" + sceneName + ".svg"), bench::svgText(pareto));
-    for (auto& [k, ser] : sweepSeriesIllum)
-      paretoIllum.series.push_back(ser);
+    bench::writeText(o.out / ("pareto_" + sceneName + ".svg"),
+                     bench::svgText(pareto.plot("time to error (caustic layers)", "caustic RMSE",
+                                                {denoisedPareto})));
     if (refIllum) {
       bench::writeText(o.out / ("pareto_" + sceneName + "_illumination.svg"),
-                       bench::svgText(paretoIllum));
+                       bench::svgText(paretoIllum.plot("time to error (illumination caustics)",
+                                                       "illumination RMSE")));
     }
     // After each scene, so a run stopped later keeps what it measured.
     bench::writeText(o.out / "settings.csv", settingsCsv.text());
