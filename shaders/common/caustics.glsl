@@ -21,7 +21,8 @@
 #define CAUSTICS_ACCUM_BINDING 10
 #endif
 
-layout(set = CAUSTICS_ACCUM_SET, binding = CAUSTICS_ACCUM_BINDING, scalar) buffer CausticAccumWords {
+layout(set = CAUSTICS_ACCUM_SET, binding = CAUSTICS_ACCUM_BINDING,
+       scalar) buffer CausticAccumWords {
   uint causticWords[];
 };
 
@@ -49,7 +50,8 @@ uint addCausticWord(uint index, float v, float u) {
   return 0u;
 }
 #else
-layout(set = CAUSTICS_ACCUM_SET, binding = CAUSTICS_ACCUM_BINDING, scalar) buffer CausticAccumFloats {
+layout(set = CAUSTICS_ACCUM_SET, binding = CAUSTICS_ACCUM_BINDING,
+       scalar) buffer CausticAccumFloats {
   float causticFloats[];
 };
 uint addCausticWord(uint index, float v, float u) {

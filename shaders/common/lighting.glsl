@@ -13,10 +13,10 @@ layout(location = 1) rayPayloadEXT uint shadowVisible;
 
 float traceShadow(vec3 origin, vec3 dir, float tMax) {
   shadowVisible = 0u;
-  traceRayEXT(tlas,
-              gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsOpaqueEXT |
-                  gl_RayFlagsSkipClosestHitShaderEXT,
-              0xFF, 0, 0, 0, origin, 0.0, dir, tMax, 1);
+  traceRayEXT(
+      tlas,
+      gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsOpaqueEXT | gl_RayFlagsSkipClosestHitShaderEXT,
+      0xFF, 0, 0, 0, origin, 0.0, dir, tMax, 1);
   return float(shadowVisible);
 }
 

@@ -13,6 +13,8 @@ float rnd() {
   return uintToUnitFloat(rngState);
 }
 
-float maxComponent(vec3 v) { return max(v.x, max(v.y, v.z)); }
+float maxComponent(vec3 v) {
+  return max(v.x, max(v.y, v.z));
+}
 
 #endif  // CAUSTICS_COMMON_PATH_RNG_GLSL

@@ -13,7 +13,9 @@
 #include "common/scene.glsl"
 #include "common/lighting.glsl"
 
-layout(push_constant, scalar) uniform Push { TracePush pc; };
+layout(push_constant, scalar) uniform Push {
+  TracePush pc;
+};
 layout(set = 1, binding = kPassBindingPosition, rgba32f) uniform readonly image2D gPosition;
 layout(set = 1, binding = kPassBindingNormal, rgba16f) uniform readonly image2D gNormal;
 layout(set = 1, binding = kPassBindingAlbedo, rgba8) uniform readonly image2D gAlbedo;
@@ -24,10 +26,10 @@ layout(set = 1, binding = kPassBindingOutput, rgba32f) uniform writeonly image2D
 struct GbufferTexel {
   bool background;  // no surface (position.w <= 0)
   vec3 position;
-  vec3 normal;      // unit shading normal, on the side the camera sees
-  uint material;    // index into materials[]
-  bool frontSide;   // the camera sees the geometric front (outside of a closed mesh)
-  MaterialSample m; // textured base colour, metallic, roughness, transmission, class
+  vec3 normal;       // unit shading normal, on the side the camera sees
+  uint material;     // index into materials[]
+  bool frontSide;    // the camera sees the geometric front (outside of a closed mesh)
+  MaterialSample m;  // textured base colour, metallic, roughness, transmission, class
 };
 
 GbufferTexel loadGbuffer(ivec2 pixel) {

@@ -4,22 +4,43 @@
 #define CAUSTICS_SHADERS_PASSES_CAUSTIC_SCENE_GLSL
 
 layout(set = 0, binding = 0) uniform accelerationStructureEXT sceneTlas;
-layout(set = 0, binding = 1, scalar) readonly buffer Vertices { GpuVertex vertices[]; };
-layout(set = 0, binding = 2, scalar) readonly buffer Indices { uint indices[]; };
-layout(set = 0, binding = 3, scalar) readonly buffer Geometries { GpuGeometry geometries[]; };
-layout(set = 0, binding = 4, scalar) readonly buffer Instances { GpuInstance instances[]; };
-layout(set = 0, binding = 5, scalar) readonly buffer Materials { GpuMaterial materials[]; };
-layout(set = 0, binding = 6, scalar) readonly buffer Lights { GpuLight lights[]; };
-layout(set = 0, binding = 7, scalar) readonly buffer LightViews { GpuLightView lightViews[]; };
-layout(set = 0, binding = 15, scalar) readonly buffer LayerViews { uint layerViews[]; };
-layout(set = 0, binding = 16, scalar) readonly buffer ViewInstances { uint viewInstances[]; };
+layout(set = 0, binding = 1, scalar) readonly buffer Vertices {
+  GpuVertex vertices[];
+};
+layout(set = 0, binding = 2, scalar) readonly buffer Indices {
+  uint indices[];
+};
+layout(set = 0, binding = 3, scalar) readonly buffer Geometries {
+  GpuGeometry geometries[];
+};
+layout(set = 0, binding = 4, scalar) readonly buffer Instances {
+  GpuInstance instances[];
+};
+layout(set = 0, binding = 5, scalar) readonly buffer Materials {
+  GpuMaterial materials[];
+};
+layout(set = 0, binding = 6, scalar) readonly buffer Lights {
+  GpuLight lights[];
+};
+layout(set = 0, binding = 7, scalar) readonly buffer LightViews {
+  GpuLightView lightViews[];
+};
+layout(set = 0, binding = 15, scalar) readonly buffer LayerViews {
+  uint layerViews[];
+};
+layout(set = 0, binding = 16, scalar) readonly buffer ViewInstances {
+  uint viewInstances[];
+};
 
 // The light maps of one texture array (one layer per light view).
-layout(set = 0, binding = 12, rgba32f) uniform image2DArray mapPosition;  // xyz world, w 1: specular
-layout(set = 0, binding = 13, rgba16f) uniform image2DArray mapNormal;    // xyz world shading normal
-layout(set = 0, binding = 14, r32ui) uniform uimage2DArray mapMaterial;   // material + 1, 0: none
+layout(set = 0, binding = 12,
+       rgba32f) uniform image2DArray mapPosition;                        // xyz world, w 1: specular
+layout(set = 0, binding = 13, rgba16f) uniform image2DArray mapNormal;   // xyz world shading normal
+layout(set = 0, binding = 14, r32ui) uniform uimage2DArray mapMaterial;  // material + 1, 0: none
 
-layout(push_constant, scalar) uniform Push { CausticPush pc; };
+layout(push_constant, scalar) uniform Push {
+  CausticPush pc;
+};
 
 // Texel (x, y) of a light view -> NDC of its centre. light_maps rasterizes the same grid: with
 // the viewport (0, 0, res, res), pixel (x, y) covers NDC [x, x + 1] * 2 / res - 1 (Vulkan: row 0

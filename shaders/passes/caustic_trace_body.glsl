@@ -18,9 +18,13 @@
 #include "shared/caustics.h"
 #include "passes/caustic_scene.glsl"
 
-layout(set = 0, binding = 8, scalar) readonly buffer Camera { GpuCamera camera; };
+layout(set = 0, binding = 8, scalar) readonly buffer Camera {
+  GpuCamera camera;
+};
 layout(set = 0, binding = 9, rgba32f) uniform readonly image2D gbufferPosition;
-layout(set = 0, binding = 11, scalar) buffer Stats { CausticStats stats; };
+layout(set = 0, binding = 11, scalar) buffer Stats {
+  CausticStats stats;
+};
 
 #define CAUSTICS_ACCUM_WRITE
 #include "common/caustics.glsl"
@@ -83,10 +87,10 @@ bool cameraSees(vec3 p, vec3 ng, vec3 dir, float d) {
   vec3 origin = offsetOrigin(p, ng, dir, hit.t);
   float tMax = length(camera.position - origin);
   hit.t = 0.0;  // the miss shader writes -1: nothing between p and the camera
-  traceRayEXT(sceneTlas,
-              gl_RayFlagsOpaqueEXT | gl_RayFlagsTerminateOnFirstHitEXT |
-                  gl_RayFlagsSkipClosestHitShaderEXT,
-              0xFF, 0, 0, 0, origin, 0.0, dir, tMax, 0);
+  traceRayEXT(
+      sceneTlas,
+      gl_RayFlagsOpaqueEXT | gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT,
+      0xFF, 0, 0, 0, origin, 0.0, dir, tMax, 0);
   atomicAdd(stats.raysTraced, 1u);
   atomicAdd(stats.visibilityRays, 1u);
   bool visible = hit.t < 0.0;
@@ -115,8 +119,8 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 albedo, vec3 d, vec3 ph
     if (m.materialClass != kMaterialSpecular && events > 0u) {
       vec3 rho = albedo;
       if (m.materialClass == kMaterialMixed)
-        rho *= (1.0 - m.metallic) * (1.0 - m.transmission) *
-               (vec3(1.0) - fresnelSchlick(f0, cosIn));
+        rho *=
+            (1.0 - m.metallic) * (1.0 - m.transmission) * (vec3(1.0) - fresnelSchlick(f0, cosIn));
       deposit(pos, nf, ng, phi, rho);
       gatherPhotonSpheres(pos, nf, d, phi);  // mixed caustics: spheres this segment ends in
     }
@@ -124,8 +128,8 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 albedo, vec3 d, vec3 ph
 
     // 2. a specular event (common/specular_event.glsl): the light path's weight is its flux phi.
     float eta;
-    uint lobe = specularEvent(m, mat, albedo, f0, nf, front, pc.specularRoughness, events, phi0,
-                              d, phi, medium, eta);
+    uint lobe = specularEvent(m, mat, albedo, f0, nf, front, pc.specularRoughness, events, phi0, d,
+                              phi, medium, eta);
     if (lobe == kSpecularAbsorbed) break;
     events++;
 

@@ -5,4 +5,6 @@
 
 layout(location = 0) rayPayloadInEXT float hitT;
 
-void main() { hitT = gl_HitTEXT; }
+void main() {
+  hitT = gl_HitTEXT;
+}

@@ -17,7 +17,9 @@
 #include "shared/caustics.h"
 #include "passes/caustic_scene.glsl"
 
-layout(set = 0, binding = 11, scalar) buffer Stats { CausticStats stats; };
+layout(set = 0, binding = 11, scalar) buffer Stats {
+  CausticStats stats;
+};
 
 layout(location = 0) rayPayloadEXT float hitT;
 

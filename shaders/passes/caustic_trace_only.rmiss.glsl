@@ -4,4 +4,6 @@
 
 layout(location = 0) rayPayloadInEXT float hitT;
 
-void main() { hitT = -1.0; }
+void main() {
+  hitT = -1.0;
+}

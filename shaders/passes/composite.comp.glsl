@@ -14,22 +14,28 @@
 #include "shared/caustics.h"
 
 layout(local_size_x = 8, local_size_y = 8) in;
-layout(push_constant, scalar) uniform Push { CompositePush pc; };
+layout(push_constant, scalar) uniform Push {
+  CompositePush pc;
+};
 layout(set = 0, binding = kCompositeBindingDirect, rgba32f) uniform readonly image2D direct;
-layout(set = 0, binding = kCompositeBindingObservation, rgba32f) uniform readonly image2D
-    observation;
+layout(set = 0, binding = kCompositeBindingObservation,
+       rgba32f) uniform readonly image2D observation;
 layout(set = 0, binding = kCompositeBindingIllumination, scalar) readonly buffer Illumination {
   uint illumination[];
 };
-layout(set = 0, binding = kCompositeBindingMixed, scalar) readonly buffer Mixed { uint mixed[]; };
+layout(set = 0, binding = kCompositeBindingMixed, scalar) readonly buffer Mixed {
+  uint mixed[];
+};
 layout(constant_id = kCausticsFixedPointConstantId) const uint kFixedPoint = 0u;
 
-float decodeWord(uint w) { return decodeCausticWord(w, kFixedPoint != 0u); }
+float decodeWord(uint w) {
+  return decodeCausticWord(w, kFixedPoint != 0u);
+}
 layout(set = 0, binding = kCompositeBindingHdr, rgba32f) uniform writeonly image2D hdr;
-layout(set = 0, binding = kCompositeBindingIlluminationDenoised, rgba32f) uniform readonly image2D
-    illuminationDenoised;
-layout(set = 0, binding = kCompositeBindingMixedDenoised, rgba32f) uniform readonly image2D
-    mixedDenoised;
+layout(set = 0, binding = kCompositeBindingIlluminationDenoised,
+       rgba32f) uniform readonly image2D illuminationDenoised;
+layout(set = 0, binding = kCompositeBindingMixedDenoised,
+       rgba32f) uniform readonly image2D mixedDenoised;
 
 void main() {
   uvec2 pixel = gl_GlobalInvocationID.xy;

@@ -18,11 +18,12 @@
 #include "passes/denoise_common.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
-layout(push_constant, scalar) uniform Push { DenoiseAtrousPush pc; };
+layout(push_constant, scalar) uniform Push {
+  DenoiseAtrousPush pc;
+};
 layout(set = 0, binding = kDenoiseAtrousBindingInput, rgba32f) uniform readonly image2D src;
 layout(set = 0, binding = kDenoiseAtrousBindingOutput, rgba32f) uniform writeonly image2D dst;
-layout(set = 0, binding = kDenoiseAtrousBindingPosition, rgba32f) uniform readonly image2D
-    position;
+layout(set = 0, binding = kDenoiseAtrousBindingPosition, rgba32f) uniform readonly image2D position;
 layout(set = 0, binding = kDenoiseAtrousBindingNormal, rgba16f) uniform readonly image2D normals;
 
 const float kB3[3] = float[3](3.0 / 8.0, 1.0 / 4.0, 1.0 / 16.0);

@@ -18,35 +18,39 @@
 #include "passes/denoise_common.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
-layout(push_constant, scalar) uniform Push { DenoiseTemporalPush pc; };
+layout(push_constant, scalar) uniform Push {
+  DenoiseTemporalPush pc;
+};
 layout(set = 0, binding = kDenoiseTemporalBindingCaustics, scalar) readonly buffer Caustics {
   uint words[];
 };
-layout(set = 0, binding = kDenoiseTemporalBindingPosition, rgba32f) uniform readonly image2D
-    position;
+layout(set = 0, binding = kDenoiseTemporalBindingPosition,
+       rgba32f) uniform readonly image2D position;
 layout(set = 0, binding = kDenoiseTemporalBindingNormal, rgba16f) uniform readonly image2D normals;
 layout(set = 0, binding = kDenoiseTemporalBindingMotion) uniform sampler2D motion;
-layout(set = 0, binding = kDenoiseTemporalBindingPrevPosition, rgba32f) uniform readonly image2D
-    prevPosition;
-layout(set = 0, binding = kDenoiseTemporalBindingPrevNormal, rgba32f) uniform readonly image2D
-    prevNormal;
-layout(set = 0, binding = kDenoiseTemporalBindingCurPosition, rgba32f) uniform writeonly image2D
-    curPosition;
-layout(set = 0, binding = kDenoiseTemporalBindingCurNormal, rgba32f) uniform writeonly image2D
-    curNormal;
-layout(set = 0, binding = kDenoiseTemporalBindingPrevColor, rgba32f) uniform readonly image2D
-    prevColor;
-layout(set = 0, binding = kDenoiseTemporalBindingPrevMoments, rgba32f) uniform readonly image2D
-    prevMoments;
-layout(set = 0, binding = kDenoiseTemporalBindingCurColor, rgba32f) uniform writeonly image2D
-    curColor;
-layout(set = 0, binding = kDenoiseTemporalBindingCurMoments, rgba32f) uniform writeonly image2D
-    curMoments;
-layout(set = 0, binding = kDenoiseTemporalBindingOutput, rgba32f) uniform writeonly image2D
-    outColor;
+layout(set = 0, binding = kDenoiseTemporalBindingPrevPosition,
+       rgba32f) uniform readonly image2D prevPosition;
+layout(set = 0, binding = kDenoiseTemporalBindingPrevNormal,
+       rgba32f) uniform readonly image2D prevNormal;
+layout(set = 0, binding = kDenoiseTemporalBindingCurPosition,
+       rgba32f) uniform writeonly image2D curPosition;
+layout(set = 0, binding = kDenoiseTemporalBindingCurNormal,
+       rgba32f) uniform writeonly image2D curNormal;
+layout(set = 0, binding = kDenoiseTemporalBindingPrevColor,
+       rgba32f) uniform readonly image2D prevColor;
+layout(set = 0, binding = kDenoiseTemporalBindingPrevMoments,
+       rgba32f) uniform readonly image2D prevMoments;
+layout(set = 0, binding = kDenoiseTemporalBindingCurColor,
+       rgba32f) uniform writeonly image2D curColor;
+layout(set = 0, binding = kDenoiseTemporalBindingCurMoments,
+       rgba32f) uniform writeonly image2D curMoments;
+layout(set = 0, binding = kDenoiseTemporalBindingOutput,
+       rgba32f) uniform writeonly image2D outColor;
 layout(constant_id = kCausticsFixedPointConstantId) const uint kFixedPoint = 0u;
 
-float decodeWord(uint w) { return decodeCausticWord(w, kFixedPoint != 0u); }
+float decodeWord(uint w) {
+  return decodeCausticWord(w, kFixedPoint != 0u);
+}
 
 // This frame's caustic radiance at q; non-finite or negative words read as 0 (never propagate).
 vec3 loadCaustic(ivec2 q) {

@@ -6,24 +6,26 @@
 // Host: set 0 = scene, push constants GbufferPush; 5 colour attachments in res:: order.
 //
 // Normal maps (glTF 2.0 §3.9.3, normalTexture): n_t = normalize((2 tex - 1) * (scale, scale, 1))
-// in the tangent frame (T, B, N). The package has no vertex tangents, so the frame is built per pixel
-// from screen-space derivatives (Schüler, "Normal Mapping without Precomputed Tangents", ShaderX5,
-// 2006): on a triangle, position is an affine function of uv, so dp = J duv with J = (dp/du, dp/dv)
-// solved exactly from dFdx/dFdy of p and uv. T = dp/du made orthogonal to the interpolated N;
-// B = w cross(N, T), w = ±1 the uv handedness, so that B points toward decreasing v (image "up":
-// glTF's +Y, uv origin at the top left), as MikkTSpace's bitangent sign would. What differs from
-// MikkTSpace (which glTF expects): its tangents are averaged per vertex over the triangles that
-// share it and interpolated (smooth over a curved mesh), ours are per triangle (they jump at edges
-// where the uv mapping shears), and its bitangent is not re-orthogonalized; on planar, uniformly
-// mapped surfaces the two frames are identical. Degenerate uv (no or constant texcoords) skip the
-// map.
+// in the tangent frame (T, B, N). The package has no vertex tangents, so the frame is built per
+// pixel from screen-space derivatives (Schüler, "Normal Mapping without Precomputed Tangents",
+// ShaderX5, 2006): on a triangle, position is an affine function of uv, so dp = J duv with J =
+// (dp/du, dp/dv) solved exactly from dFdx/dFdy of p and uv. T = dp/du made orthogonal to the
+// interpolated N; B = w cross(N, T), w = ±1 the uv handedness, so that B points toward decreasing v
+// (image "up": glTF's +Y, uv origin at the top left), as MikkTSpace's bitangent sign would. What
+// differs from MikkTSpace (which glTF expects): its tangents are averaged per vertex over the
+// triangles that share it and interpolated (smooth over a curved mesh), ours are per triangle (they
+// jump at edges where the uv mapping shears), and its bitangent is not re-orthogonalized; on
+// planar, uniformly mapped surfaces the two frames are identical. Degenerate uv (no or constant
+// texcoords) skip the map.
 #extension GL_GOOGLE_include_directive : require
 
 #include "shared/scene_types.h"
 #include "shared/render_passes.h"
 #include "common/scene.glsl"
 
-layout(push_constant, scalar) uniform Push { GbufferPush pc; };
+layout(push_constant, scalar) uniform Push {
+  GbufferPush pc;
+};
 
 layout(location = 0) in vec3 inWorldPos;
 layout(location = 1) in vec3 inNormal;

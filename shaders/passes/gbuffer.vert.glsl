@@ -10,7 +10,9 @@
 #include "common/scene.glsl"
 #include "common/vertex_pull.glsl"
 
-layout(push_constant, scalar) uniform Push { GbufferPush pc; };
+layout(push_constant, scalar) uniform Push {
+  GbufferPush pc;
+};
 
 layout(location = 0) out vec3 outWorldPos;
 layout(location = 1) out vec3 outNormal;

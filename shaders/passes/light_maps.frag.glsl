@@ -10,7 +10,9 @@
 #include "shared/scene_types.h"
 #include "shared/caustics.h"
 
-layout(push_constant, scalar) uniform Push { LightMapPush pc; };
+layout(push_constant, scalar) uniform Push {
+  LightMapPush pc;
+};
 
 layout(location = 0) in vec3 inWorldPos;
 layout(location = 1) in vec3 inNormal;

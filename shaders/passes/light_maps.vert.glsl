@@ -10,14 +10,24 @@
 #include "shared/scene_types.h"
 #include "shared/caustics.h"
 
-layout(set = 0, binding = 1, scalar) readonly buffer Vertices { GpuVertex vertices[]; };
-layout(set = 0, binding = 2, scalar) readonly buffer Indices { uint indices[]; };
-layout(set = 0, binding = 3, scalar) readonly buffer Geometries { GpuGeometry geometries[]; };
-layout(set = 0, binding = 4, scalar) readonly buffer Instances { GpuInstance instances[]; };
+layout(set = 0, binding = 1, scalar) readonly buffer Vertices {
+  GpuVertex vertices[];
+};
+layout(set = 0, binding = 2, scalar) readonly buffer Indices {
+  uint indices[];
+};
+layout(set = 0, binding = 3, scalar) readonly buffer Geometries {
+  GpuGeometry geometries[];
+};
+layout(set = 0, binding = 4, scalar) readonly buffer Instances {
+  GpuInstance instances[];
+};
 
 #include "common/vertex_pull.glsl"
 
-layout(push_constant, scalar) uniform Push { LightMapPush pc; };
+layout(push_constant, scalar) uniform Push {
+  LightMapPush pc;
+};
 
 layout(location = 0) out vec3 outWorldPos;
 layout(location = 1) out vec3 outNormal;

@@ -28,7 +28,9 @@ float nextRandom() {
   return uintToUnitFloat(rngState);
 }
 
-float luminance(vec3 c) { return dot(c, vec3(0.2126, 0.7152, 0.0722)); }
+float luminance(vec3 c) {
+  return dot(c, vec3(0.2126, 0.7152, 0.0722));
+}
 
 void main() {
   ivec2 pixel = ivec2(gl_LaunchIDEXT.xy);
@@ -106,8 +108,8 @@ void main() {
     if (inside && mediumDistance > 0.0) {
       throughput *= pow(max(mediumAttenuation, vec3(1e-6)), vec3(payload.t / mediumDistance));
     }
-    SurfaceHit h = fetchSurface(payload.instance, payload.geometry, payload.primitive,
-                                payload.bary);
+    SurfaceHit h =
+        fetchSurface(payload.instance, payload.geometry, payload.primitive, payload.bary);
     p = h.position;
     reach = payload.t;
     n = h.normal;

@@ -7,4 +7,6 @@
 
 layout(location = 0) rayPayloadInEXT HitPayload payload;
 
-void main() { payload.t = -1.0; }
+void main() {
+  payload.t = -1.0;
+}

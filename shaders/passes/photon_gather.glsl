@@ -23,7 +23,9 @@ layout(location = 1) rayPayloadEXT PhotonGather photonGather;
 
 // caustics_mixed (set 1, binding 7; layout shared/caustics.h), written here by the raygen in the
 // same-traversal variant (common/caustics.glsl is bound to the illumination buffer already).
-layout(set = 1, binding = 7, scalar) buffer PhotonMixedWords { uint mixedWords[]; };
+layout(set = 1, binding = 7, scalar) buffer PhotonMixedWords {
+  uint mixedWords[];
+};
 #if CAUSTICS_FIXED_POINT
 uint addMixedWord(uint index, float v, float u) {
   uint add = uint(min(floor(v / kCausticFixedScale + u), 4294967040.0));
@@ -36,7 +38,9 @@ uint addMixedWord(uint index, float v, float u) {
   return 0u;
 }
 #else
-layout(set = 1, binding = 7, scalar) buffer PhotonMixedFloats { float mixedFloats[]; };
+layout(set = 1, binding = 7, scalar) buffer PhotonMixedFloats {
+  float mixedFloats[];
+};
 uint addMixedWord(uint index, float v, float u) {
   if (v != 0.0) atomicAdd(mixedFloats[index], v);
   return 0u;

@@ -37,6 +37,7 @@ void main() {
   vec3 n0 = normalize(n2w * v0.normal), n1 = normalize(n2w * v1.normal);
   vec3 n2 = normalize(n2w * v2.normal);
   float k = (edgeCurvature(p0, n0, p1, n1) + edgeCurvature(p1, n1, p2, n2) +
-             edgeCurvature(p2, n2, p0, n0)) / 3.0;
+             edgeCurvature(p2, n2, p0, n0)) /
+            3.0;
   hit.curvature = (isnan(k) || isinf(k)) ? 0.0 : k;
 }

@@ -1,12 +1,13 @@
 #version 460
-// photon_map: the inverse photon map of mixed caustics (method.md, "Mixed caustics"; docs/runtime.md,
-// "Mixed caustics"). One invocation per camera pixel; only pixels whose G-buffer material has a
-// specular part (class Specular or Mixed) start a camera path, at the G-buffer point (no primary
-// ray). The path follows the light-ray rules of caustic_trace (Fresnel importance sampling, GGX VNDF
-// for rough-specular lobes, Russian roulette from the second event, at most maxDepth events); from
-// the second surface on, every diffuse or mixed hit writes a PhotonRecord (position, normal, the
-// weight T_cam (n_r/n_s)^2 (rho/pi) / (pi r^2), the pixel, the object) with the radius from a ray
-// cone carried through the specular events (Akenine-Moeller et al. 2019, Ray Tracing Gems ch. 20):
+// photon_map: the inverse photon map of mixed caustics (method.md, "Mixed caustics";
+// docs/runtime.md, "Mixed caustics"). One invocation per camera pixel; only pixels whose G-buffer
+// material has a specular part (class Specular or Mixed) start a camera path, at the G-buffer point
+// (no primary ray). The path follows the light-ray rules of caustic_trace (Fresnel importance
+// sampling, GGX VNDF for rough-specular lobes, Russian roulette from the second event, at most
+// maxDepth events); from the second surface on, every diffuse or mixed hit writes a PhotonRecord
+// (position, normal, the weight T_cam (n_r/n_s)^2 (rho/pi) / (pi r^2), the pixel, the object) with
+// the radius from a ray cone carried through the specular events (Akenine-Moeller et al. 2019, Ray
+// Tracing Gems ch. 20):
 //   width w0 = alpha * d1 at the G-buffer point (alpha = the pixel's angle), spread gamma0 = alpha;
 //   reflection:  gamma' = gamma + 2 kappa w;  refraction: gamma' = eta gamma + (eta - 1) kappa w
 //   (kappa: surface curvature seen from the incoming side, > 0 convex; eta = n_i / n_t);
@@ -124,8 +125,8 @@ void main() {
     if (!first && m.materialClass != kMaterialSpecular) {
       vec3 rho = albedo;
       if (m.materialClass == kMaterialMixed)
-        rho *= (1.0 - m.metallic) * (1.0 - m.transmission) *
-               (vec3(1.0) - fresnelSchlick(f0, cosIn));
+        rho *=
+            (1.0 - m.metallic) * (1.0 - m.transmission) * (vec3(1.0) - fresnelSchlick(f0, cosIn));
       float ior = medium != kNoMedium ? max(materials[medium].ior, 1.0) : 1.0;
       float radius = photonFrame.radiusScale *
                      max(abs(width), kPhotonMinWidthFraction * alpha * pathLength) *

@@ -8,4 +8,6 @@
 
 layout(location = 0) rayPayloadInEXT PhotonHit hit;
 
-void main() { hit.t = -1.0; }
+void main() {
+  hit.t = -1.0;
+}

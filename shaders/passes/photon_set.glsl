@@ -5,21 +5,35 @@
 #define CAUSTICS_SHADERS_PASSES_PHOTON_SET_GLSL
 
 layout(set = 1, binding = 0) uniform accelerationStructureEXT photonTlas;
-layout(set = 1, binding = 1, scalar) buffer PhotonRecords { PhotonRecord photonRecords[]; };
+layout(set = 1, binding = 1, scalar) buffer PhotonRecords {
+  PhotonRecord photonRecords[];
+};
 layout(set = 1, binding = 2, scalar) buffer PhotonCountersBlock {
   PhotonCounters photonCounters;
   uint photonObjectCounts[];
 };
-layout(set = 1, binding = 3, scalar) buffer PhotonSlots { uint photonSlots[]; };
-layout(set = 1, binding = 5, scalar) buffer PhotonSlices { uint photonSlices[]; };
-layout(set = 1, binding = 6, scalar) readonly buffer PhotonFrameBlock { PhotonFrame photonFrame; };
-layout(set = 1, binding = 12, scalar) buffer PhotonStatsBlock { PhotonStats photonStats; };
+layout(set = 1, binding = 3, scalar) buffer PhotonSlots {
+  uint photonSlots[];
+};
+layout(set = 1, binding = 5, scalar) buffer PhotonSlices {
+  uint photonSlices[];
+};
+layout(set = 1, binding = 6, scalar) readonly buffer PhotonFrameBlock {
+  PhotonFrame photonFrame;
+};
+layout(set = 1, binding = 12, scalar) buffer PhotonStatsBlock {
+  PhotonStats photonStats;
+};
 // Same-traversal variant (partially bound / placeholder-sized unless selected).
 layout(set = 1, binding = 13) uniform accelerationStructureEXT photonSceneTlas;
-layout(set = 1, binding = 14, scalar) buffer PhotonCandidates { uvec2 photonCandidates[]; };
+layout(set = 1, binding = 14, scalar) buffer PhotonCandidates {
+  uvec2 photonCandidates[];
+};
 
 #ifdef PHOTON_SET_GBUFFER
-layout(set = 1, binding = 8, scalar) readonly buffer PhotonCamera { GpuCamera camera; };
+layout(set = 1, binding = 8, scalar) readonly buffer PhotonCamera {
+  GpuCamera camera;
+};
 layout(set = 1, binding = 9, rgba32f) uniform readonly image2D gPosition;
 layout(set = 1, binding = 10, rgba16f) uniform readonly image2D gNormal;
 layout(set = 1, binding = 11, rgba16f) uniform readonly image2D gMaterial;

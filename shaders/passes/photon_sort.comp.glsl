@@ -19,18 +19,32 @@
 
 #include "shared/scene_types.h"
 #include "shared/photon.h"
-layout(set = 1, binding = 1, scalar) readonly buffer PhotonRecords { PhotonRecord photonRecords[]; };
+layout(set = 1, binding = 1, scalar) readonly buffer PhotonRecords {
+  PhotonRecord photonRecords[];
+};
 layout(set = 1, binding = 2, scalar) buffer PhotonCountersBlock {
   PhotonCounters photonCounters;
   uint photonObjectCounts[];
 };
-layout(set = 1, binding = 3, scalar) buffer PhotonSlots { uint photonSlots[]; };
-layout(set = 1, binding = 4, scalar) writeonly buffer PhotonAabbs { float photonAabbs[]; };
+layout(set = 1, binding = 3, scalar) buffer PhotonSlots {
+  uint photonSlots[];
+};
+layout(set = 1, binding = 4, scalar) writeonly buffer PhotonAabbs {
+  float photonAabbs[];
+};
 // Per object: first slot of its slice, then (at objects + o) its capacity.
-layout(set = 1, binding = 5, scalar) readonly buffer PhotonSlices { uint photonSlices[]; };
-layout(set = 1, binding = 6, scalar) readonly buffer PhotonFrameBlock { PhotonFrame photonFrame; };
-layout(set = 1, binding = 15, scalar) buffer PhotonKeys { uint photonKeys[]; };
-layout(push_constant, scalar) uniform Push { PhotonSortPush pc; };
+layout(set = 1, binding = 5, scalar) readonly buffer PhotonSlices {
+  uint photonSlices[];
+};
+layout(set = 1, binding = 6, scalar) readonly buffer PhotonFrameBlock {
+  PhotonFrame photonFrame;
+};
+layout(set = 1, binding = 15, scalar) buffer PhotonKeys {
+  uint photonKeys[];
+};
+layout(push_constant, scalar) uniform Push {
+  PhotonSortPush pc;
+};
 
 layout(local_size_x = 64) in;
 
@@ -110,7 +124,7 @@ void main() {
     uint capacity = photonSlices[photonFrame.objects + o];
     uint base = gl_WorkGroupID.x * kBlock;
     if (base >= capacity || pc.k > capacity) return;  // uniform per workgroup
-    uint n = min(kBlock, capacity);  // capacities are powers of two >= 64
+    uint n = min(kBlock, capacity);                   // capacities are powers of two >= 64
     uint t = gl_LocalInvocationID.x;
     uint first = photonSlices[o] + base;
     for (uint e = t; e < kBlock; e += 64u) {
@@ -120,10 +134,12 @@ void main() {
     barrier();
     if (pc.k == 0u) {
       for (uint k = 2u; k <= n; k *= 2u) {
-        for (uint j = k / 2u; j > 0u; j /= 2u) localStep(t, base, n, k, j);
+        for (uint j = k / 2u; j > 0u; j /= 2u)
+          localStep(t, base, n, k, j);
       }
     } else {
-      for (uint j = kBlock / 2u; j > 0u; j /= 2u) localStep(t, base, n, pc.k, j);
+      for (uint j = kBlock / 2u; j > 0u; j /= 2u)
+        localStep(t, base, n, pc.k, j);
     }
     for (uint e = t; e < n; e += 64u) {
       photonKeys[first + e] = sKeys[e];

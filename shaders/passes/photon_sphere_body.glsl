@@ -2,9 +2,9 @@
 // light segment's end (its closest hit, in the payload) lies in the sphere and the surfaces agree
 // (normals within kPhotonNormalCos): add weight * Phi to the record's pixel of `caustics_mixed`,
 // then ignore the intersection so traversal reports every sphere (geometry flag
-// NO_DUPLICATE_ANY_HIT: each sphere once). Entry points photon_sphere.rahit.glsl (float atomics) and
-// photon_sphere_fixed.rahit.glsl (fixed point) include this body with CAUSTICS_FIXED_POINT 0 / 1.
-// Host binds: set 1 = passes/photon_set.glsl (mixed accumulation at binding 7).
+// NO_DUPLICATE_ANY_HIT: each sphere once). Entry points photon_sphere.rahit.glsl (float atomics)
+// and photon_sphere_fixed.rahit.glsl (fixed point) include this body with CAUSTICS_FIXED_POINT 0
+// / 1. Host binds: set 1 = passes/photon_set.glsl (mixed accumulation at binding 7).
 #include "shared/scene_types.h"
 #include "shared/optics.h"
 #include "shared/caustics.h"

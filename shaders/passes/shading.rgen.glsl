@@ -18,9 +18,8 @@ void main() {
   }
   vec3 rho = diffuseAlbedo(g.m);
   // The offset's reach: the camera distance (the G-buffer point's error, common/ray_offset.glsl).
-  vec3 radiance = directLight(g.position, g.normal, rho, pc.lightCount,
-                              distance(camera.position, g.position)) +
-                  kAmbient * rho +
-                  materials[g.material].emissive;
+  vec3 radiance =
+      directLight(g.position, g.normal, rho, pc.lightCount, distance(camera.position, g.position)) +
+      kAmbient * rho + materials[g.material].emissive;
   imageStore(outImage, pixel, vec4(radiance, 1.0));
 }

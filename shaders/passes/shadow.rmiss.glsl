@@ -5,4 +5,6 @@
 
 layout(location = 1) rayPayloadInEXT uint shadowVisible;
 
-void main() { shadowVisible = 1u; }
+void main() {
+  shadowVisible = 1u;
+}

@@ -10,7 +10,9 @@
 #include "shared/viewer.h"
 
 layout(local_size_x = 8, local_size_y = 8) in;
-layout(push_constant, scalar) uniform Push { TonemapPush pc; };
+layout(push_constant, scalar) uniform Push {
+  TonemapPush pc;
+};
 layout(set = 0, binding = kTonemapBindingHdr, rgba32f) uniform readonly image2D hdr;
 layout(set = 0, binding = kTonemapBindingLdr, rgba8) uniform writeonly image2D ldr;
 layout(set = 0, binding = kTonemapBindingAccum, rgba32f) uniform image2D accum;

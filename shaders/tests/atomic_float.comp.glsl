@@ -4,7 +4,13 @@
 #extension GL_EXT_shader_atomic_float : require
 
 layout(local_size_x = 64) in;
-layout(push_constant) uniform PushConstants { float value; };
-layout(set = 0, binding = 0, std430) buffer Accumulator { float accumulator[]; };
+layout(push_constant) uniform PushConstants {
+  float value;
+};
+layout(set = 0, binding = 0, std430) buffer Accumulator {
+  float accumulator[];
+};
 
-void main() { atomicAdd(accumulator[0], value); }
+void main() {
+  atomicAdd(accumulator[0], value);
+}

@@ -12,7 +12,9 @@
 #include "shared/caustics.h"
 #include "passes/caustic_scene.glsl"
 
-layout(set = 0, binding = 8, scalar) readonly buffer Camera { GpuCamera camera; };
+layout(set = 0, binding = 8, scalar) readonly buffer Camera {
+  GpuCamera camera;
+};
 layout(set = 0, binding = 9, rgba32f) uniform writeonly image2D gbufferPosition;
 
 layout(location = 0) rayPayloadEXT CausticHit hit;

@@ -2,7 +2,8 @@
 // Analytic sphere intersection for procedural AABB primitives: primitive i is
 // SphereRecord[i] at TraceParams.spheres, in object space. Reports the nearest root inside
 // [tMin, tMax] with hit kind 0 (entering) or 1 (leaving, ray starts inside). The object-space ray
-// parameter equals the world-space one (the instance transform is affine), so t needs no conversion.
+// parameter equals the world-space one (the instance transform is affine), so t needs no
+// conversion.
 #extension GL_EXT_ray_tracing : require
 #extension GL_EXT_buffer_reference : require
 #extension GL_GOOGLE_include_directive : require
@@ -10,7 +11,9 @@
 #include "tests/trace_test.h"
 #include "tests/trace_common.glsl"
 
-layout(buffer_reference, scalar) readonly buffer Spheres { SphereRecord spheres[]; };
+layout(buffer_reference, scalar) readonly buffer Spheres {
+  SphereRecord spheres[];
+};
 
 hitAttributeEXT vec3 hitNormal;
 

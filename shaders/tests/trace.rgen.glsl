@@ -8,14 +8,15 @@
 #include "tests/trace_common.glsl"
 
 layout(set = 0, binding = kTraceBindingTlas) uniform accelerationStructureEXT tlas;
-layout(set = 0, binding = kTraceBindingHits, scalar) writeonly buffer Hits { TraceHit hits[]; };
+layout(set = 0, binding = kTraceBindingHits, scalar) writeonly buffer Hits {
+  TraceHit hits[];
+};
 
 layout(location = 0) rayPayloadEXT TraceHit payload;
 
 void main() {
   const uvec2 pixel = gl_LaunchIDEXT.xy;
-  const vec3 origin =
-      params.origin + vec3((vec2(pixel) + 0.5) * params.cellSize, 0.0);
+  const vec3 origin = params.origin + vec3((vec2(pixel) + 0.5) * params.cellSize, 0.0);
   traceRayEXT(tlas, gl_RayFlagsOpaqueEXT, params.cullMask, 0, 1, 0, origin, 0.0, params.direction,
               params.tMax, 0);
   hits[pixel.y * params.size.x + pixel.x] = payload;

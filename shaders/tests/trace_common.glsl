@@ -2,8 +2,12 @@
 #ifndef CAUSTICS_SHADERS_TESTS_TRACE_COMMON_GLSL
 #define CAUSTICS_SHADERS_TESTS_TRACE_COMMON_GLSL
 
-layout(push_constant, scalar) uniform PushConstants { TraceParams params; };
+layout(push_constant, scalar) uniform PushConstants {
+  TraceParams params;
+};
 
-layout(shaderRecordEXT, scalar) buffer ShaderRecord { RecordData record; };
+layout(shaderRecordEXT, scalar) buffer ShaderRecord {
+  RecordData record;
+};
 
 #endif
