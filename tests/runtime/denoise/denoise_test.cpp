@@ -61,6 +61,24 @@ passes::FrameSettings settings(float raysPerTexel, bool denoise, uint32_t w = kW
   return s;
 }
 
+// The converged reference of a caustic layer: the raw layer (no denoiser) accumulated over 32
+// frames at 8 rays per texel (256 rays per texel), frames 1000.. (noise independent of the tests'
+// frames 0..).
+std::vector<float> referenceLayer(vk::Device& device, scene::GpuScene& scene,
+                                  const shader::GpuCamera& cam, const char* layer, uint32_t w = kW,
+                                  uint32_t h = kH) {
+  std::vector<float> reference(size_t(w) * h * 3, 0.0f);
+  passes::Renderer r(device, scene, settings(8.0f, false, w, h));
+  constexpr uint32_t kRefFrames = 32;
+  for (uint32_t f = 0; f < kRefFrames; ++f) {
+    r.renderFrame(cam, 1000 + f);
+    const std::vector<float> c = r.readCaustics(layer);
+    for (size_t i = 0; i < c.size(); ++i)
+      reference[i] += c[i] / float(kRefFrames);
+  }
+  return reference;
+}
+
 bool allFinite(const std::vector<float>& v) {
   return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
 }
@@ -124,17 +142,8 @@ formats::Package* DenoiseTest::s_package = nullptr;
 // 32 frames x 8 rays per texel = 256 rays per texel).
 TEST_F(DenoiseTest, LowersErrorAgainstReference) {
   const shader::GpuCamera cam = camera(kEye, kFocus);
-  std::vector<float> reference(size_t(kW) * kH * 3, 0.0f);
-  {
-    passes::Renderer r(device(), scene(), settings(8.0f, false));
-    constexpr uint32_t kRefFrames = 32;
-    for (uint32_t f = 0; f < kRefFrames; ++f) {
-      r.renderFrame(cam, 1000 + f);
-      const std::vector<float> c = r.readCaustics(kCausticsIllumination);
-      for (size_t i = 0; i < c.size(); ++i)
-        reference[i] += c[i] / float(kRefFrames);
-    }
-  }
+  const std::vector<float> reference =
+      referenceLayer(device(), scene(), cam, kCausticsIllumination);
   passes::Renderer r(device(), scene(), settings(0.5f, true));
   ASSERT_TRUE(r.causticPasses());
   constexpr uint32_t kFrames = 8;
@@ -221,17 +230,8 @@ TEST_F(DenoiseTest, KeepsTheCausticFlux) {
 TEST_F(DenoiseTest, OnePixelFocusKeepsItsLevel) {
   constexpr uint32_t kWide = 192, kTall = 108;
   const shader::GpuCamera cam = camera({1.5f, 1.1f, 1.5f}, {0.0f, 0.25f, 0.0f}, kWide, kTall);
-  std::vector<float> reference(size_t(kWide) * kTall * 3, 0.0f);
-  {
-    passes::Renderer r(device(), scene(), settings(8.0f, false, kWide, kTall));
-    constexpr uint32_t kRefFrames = 32;
-    for (uint32_t f = 0; f < kRefFrames; ++f) {
-      r.renderFrame(cam, 1000 + f);
-      const std::vector<float> c = r.readCaustics(kCausticsIllumination);
-      for (size_t i = 0; i < c.size(); ++i)
-        reference[i] += c[i] / float(kRefFrames);
-    }
-  }
+  const std::vector<float> reference =
+      referenceLayer(device(), scene(), cam, kCausticsIllumination, kWide, kTall);
   passes::Renderer r(device(), scene(), settings(4.0f, true, kWide, kTall));
   std::vector<float> raw, denoised;
   for (uint32_t f = 0; f < 8; ++f) {
@@ -262,17 +262,7 @@ TEST_F(DenoiseTest, MixedLayerLowersError) {
   // Toward the focus's mirror image (-1/12, 0, -1.6), past the sphere, hitting the mirror at
   // (0.14, 0.10, -0.8).
   const shader::GpuCamera cam = camera({0.6f, 0.3f, 0.9f}, {-1.0f / 12.0f, 0.0f, -1.6f});
-  std::vector<float> reference(size_t(kW) * kH * 3, 0.0f);
-  {
-    passes::Renderer r(device(), mirrorScene, settings(8.0f, false));
-    constexpr uint32_t kRefFrames = 32;
-    for (uint32_t f = 0; f < kRefFrames; ++f) {
-      r.renderFrame(cam, 1000 + f);
-      const std::vector<float> c = r.readCaustics(kCausticsMixed);
-      for (size_t i = 0; i < c.size(); ++i)
-        reference[i] += c[i] / float(kRefFrames);
-    }
-  }
+  const std::vector<float> reference = referenceLayer(device(), mirrorScene, cam, kCausticsMixed);
   ASSERT_GT(*std::max_element(reference.begin(), reference.end()), 1.0f)
       << "the camera should see the mirrored focus";
   passes::Renderer r(device(), mirrorScene, settings(0.5f, true));
