@@ -11,6 +11,7 @@
 #   oov_k{4,8,12,16}        the same scenes, a camera that sees none of the caustics (--look-at)
 #   atrium_nocaustics       atrium without the caustic passes
 #   pool_d3                 pool, depth 3, with the trace-only baseline
+#   glass_sphere_d1, _d3    glass_sphere, depth 1 / 3, with the trace-only baseline (issue 15 §1)
 #   denoise_atrium(_half)   atrium, depth 3, --denoise at 1 / 0.5 rays per texel (issue 6 §6)
 # Each run: WARMUP frames (neither timed nor averaged), then FRAMES timed frames; pass ms in the
 # JSON are the mean per timed frame, every frame's value in passes_per_frame.
@@ -102,6 +103,8 @@ for k in 4 8 12 16; do
 done
 run atrium_nocaustics atrium atrium --no-caustics
 run pool_d3 pool pool "${C[@]}" --max-depth 3 --trace-only-baseline
+run glass_sphere_d1 glass_sphere glass_sphere "${C[@]}" --max-depth 1 --trace-only-baseline
+run glass_sphere_d3 glass_sphere glass_sphere "${C[@]}" --max-depth 3 --trace-only-baseline
 
 # ---- Issue 4 §7: mixed caustics (photon_map + photon spheres; docs/runtime.md, "Mixed caustics").
 # BENCH_ONLY=mixed runs only these. mixed_*_nomixed repeat a run with --no-mixed: the difference
