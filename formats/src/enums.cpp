@@ -30,6 +30,8 @@ const char* toString(SectionType t) {
       return "indices";
     case SectionType::Cameras:
       return "cameras";
+    case SectionType::Environment:
+      return "environment";
   }
   return "unknown";
 }
@@ -54,6 +56,8 @@ const char* toString(LightType t) {
       return "spot";
     case LightType::Directional:
       return "directional";
+    case LightType::Area:
+      return "area";
   }
   return "unknown";
 }

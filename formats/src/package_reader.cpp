@@ -61,7 +61,7 @@ PackageError::PackageError(std::string file, std::string section, uint64_t offse
 
 namespace {
 
-constexpr uint32_t kMaxSections = 64;  // bounds the table read; a valid file has exactly 12
+constexpr uint32_t kMaxSections = 64;  // bounds the table read; a valid file has exactly 13
 constexpr uint32_t kMaxResolution = 16384;
 constexpr uint32_t kKnownReasons = kAllMaterialReasons;
 constexpr uint8_t kKnownMaskBits = kMaskDiffuse | kMaskSpecular;
@@ -286,16 +286,17 @@ class PackageDecoder {
     readContainer();
     decodeSource();
     decodeMaterials();
-    decodeLights();
     decodeTextureArrays();
     decodeVertices();
     decodeIndices();
     decodeMeshes();
     decodeInstances();
+    decodeLights();  // after instances and meshes: an area light names its emitting geometry
     decodeAsInstances();
     decodeSpecularInstances();
     decodeLightViews();
     decodeCameras();
+    decodeEnvironment();
     return std::move(m_pkg);
   }
 
@@ -506,14 +507,17 @@ class PackageDecoder {
 
   void decodeLights() {
     Cursor c = section(SectionType::Lights);
-    constexpr uint64_t kMinBytes = 4 + 1 + 12 + 16 + 12 + 12 + 1 + 1 + 4 + 4;
+    // name length, type, color, intensity, range, 2 cone angles, position, direction,
+    // angularDiameter, emitterInstance, emitterGeometry, area, radius, twoSided, culled,
+    // cullReason, specularFluxShare, visibleSpecularInstances
+    constexpr uint64_t kMinBytes = 4 + 1 + 12 + 16 + 12 + 12 + 4 + 16 + 1 + 1 + 1 + 4 + 4;
     const uint32_t n = c.count("light", kMinBytes);
     m_pkg.lights.reserve(n);
     for (uint32_t i = 0; i < n; ++i) {
       LightRecord l;
       c.record("light", i, &l.name);
       l.name = c.str("name");
-      l.type = c.enumeration("type", LightType::Directional, "0 point, 1 spot, 2 directional");
+      l.type = c.enumeration("type", LightType::Area, "0 point, 1 spot, 2 directional, 3 area");
       c.floatsAtLeast(l.color, "color", 0.0f);
       l.intensity = c.f32AtLeast("intensity", 0.0f);
       l.range = c.f32AtLeast("range", 0.0f);
@@ -523,6 +527,17 @@ class PackageDecoder {
       c.floats(l.position, "position");
       const uint64_t directionAt = c.pos();
       c.floats(l.direction, "direction");
+      const uint64_t angularAt = c.pos();
+      l.angularDiameter = c.f32("angularDiameter");
+      const uint64_t emitterAt = c.pos();
+      l.emitterInstance = c.u32("emitterInstance");
+      const uint64_t geometryAt = c.pos();
+      l.emitterGeometry = c.u32("emitterGeometry");
+      const uint64_t areaAt = c.pos();
+      l.area = c.f32AtLeast("area", 0.0f);
+      l.radius = c.f32AtLeast("radius", 0.0f);
+      const uint64_t twoSidedAt = c.pos();
+      l.twoSided = c.boolean("twoSided");
       const uint64_t culledAt = c.pos();
       l.culled = c.boolean("culled");
       l.cullReason = c.enumeration("cullReason", CullReason::ZeroIntensity,
@@ -549,10 +564,51 @@ class PackageDecoder {
         if (!(std::abs(len - 1.0) <= double(kUnitTolerance)))
           c.failAt(directionAt, "direction has length " + num(len) + ", not 1");
       }
+      // The full angle of the source's disc (package.h): a half angle below pi/4 keeps the
+      // cone's directions and the baker's enlarged orthographic box well defined.
+      if (l.type == LightType::Directional) {
+        if (!(l.angularDiameter >= 0.0f && l.angularDiameter < kHalfPi))
+          c.failAt(angularAt,
+                   "angularDiameter " + num(l.angularDiameter) + " is outside [0, pi/2)");
+      } else if (l.angularDiameter != 0.0f) {
+        c.failAt(angularAt, "angularDiameter " + num(l.angularDiameter) + " on a " +
+                                toString(l.type) + " light (only directional lights have one)");
+      }
+      if (l.type == LightType::Area) {
+        checkEmitter(c, l, emitterAt, geometryAt);
+        if (!(l.area > 0.0f))
+          c.failAt(areaAt, "area " + num(l.area) + " of an area light is not positive");
+      } else if (l.emitterInstance != 0 || l.emitterGeometry != 0 || l.area != 0.0f ||
+                 l.radius != 0.0f || l.twoSided) {
+        // Canonical: the area fields of another type are all zero, never stale values.
+        c.failAt(l.emitterInstance != 0   ? emitterAt
+                 : l.emitterGeometry != 0 ? geometryAt
+                 : l.twoSided             ? twoSidedAt
+                                          : areaAt,
+                 std::string("a ") + toString(l.type) +
+                     " light has area-light fields (emitterInstance, emitterGeometry, area, "
+                     "radius, twoSided must be 0)");
+      }
       m_pkg.lights.push_back(std::move(l));
       c.endRecord();
     }
     c.finish();
+  }
+
+  // An area light's emitting triangles: geometry `emitterGeometry` of instance
+  // `emitterInstance`'s mesh (both sections are decoded before the lights).
+  void checkEmitter(Cursor& c, const LightRecord& l, uint64_t instanceAt, uint64_t geometryAt) {
+    if (l.emitterInstance >= m_pkg.instances.size())
+      c.failAt(instanceAt, "emitterInstance " + std::to_string(l.emitterInstance) +
+                               " >= instance count " + std::to_string(m_pkg.instances.size()));
+    const InstanceRecord& inst = m_pkg.instances[l.emitterInstance];
+    const MeshRecord& mesh = m_pkg.meshes[inst.mesh];
+    if (l.emitterGeometry >= mesh.geometries.size())
+      c.failAt(geometryAt, "emitterGeometry " + std::to_string(l.emitterGeometry) +
+                               " >= geometry count " + std::to_string(mesh.geometries.size()) +
+                               " of instance " + std::to_string(l.emitterInstance) + " '" +
+                               inst.name + "' (mesh " + std::to_string(inst.mesh) + " '" +
+                               mesh.name + "')");
   }
 
   void decodeTextureArrays() {
@@ -903,6 +959,32 @@ class PackageDecoder {
       c.endRecord();
     }
     c.finish();
+  }
+
+  void decodeEnvironment() {
+    Cursor c = section(SectionType::Environment);
+    EnvironmentRecord& e = m_pkg.environment;
+    c.floatsAtLeast(e.color, "color", 0.0f);
+    e.intensity = c.f32AtLeast("intensity", 0.0f);
+    const uint64_t imageAt = c.pos();
+    e.image = c.str("image");
+    // Relative to the glTF's folder like every source file; the runtime joins it to that folder.
+    if (e.image.find('\0') != std::string::npos)
+      c.failAt(imageAt, "image path contains a NUL byte");
+    if (isAbsolutePath(e.image))
+      c.failAt(imageAt, "image path '" + e.image +
+                            "' is absolute (it is relative to the glTF's "
+                            "folder)");
+    e.ambient = c.f32AtLeast("ambient", 0.0f);
+    c.finish();
+  }
+
+  // POSIX "/x", and what Windows would also read as absolute ("\\x", "C:..."), so a package
+  // never names a file outside its scene's tree by an absolute path on any host.
+  static bool isAbsolutePath(const std::string& p) {
+    if (!p.empty() && (p[0] == '/' || p[0] == '\\')) return true;
+    return p.size() >= 2 && p[1] == ':' &&
+           ((p[0] >= 'A' && p[0] <= 'Z') || (p[0] >= 'a' && p[0] <= 'z'));
   }
 
   std::span<const uint8_t> m_bytes;

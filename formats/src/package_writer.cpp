@@ -125,6 +125,12 @@ void encodeLights(ByteWriter& w, const std::vector<LightRecord>& lights) {
     w.f32(l.outerConeAngle);
     w.floats(l.position);
     w.floats(l.direction);
+    w.f32(l.angularDiameter);
+    w.u32(l.emitterInstance);
+    w.u32(l.emitterGeometry);
+    w.f32(l.area);
+    w.f32(l.radius);
+    w.boolean(l.twoSided);
     w.boolean(l.culled);
     w.u8(static_cast<uint8_t>(l.cullReason));
     w.f32(l.specularFluxShare);
@@ -239,6 +245,14 @@ void encodeCameras(ByteWriter& w, const std::vector<CameraRecord>& cameras) {
   }
 }
 
+// One record, no count: the scene has exactly one environment (all zero: none).
+void encodeEnvironment(ByteWriter& w, const EnvironmentRecord& e) {
+  w.floats(e.color);
+  w.f32(e.intensity);
+  w.str(e.image, "environment image path");
+  w.f32(e.ambient);
+}
+
 void encodeSection(ByteWriter& w, const Package& pkg, SectionType type) {
   switch (type) {
     case SectionType::SourceIdentity:
@@ -265,6 +279,8 @@ void encodeSection(ByteWriter& w, const Package& pkg, SectionType type) {
       return encodeIndices(w, pkg.indices);
     case SectionType::Cameras:
       return encodeCameras(w, pkg.cameras);
+    case SectionType::Environment:
+      return encodeEnvironment(w, pkg.environment);
   }
   throw std::logic_error("encodePackage: no encoder for section type " +
                          std::to_string(static_cast<uint32_t>(type)));

@@ -141,6 +141,16 @@ int main(int argc, char** argv) {
     p.lights[0].type = static_cast<LightType>(9);
     put("broken_enum.cbk", encodePackage(p));
 
+    p = single;  // an area light whose emitter geometry its instance's mesh lacks
+    p.lights[0].type = LightType::Area;
+    p.lights[0].emitterGeometry = 1;
+    p.lights[0].area = 1.0f;
+    put("broken_area_emitter.cbk", encodePackage(p));
+
+    p = single;
+    p.environment.image = "/sky.hdr";
+    put("broken_environment_path.cbk", encodePackage(p));
+
     p = single;
     p.indices[4] = 4;
     put("broken_index.cbk", encodePackage(p));
@@ -155,7 +165,9 @@ int main(int argc, char** argv) {
 
     b = singleBytes;
     const uint64_t lights = testing::findSection(b, SectionType::Lights).offset;
-    testing::putU8(b, lights + 4 + 4 + 4 + 1 + 12 + 16 + 24, 7);  // light 0 "spot": culled
+    // light 0 "spot": culled, after name, type, color, 4 floats, position, direction and the
+    // 21 bytes of angularDiameter, emitterInstance, emitterGeometry, area, radius, twoSided.
+    testing::putU8(b, lights + 4 + 4 + 4 + 1 + 12 + 16 + 24 + 21, 7);
     put("broken_bool.cbk", resealed(b));
 
     b = singleBytes;

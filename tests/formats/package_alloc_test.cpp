@@ -92,6 +92,7 @@ TEST(PackageAlloc, ForgedCountsAllocateNothingLarge) {
     SCOPED_TRACE(toString(type));
     uint64_t at = findSection(good, type).offset;
     if (type == SectionType::SourceIdentity) at += 4 + getU32(good, at);
+    if (type == SectionType::Environment) at += 12 + 4;  // no count: the image path's length
     EXPECT_LT(largestAllocationWhileRejecting(forge(at)), kLimit);
   }
   // Nested counts: light view 0's specular instance list, mesh 0's geometry list, and a string.

@@ -290,6 +290,8 @@ TEST(PackageValidation, BadFieldsAreRejectedInTheirSection) {
        "type 7 is not one of"},
       {"cull reason", [](Package& p) { p.lights[3].cullReason = static_cast<CullReason>(4); },
        "lights", "cullReason 4 is not one of"},
+      {"light type 4", [](Package& p) { p.lights[6].type = static_cast<LightType>(4); }, "lights",
+       "type 4 is not one of 0 point, 1 spot, 2 directional, 3 area"},
       {"material class", [](Package& p) { p.materials[1].cls = static_cast<MaterialClass>(3); },
        "materials", "class 3 is not one of"},
       {"projection", [](Package& p) { p.lightViews[2].projection = static_cast<Projection>(2); },
@@ -301,8 +303,8 @@ TEST(PackageValidation, BadFieldsAreRejectedInTheirSection) {
        [](Package& p) { p.specularInstances[1].cls = MaterialClass::Diffuse; },
        "specular_instances", "class is diffuse"},
       // cross references
-      {"view -> light", [](Package& p) { p.lightViews[0].light = 6; }, "light_views",
-       "light 6 >= light count 6"},
+      {"view -> light", [](Package& p) { p.lightViews[0].light = 7; }, "light_views",
+       "light 7 >= light count 7"},
       {"view -> culled light", [](Package& p) { p.lightViews[0].light = 4; }, "light_views",
        "light 4 'culled: occluded' is culled (no_specular_visible)"},
       {"view -> array", [](Package& p) { p.lightViews[1].textureArray = 2; }, "light_views",
@@ -353,6 +355,62 @@ TEST(PackageValidation, BadFieldsAreRejectedInTheirSection) {
        "mask 0x80 has bits other than"},
       {"AS flags", [](Package& p) { p.asInstances[0].flags = 0x10; }, "as_instances",
        "flags 0x10 has unknown bits"},
+      // version 2: directional angular diameter, area lights, the environment
+      {"NaN angular diameter", [](Package& p) { p.lights[2].angularDiameter = kNaN; }, "lights",
+       "light 2 'sun': angularDiameter is NaN"},
+      {"angular diameter pi/2", [](Package& p) { p.lights[2].angularDiameter = 1.57079637f; },
+       "lights", "angularDiameter 1.57079637 is outside [0, pi/2)"},
+      {"negative angular diameter", [](Package& p) { p.lights[2].angularDiameter = -0.01f; },
+       "lights", "angularDiameter -0.00999999978 is outside [0, pi/2)"},
+      {"angular diameter on a spot", [](Package& p) { p.lights[1].angularDiameter = 0.01f; },
+       "lights", "light 1 'spot': angularDiameter 0.00999999978 on a spot light"},
+      {"negative area", [](Package& p) { p.lights[6].area = -1.0f; }, "lights",
+       "light 6 'box.1 emitter 1': area -1 is below 0"},
+      {"zero area", [](Package& p) { p.lights[6].area = 0.0f; }, "lights",
+       "area 0 of an area light is not positive"},
+      {"negative radius", [](Package& p) { p.lights[6].radius = -0.5f; }, "lights",
+       "radius -0.5 is below 0"},
+      {"Inf radius", [](Package& p) { p.lights[6].radius = kInf; }, "lights", "radius is +Inf"},
+      {"negative area colour", [](Package& p) { p.lights[6].color[2] = -0.1f; }, "lights",
+       "color -0.100000001 is below 0"},
+      {"area direction not unit",
+       [](Package& p) {
+         p.lights[6].direction = {0.0f, 0.0f, 0.0f};
+       },
+       "lights", "light 6 'box.1 emitter 1': direction has length 0, not 1"},
+      {"emitter instance", [](Package& p) { p.lights[6].emitterInstance = 3; }, "lights",
+       "emitterInstance 3 >= instance count 3"},
+      {"emitter geometry", [](Package& p) { p.lights[6].emitterGeometry = 2; }, "lights",
+       "emitterGeometry 2 >= geometry count 2 of instance 1 'box.1' (mesh 0 'box')"},
+      {"emitter geometry of another mesh",
+       [](Package& p) {
+         p.lights[6].emitterInstance = 2;  // "ground": one geometry
+       },
+       "lights", "emitterGeometry 1 >= geometry count 1 of instance 2 'ground' (mesh 1 'floor')"},
+      {"area fields on a point light", [](Package& p) { p.lights[0].area = 1.0f; }, "lights",
+       "light 0 'bulb': a point light has area-light fields"},
+      {"two-sided directional", [](Package& p) { p.lights[2].twoSided = true; }, "lights",
+       "a directional light has area-light fields"},
+      {"emitter of a spot", [](Package& p) { p.lights[1].emitterGeometry = 1; }, "lights",
+       "a spot light has area-light fields"},
+      {"negative environment colour", [](Package& p) { p.environment.color[0] = -1.0f; },
+       "environment", "color -1 is below 0"},
+      {"NaN environment intensity", [](Package& p) { p.environment.intensity = kNaN; },
+       "environment", "intensity is NaN"},
+      {"negative environment intensity", [](Package& p) { p.environment.intensity = -2.0f; },
+       "environment", "intensity -2 is below 0"},
+      {"negative ambient", [](Package& p) { p.environment.ambient = -0.03f; }, "environment",
+       "ambient -0.0299999993 is below 0"},
+      {"Inf ambient", [](Package& p) { p.environment.ambient = kInf; }, "environment",
+       "ambient is +Inf"},
+      {"absolute image", [](Package& p) { p.environment.image = "/skies/noon.hdr"; }, "environment",
+       "image path '/skies/noon.hdr' is absolute"},
+      {"drive-letter image", [](Package& p) { p.environment.image = "C:/skies/noon.hdr"; },
+       "environment", "image path 'C:/skies/noon.hdr' is absolute"},
+      {"UNC image", [](Package& p) { p.environment.image = "\\\\server\\noon.hdr"; }, "environment",
+       "is absolute"},
+      {"NUL in image", [](Package& p) { p.environment.image = std::string("sky\0.hdr", 8); },
+       "environment", "image path contains a NUL byte"},
       {"source combined hash", [](Package& p) { p.source.combinedHash ^= 1; }, "source_identity",
        "does not match"},
       {"source empty path",
@@ -374,9 +432,11 @@ TEST(PackageValidation, BadFieldsAreRejectedInTheirSection) {
 
 // Offsets in the rich sample, from docs/package-format.md: the lights section is the count, then
 // light 0 "bulb": name (4 + 4), type (1), color (12), intensity (4), range, inner, outer (12),
-// position (12), direction (12), culled (1) ...
+// position (12), direction (12), angularDiameter (4), emitterInstance (4), emitterGeometry (4),
+// area (4), radius (4), twoSided (1), culled (1) ...
 constexpr uint64_t kBulbIntensity = 4 + 8 + 1 + 12;
-constexpr uint64_t kBulbCulled = kBulbIntensity + 4 * 4 + 12 + 12;
+constexpr uint64_t kBulbEmitterGeometry = kBulbIntensity + 4 * 4 + 12 + 12 + 4 + 4;
+constexpr uint64_t kBulbCulled = kBulbEmitterGeometry + 4 + 4 + 4 + 1;
 
 TEST(PackageValidation, ErrorOffsetIsTheFieldsByte) {
   Package pkg = makeRichPackage();
@@ -406,6 +466,27 @@ TEST(PackageValidation, ErrorOffsetIsTheFieldsByte) {
   const PackageError ie = expectRejected(indexBytes);
   EXPECT_EQ(ie.section(), "indices");
   EXPECT_EQ(ie.offset(), sectionOffset(indexBytes, SectionType::Indices) + 4 + 7 * 4);
+
+  // Version 2: a stale area field of a point light, and the environment's last field.
+  Package stale = makeRichPackage();
+  stale.lights[0].emitterGeometry = 5;
+  const std::vector<uint8_t> staleBytes = encodePackage(stale);
+  const uint64_t staleAt = sectionOffset(staleBytes, SectionType::Lights) + kBulbEmitterGeometry;
+  ASSERT_EQ(getU32(staleBytes, staleAt), 5u);
+  const PackageError se = expectRejected(staleBytes);
+  EXPECT_EQ(se.offset(), staleAt);
+
+  Package dim = makeRichPackage();
+  dim.environment.ambient = -1.0f;
+  const std::vector<uint8_t> dimBytes = encodePackage(dim);
+  const PackageError de = expectRejected(dimBytes, "scene.cbk");
+  const uint64_t ambientAt =
+      sectionOffset(dimBytes, SectionType::Environment) + 12 + 4 + 4 + dim.environment.image.size();
+  EXPECT_EQ(de.offset(), ambientAt);
+  std::snprintf(expected, sizeof expected,
+                "scene.cbk: section 'environment' at offset 0x%llx: ambient -1 is below 0",
+                static_cast<unsigned long long>(ambientAt));
+  EXPECT_EQ(std::string(de.what()), expected);
 }
 
 TEST(PackageValidation, BadBoolsAreRejected) {
@@ -421,6 +502,16 @@ TEST(PackageValidation, BadBoolsAreRejected) {
     EXPECT_EQ(e.section(), "lights");
     EXPECT_EQ(e.offset(), at);
     EXPECT_TRUE(contains(e.what(), "culled is 2, not a bool")) << e.what();
+  }
+  {
+    std::vector<uint8_t> bytes = good;
+    const uint64_t at = sectionOffset(bytes, SectionType::Lights) + kBulbCulled - 1;
+    ASSERT_EQ(bytes[at], 0) << "the test's offset of light 0's twoSided flag is wrong";
+    putU8(bytes, at, 3);
+    ASSERT_TRUE(resealChecksums(bytes));
+    const PackageError e = expectRejected(bytes);
+    EXPECT_EQ(e.offset(), at);
+    EXPECT_TRUE(contains(e.what(), "light 0 'bulb': twoSided is 3, not a bool")) << e.what();
   }
   {
     // Material 1 "glass" has doubleSided = true: name, class, reasons and 21 floats precede it;
@@ -461,8 +552,10 @@ TEST(PackageValidation, OverlongStringLengthIsRejected) {
 
 TEST(PackageValidation, HugeCountsAreRejectedBeforeReserving) {
   // Every section's first count forged to 2^32 - 1 (the source identity starts with a string, so
-  // its file count is patched instead). formats_alloc_test checks that nothing large is allocated.
+  // its file count is patched instead; the environment is one record without a count).
+  // formats_alloc_test checks that nothing large is allocated.
   for (SectionType type : kSectionTypes) {
+    if (type == SectionType::Environment) continue;
     SCOPED_TRACE(toString(type));
     std::vector<uint8_t> bytes = encodePackage(makeRichPackage());
     uint64_t at = sectionOffset(bytes, type);

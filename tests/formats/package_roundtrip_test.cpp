@@ -29,7 +29,7 @@ using testing::makeRichPackage;
   static_assert(sizeof(T) == (n), #T " changed: update the package codec (see above)")
 CAUSTICS_RECORD_SIZE(MaterialParams, 104);
 CAUSTICS_RECORD_SIZE(MaterialRecord, 144);
-CAUSTICS_RECORD_SIZE(LightRecord, 104);
+CAUSTICS_RECORD_SIZE(LightRecord, 120);
 CAUSTICS_RECORD_SIZE(TextureArrayRecord, 8);
 CAUSTICS_RECORD_SIZE(LightViewRecord, 184);
 CAUSTICS_RECORD_SIZE(SpecularInstanceRecord, 32);
@@ -41,7 +41,8 @@ CAUSTICS_RECORD_SIZE(Vertex, 32);
 CAUSTICS_RECORD_SIZE(CameraRecord, 112);
 CAUSTICS_RECORD_SIZE(SourceFile, 48);
 CAUSTICS_RECORD_SIZE(SourceIdentity, 96);
-CAUSTICS_RECORD_SIZE(Package, 360);
+CAUSTICS_RECORD_SIZE(EnvironmentRecord, 56);
+CAUSTICS_RECORD_SIZE(Package, 416);
 #undef CAUSTICS_RECORD_SIZE
 #endif
 
@@ -84,6 +85,7 @@ void expectSamePackage(const Package& a, const Package& b) {
   EXPECT_EQ(a.vertices, b.vertices);
   EXPECT_EQ(a.indices, b.indices);
   EXPECT_EQ(a.cameras, b.cameras);
+  EXPECT_EQ(a.environment, b.environment);
   EXPECT_TRUE(a == b) << "operator== disagrees with the field-by-field comparison";
 }
 
@@ -102,6 +104,8 @@ TEST(PackageRoundTrip, RichPackageSurvivesFieldByField) {
   EXPECT_FALSE(pkg.vertices.empty());
   EXPECT_FALSE(pkg.indices.empty());
   EXPECT_FALSE(pkg.cameras.empty());
+  EXPECT_FALSE(pkg.environment.image.empty());
+  EXPECT_GT(pkg.environment.ambient, 0.0f);
   std::set<int> classes, lightTypes, cullReasons, projections;
   for (const MaterialRecord& m : pkg.materials)
     classes.insert(int(m.cls));
@@ -114,7 +118,7 @@ TEST(PackageRoundTrip, RichPackageSurvivesFieldByField) {
   for (const LightViewRecord& v : pkg.lightViews)
     projections.insert(int(v.projection));
   EXPECT_EQ(classes.size(), 3u);
-  EXPECT_EQ(lightTypes.size(), 3u);
+  EXPECT_EQ(lightTypes.size(), 4u);
   EXPECT_EQ(cullReasons.size(), 4u);
   EXPECT_EQ(projections.size(), 2u);
   uint32_t allReasons = 0;
@@ -135,12 +139,45 @@ TEST(PackageRoundTrip, EmptyPackageStillHasEverySection) {
     if (type == SectionType::SourceIdentity) {
       // empty path (4), file count (4), combined hash (8), empty baker version (4)
       EXPECT_EQ(s.size, 20u);
+    } else if (type == SectionType::Environment) {
+      // One record, no count: color (12), intensity (4), empty image path (4), ambient (4).
+      EXPECT_EQ(s.size, 24u);
     } else {
       EXPECT_EQ(s.size, 4u) << toString(type) << ": just the count";
       EXPECT_EQ(getU32(bytes, s.offset), 0u) << toString(type);
     }
   }
   expectSamePackage(pkg, decodePackage(bytes));
+}
+
+TEST(PackageRoundTrip, AreaLightsAngularDiameterAndEnvironmentSurvive) {
+  // The version-2 fields, each set to a value no default has, read back exactly.
+  Package pkg = makeRichPackage();
+  LightRecord& panel = pkg.lights[6];
+  ASSERT_EQ(panel.type, LightType::Area);
+  panel.emitterInstance = 2;  // "ground": mesh 1 has one geometry
+  panel.emitterGeometry = 0;
+  panel.area = 100.0f;
+  panel.radius = 7.0710678f;
+  panel.twoSided = false;
+  pkg.lights[2].angularDiameter = 1.5f;  // just below pi/2
+  pkg.environment = {{0.0f, 2.5f, 1e-6f}, 0.0f, "sky/equirect.exr", 1.0f};
+  const Package back = decodePackage(encodePackage(pkg));
+  EXPECT_EQ(back.lights[6], panel);
+  EXPECT_EQ(back.lights[6].emitterInstance, 2u);
+  EXPECT_EQ(back.lights[6].area, 100.0f);
+  EXPECT_FALSE(back.lights[6].twoSided);
+  EXPECT_EQ(back.lights[2].angularDiameter, 1.5f);
+  EXPECT_EQ(back.environment.color[1], 2.5f);
+  EXPECT_EQ(back.environment.intensity, 0.0f);
+  EXPECT_EQ(back.environment.image, "sky/equirect.exr");
+  EXPECT_EQ(back.environment.ambient, 1.0f);
+
+  // The default environment is "none": black, no image, no ambient.
+  const Package empty = decodePackage(encodePackage(makeEmptyPackage()));
+  EXPECT_EQ(empty.environment, EnvironmentRecord{});
+  EXPECT_EQ(empty.environment.color, (Vec3{0, 0, 0}));
+  EXPECT_EQ(empty.environment.ambient, 0.0f);
 }
 
 TEST(PackageRoundTrip, FloatsAreBitExact) {
@@ -236,7 +273,9 @@ TEST(PackageEnums, ToStringNamesEveryValue) {
   EXPECT_STREQ(toString(LightType::Point), "point");
   EXPECT_STREQ(toString(LightType::Spot), "spot");
   EXPECT_STREQ(toString(LightType::Directional), "directional");
-  EXPECT_STREQ(toString(static_cast<LightType>(3)), "unknown");
+  EXPECT_STREQ(toString(LightType::Area), "area");
+  EXPECT_STREQ(toString(static_cast<LightType>(4)), "unknown");
+  EXPECT_STREQ(toString(SectionType::Environment), "environment");
   EXPECT_STREQ(toString(CullReason::None), "none");
   EXPECT_STREQ(toString(CullReason::NoSpecularInScene), "no_specular_in_scene");
   EXPECT_STREQ(toString(CullReason::NoSpecularVisible), "no_specular_visible");

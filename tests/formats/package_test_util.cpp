@@ -166,6 +166,7 @@ Package makeRichPackage() {
   sun.type = LightType::Directional;
   sun.intensity = 3.0f;
   sun.direction = {0.6f, -0.8f, 0.0f};
+  sun.angularDiameter = 0.0093f;  // the sun's disc
   sun.specularFluxShare = 1.0f;
   sun.visibleSpecularInstances = 2;
   LightRecord nothingToSee = bulb;
@@ -187,7 +188,22 @@ Package makeRichPackage() {
   dark.cullReason = CullReason::ZeroIntensity;
   dark.specularFluxShare = 0.0f;
   dark.visibleSpecularInstances = 0;
-  pkg.lights = {bulb, spot, sun, nothingToSee, occluded, dark};
+  // The lacquered triangle of instance 1 (mesh 0 geometry 1, material 2 is emissive).
+  LightRecord panel;
+  panel.name = "box.1 emitter 1";
+  panel.type = LightType::Area;
+  panel.color = {0.1f, 0.05f, 0.0f};
+  panel.intensity = 3.0f;
+  panel.position = {2.1f, 0.4f, -0.9f};
+  panel.direction = {0.0f, 0.0f, 1.0f};
+  panel.emitterInstance = 1;
+  panel.emitterGeometry = 1;
+  panel.area = 0.125f;
+  panel.radius = 0.4f;
+  panel.twoSided = true;
+  panel.specularFluxShare = 0.125f;
+  panel.visibleSpecularInstances = 1;
+  pkg.lights = {bulb, spot, sun, nothingToSee, occluded, dark, panel};
 
   pkg.textureArrays = {{512, 3}, {256, 1}};
 
@@ -246,6 +262,7 @@ Package makeRichPackage() {
   v2.instances = {0, 1};
   v2.rayBudget = 65536;
   LightViewRecord v3 = v0;
+  v3.light = 6;  // the area light
   v3.layer = 2;
   v3.instances = {1};
   v3.rayBudget = 1;
@@ -272,6 +289,11 @@ Package makeRichPackage() {
                       {"../rigs/rich.rig.json", 321, 0x5555aaaa5555aaaaull}};
   pkg.source.combinedHash = combinedSourceHash(pkg.source.files);
   pkg.source.bakerVersion = "caustics-bake test";
+
+  pkg.environment.color = {0.5f, 0.6f, 1.0f};
+  pkg.environment.intensity = 2.0f;
+  pkg.environment.image = "../skies/noon sky.hdr";  // a space and a parent folder
+  pkg.environment.ambient = 0.03f;
   return pkg;
 }
 

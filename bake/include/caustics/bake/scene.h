@@ -66,6 +66,25 @@ struct Light {
   float outerConeAngle = 0.7853982f;
   glm::vec3 position{0.0f};
   glm::vec3 direction{0.0f, 0.0f, -1.0f};
+  // Directional: full angular diameter, radians (formats::LightRecord::angularDiameter).
+  float angularDiameter = 0.0f;
+  // Area lights (formats::LightType::Area, made by the baker from emissive geometries after mesh
+  // cleanup): the emitting geometry and its world-space area, centroid (position), mean normal
+  // (direction), radius around the centroid and sidedness.
+  uint32_t emitterInstance = 0;
+  uint32_t emitterGeometry = 0;
+  float area = 0.0f;
+  float radius = 0.0f;
+  bool twoSided = false;
+};
+
+// Light from no object of the scene (formats::EnvironmentRecord): a constant or equirectangular
+// environment and the non-physical ambient fill, both off by default.
+struct Environment {
+  glm::vec3 color{0.0f};
+  float intensity = 1.0f;
+  std::filesystem::path image;  // absolute or relative to the working directory; empty: constant
+  float ambient = 0.0f;
 };
 
 struct Camera {
@@ -86,6 +105,7 @@ struct Scene {
   std::vector<Instance> instances;
   std::vector<Light> lights;
   std::vector<Camera> cameras;
+  Environment environment;
   std::vector<std::string> warnings;  // human-readable, each naming its object
 };
 

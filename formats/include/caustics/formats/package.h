@@ -25,7 +25,9 @@ inline constexpr std::array<char, 8> kMagic = {'C', 'A', 'U', 'S', 'T', 'B', 'K'
 // section type, a new field, a changed enum value, a changed convention). Readers refuse every
 // version but their own: a package is a build artefact, re-baking is cheap, silent
 // misinterpretation is not.
-inline constexpr uint32_t kFormatVersion = 1;
+// 2: area lights (LightType::Area and its emitter fields), directional angularDiameter, the
+//    Environment section (ambient fill, constant or equirectangular environment).
+inline constexpr uint32_t kFormatVersion = 2;
 
 using Vec3 = std::array<float, 3>;
 using Vec4 = std::array<float, 4>;
@@ -45,6 +47,7 @@ enum class SectionType : uint32_t {
   Vertices = 10,
   Indices = 11,
   Cameras = 12,
+  Environment = 13,
 };
 const char* toString(SectionType t);
 
@@ -99,7 +102,9 @@ struct MaterialRecord {
   friend bool operator==(const MaterialRecord&, const MaterialRecord&) = default;
 };
 
-enum class LightType : uint8_t { Point = 0, Spot = 1, Directional = 2 };
+// Area: an emissive glTF geometry (emissiveFactor * KHR_materials_emissive_strength > 0), one
+// light per (instance, geometry); it lights the scene directly and casts caustics.
+enum class LightType : uint8_t { Point = 0, Spot = 1, Directional = 2, Area = 3 };
 const char* toString(LightType t);
 
 enum class CullReason : uint8_t {
@@ -114,13 +119,29 @@ struct LightRecord {
   std::string name;
   LightType type = LightType::Point;
   Vec3 color{1, 1, 1};
-  // glTF units: candela (lm/sr) for point and spot, lux (lm/m^2) for directional.
+  // glTF units: candela (lm/sr) for point and spot, lux (lm/m^2) for directional, read
+  // radiometrically (W/sr, W/m^2). Area: color = emissiveFactor, intensity = emissiveStrength;
+  // the emitted radiance is color * intensity (W/(sr m^2)), Lambertian.
   float intensity = 1.0f;
   float range = 0.0f;  // 0 means infinite, as glTF's default
   float innerConeAngle = 0.0f;
   float outerConeAngle = 0.7853982f;
-  Vec3 position{0, 0, 0};    // world space; unused for directional
-  Vec3 direction{0, 0, -1};  // world space, unit, the direction light travels
+  Vec3 position{0, 0, 0};  // world space; unused for directional; area: the area-weighted centroid
+  Vec3 direction{0, 0, -1};  // world space, unit, the direction light travels; area: mean normal
+  // Directional only: the source's full angular diameter in radians, [0, pi/2) (the sun: 0.0093);
+  // 0 is a delta direction. Caustic rays and shadow rays sample directions within the cone.
+  float angularDiameter = 0.0f;
+  // Area only: the emitting triangles are geometry `emitterGeometry` of instance
+  // `emitterInstance` (indices into instances and that instance's mesh's geometries); `area` their
+  // world-space area (m^2), `radius` the largest distance of a vertex from `position`;
+  // `twoSided`: the material is double-sided, so both faces emit (also set for an emitter whose
+  // area-weighted normals cancel, e.g. a closed one, whose `direction` is then +y). Every other
+  // type has all five at 0.
+  uint32_t emitterInstance = 0;
+  uint32_t emitterGeometry = 0;
+  float area = 0.0f;
+  float radius = 0.0f;
+  bool twoSided = false;
   bool culled = false;
   CullReason cullReason = CullReason::None;
   // Share of the light's emitted flux that reaches specular surfaces unoccluded, in [0, 1].
@@ -254,6 +275,24 @@ struct SourceIdentity {
   friend bool operator==(const SourceIdentity&, const SourceIdentity&) = default;
 };
 
+// Light that comes from no object of the scene (the Environment section; docs/rig-format.md).
+// Every field defaults to "none": only the scene's own lights, the physically based answer.
+struct EnvironmentRecord {
+  // Radiance of the environment (W/(sr m^2), linear RGB): color * intensity, times the image's
+  // texel where an image is given (an equirectangular EXR or Radiance HDR: +y up, u = 0.5 looking
+  // down -z, as docs/runtime.md "Environment" defines).
+  Vec3 color{0, 0, 0};
+  float intensity = 1.0f;
+  // The image's path relative to the glTF's folder, '/' separated ("" = constant); its bytes are
+  // in the source identity.
+  std::string image;
+  // A NON-PHYSICAL fill term: every diffuse surface adds ambient * albedo (no visibility). Off (0)
+  // by default; light no scene has (docs/runtime.md "Light").
+  float ambient = 0.0f;
+
+  friend bool operator==(const EnvironmentRecord&, const EnvironmentRecord&) = default;
+};
+
 struct Package {
   SourceIdentity source;
   std::vector<MaterialRecord> materials;
@@ -267,6 +306,7 @@ struct Package {
   std::vector<Vertex> vertices;
   std::vector<uint32_t> indices;
   std::vector<CameraRecord> cameras;
+  EnvironmentRecord environment;
 
   friend bool operator==(const Package&, const Package&) = default;
 };

@@ -22,11 +22,12 @@ inline constexpr uint64_t kSectionAlignment = 8;
 inline constexpr uint32_t kMaxStringBytes = 64 * 1024;
 
 // Every section type, in the order the writer lays them out (and the reader requires).
-inline constexpr std::array<SectionType, 12> kSectionTypes = {
+inline constexpr std::array<SectionType, 13> kSectionTypes = {
     SectionType::SourceIdentity, SectionType::Materials,   SectionType::Lights,
     SectionType::TextureArrays,  SectionType::LightViews,  SectionType::SpecularInstances,
     SectionType::Instances,      SectionType::AsInstances, SectionType::Meshes,
     SectionType::Vertices,       SectionType::Indices,     SectionType::Cameras,
+    SectionType::Environment,
 };
 
 // Every reader failure: names the file, the section (or "header"/"section table") and the byte
