@@ -10,7 +10,8 @@ add_library(caustics_bake_import
   src/gltf_import.cpp
   src/gltf_schema.cpp
   src/gltf_texture_range.cpp
-  src/rig.cpp)
+  src/rig.cpp
+  src/strict_json.cpp)
 target_include_directories(caustics_bake_import PUBLIC include PRIVATE src)
 # Debian's libtinygltf.so carries the implementation (TINYGLTF_IMPLEMENTATION, stb_image and
 # nlohmann_json compiled in); the header needs no configuration macros to match it.

@@ -26,6 +26,7 @@
 #include "gltf_document.h"
 #include "gltf_schema.h"
 #include "gltf_texture_range.h"
+#include "strict_json.h"
 
 namespace caustics::bake {
 namespace {
@@ -143,6 +144,7 @@ class Importer {
     m_scene.gltfPath = m_file;
     m_scene.sourceFiles.push_back(m_file);
     collectExternalFiles(doc);
+    readCausticsExtras(doc);
     checkImageViews(doc);
     load(doc);
     warnUnsupportedExtensions();
@@ -193,6 +195,39 @@ class Importer {
         }
         if (seen.insert(file).second) m_scene.sourceFiles.push_back(file);
       }
+    }
+  }
+
+  // Our own keys in the glTF (docs/gltf-import.md, "extras"), read as strictly as a rig: the
+  // default scene's extras.caustics {"environment", "ambient"} (the image relative to the glTF),
+  // and each KHR_lights_punctual light's extras.angularDiameter. Other extras are free-form.
+  void readCausticsExtras(const detail::GltfDocument& doc) {
+    const detail::StrictJson r(m_file);
+    const auto scenes = doc.json.find("scenes");
+    if (scenes != doc.json.end() && !scenes->empty()) {
+      const size_t s = doc.json.contains("scene") ? doc.json["scene"].get<size_t>() : 0;
+      const auto& extras = (*scenes)[s].find("extras");
+      if (extras != (*scenes)[s].end() && extras->is_object()) {
+        const std::string path = "scenes[" + std::to_string(s) + "].extras";
+        if (const nlohmann::json* caustics = r.object(*extras, path, "caustics")) {
+          const std::string p = detail::member(path, "caustics");
+          r.allowKeys(*caustics, p, {"environment", "ambient"});
+          detail::applyEnvironmentKeys(detail::readEnvironmentKeys(r, *caustics, p), m_scene);
+        }
+      }
+    }
+    const auto ext = doc.json.find("extensions");
+    if (ext == doc.json.end() || !ext->contains("KHR_lights_punctual")) return;
+    const auto& punctual = (*ext)["KHR_lights_punctual"];
+    const auto lights = punctual.find("lights");
+    if (lights == punctual.end() || !lights->is_array()) return;
+    m_lightAngularDiameters.resize(lights->size());
+    for (size_t i = 0; i < lights->size(); ++i) {
+      const auto extras = (*lights)[i].find("extras");
+      if (extras == (*lights)[i].end() || !extras->is_object()) continue;
+      const std::string path =
+          "extensions.KHR_lights_punctual.lights[" + std::to_string(i) + "].extras";
+      m_lightAngularDiameters[i] = detail::angularDiameter(r, *extras, path);
     }
   }
 
@@ -906,6 +941,16 @@ class Importer {
     }
     l.position = glm::vec3(world[3]);
     l.direction = len > 1e-12 ? glm::vec3(dir / len) : glm::vec3(0, 0, -1);
+    if (size_t(index) < m_lightAngularDiameters.size() && m_lightAngularDiameters[size_t(index)]) {
+      if (l.type == formats::LightType::Directional) {
+        l.angularDiameter = float(*m_lightAngularDiameters[size_t(index)]);
+      } else {
+        warn(name +
+             ": extras.angularDiameter ignored (only a directional light has one; this is "
+             "a " +
+             gl.type + " light)");
+      }
+    }
     m_scene.lights.push_back(std::move(l));
   }
 
@@ -954,6 +999,7 @@ class Importer {
   Scene m_scene;
   tinygltf::Model m_model;
   int m_defaultMaterial = -1;
+  std::vector<std::optional<double>> m_lightAngularDiameters;  // per glTF light, from its extras
   std::vector<std::optional<detail::ChannelRange>> m_imageRanges;  // per image, decoded ones
   std::vector<std::string> m_imageFailures;  // per image: why it cannot be decoded, or empty
 };

@@ -19,26 +19,22 @@
 #include "caustics/bake/error.h"
 #include "caustics/bake/import.h"
 #include "gltf_document.h"
+#include "strict_json.h"
 
 namespace caustics::bake {
 namespace {
 
+using detail::member;
 using nlohmann::json;
 namespace fs = std::filesystem;
+
+std::string fmt(double v) {
+  return detail::formatNumber(v);
+}
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kRigVersion = 1;
-
-std::string member(const std::string& path, const char* key) {
-  return path.empty() ? std::string(key) : path + "." + key;
-}
-
-std::string fmt(double v) {
-  char s[32];
-  std::snprintf(s, sizeof s, "%.9g", v);
-  return s;
-}
 
 // World-space bounds of every instance's vertices (the rig's "bounds" frame).
 struct Bounds {
@@ -67,21 +63,23 @@ Bounds sceneBounds(const Scene& scene) {
 
 class RigReader {
  public:
-  RigReader(const fs::path& file, const Scene& scene) : m_file(file), m_scene(scene) {}
+  RigReader(const fs::path& file, const Scene& scene) : m_json(file), m_scene(scene) {}
 
   // Validates everything and builds the result; `scene` is only read.
   void read(const json& root) {
     if (!root.is_object()) {
       fail("", std::string("expected a JSON object, got ") + detail::jsonTypeName(root));
     }
-    allowKeys(root, "", {"version", "units", "replaceLights", "lights", "camera", "ground"});
-    const json* version = find(root, "version");
+    m_json.allowKeys(root, "",
+                     {"version", "units", "replaceLights", "lights", "camera", "ground",
+                      "environment", "ambient"});
+    const json* version = m_json.find(root, "version");
     if (!version) fail("version", "required key is missing");
     if (!version->is_number_integer() || version->get<int64_t>() != kRigVersion) {
       fail("version",
            version->dump() + " is not supported (expected " + std::to_string(kRigVersion) + ")");
     }
-    const std::string units = string(root, "", "units", "world");
+    const std::string units = m_json.string(root, "", "units").value_or("world");
     if (units != "world" && units != "bounds") {
       fail("units", "'" + units + "' is not one of world, bounds");
     }
@@ -94,17 +92,19 @@ class RigReader {
       m_scale = m_bounds.radius();
     }
 
-    m_lights = boolean(root, "", "replaceLights", false) ? std::vector<Light>{} : m_scene.lights;
+    m_lights =
+        m_json.boolean(root, "", "replaceLights", false) ? std::vector<Light>{} : m_scene.lights;
     m_cameras = m_scene.cameras;
-    if (const json* lights = array(root, "", "lights")) {
+    if (const json* lights = m_json.array(root, "", "lights")) {
       std::vector<std::string> names;
       for (size_t i = 0; i < lights->size(); ++i) {
         const std::string p = "lights[" + std::to_string(i) + "]";
         readLight((*lights)[i], p, i, names);
       }
     }
-    if (const json* camera = object(root, "", "camera")) readCamera(*camera, "camera");
-    if (const json* ground = object(root, "", "ground")) readGround(*ground, "ground");
+    if (const json* camera = m_json.object(root, "", "camera")) readCamera(*camera, "camera");
+    if (const json* ground = m_json.object(root, "", "ground")) readGround(*ground, "ground");
+    m_environment = detail::readEnvironmentKeys(m_json, root, "");
   }
 
   void commit(Scene& scene) {
@@ -117,7 +117,8 @@ class RigReader {
       scene.meshes.push_back(std::move(m_ground->mesh));
       scene.instances.push_back(std::move(m_ground->instance));
     }
-    scene.sourceFiles.push_back(m_file);
+    scene.sourceFiles.push_back(m_json.file());
+    detail::applyEnvironmentKeys(m_environment, scene);  // after the rig: its image follows it
   }
 
  private:
@@ -128,93 +129,7 @@ class RigReader {
   };
 
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw BakeError(m_file, path, what);
-  }
-
-  // --- typed getters: absent -> default / nullptr; anything else wrong -> BakeError ------------
-
-  void allowKeys(const json& obj, const std::string& path,
-                 std::initializer_list<const char*> keys) const {
-    for (auto it = obj.begin(); it != obj.end(); ++it) {
-      bool known = false;
-      for (const char* k : keys)
-        known = known || it.key() == k;
-      if (known) continue;
-      std::string list;
-      for (const char* k : keys)
-        list += (list.empty() ? "" : ", ") + std::string(k);
-      fail(member(path, it.key().c_str()), "unknown key (allowed here: " + list + ")");
-    }
-  }
-
-  const json* find(const json& obj, const char* key) const {
-    auto it = obj.find(key);
-    return it == obj.end() ? nullptr : &*it;
-  }
-
-  const json* typed(const json& obj, const std::string& path, const char* key, bool ok(const json&),
-                    const char* what) const {
-    const json* v = find(obj, key);
-    if (v && !ok(*v)) {
-      fail(member(path, key),
-           std::string("expected ") + what + ", got " + detail::jsonTypeName(*v));
-    }
-    return v;
-  }
-  const json* object(const json& obj, const std::string& path, const char* key) const {
-    return typed(
-        obj, path, key, [](const json& j) { return j.is_object(); }, "an object");
-  }
-  const json* array(const json& obj, const std::string& path, const char* key) const {
-    return typed(
-        obj, path, key, [](const json& j) { return j.is_array(); }, "an array");
-  }
-  std::string string(const json& obj, const std::string& path, const char* key,
-                     const std::string& fallback) const {
-    const json* v = typed(
-        obj, path, key, [](const json& j) { return j.is_string(); }, "a string");
-    return v ? v->get<std::string>() : fallback;
-  }
-  bool boolean(const json& obj, const std::string& path, const char* key, bool fallback) const {
-    const json* v = typed(
-        obj, path, key, [](const json& j) { return j.is_boolean(); }, "a boolean");
-    return v ? v->get<bool>() : fallback;
-  }
-
-  double checkedNumber(const json& v, const std::string& path, double lo, double hi,
-                       bool exclusiveLo) const {
-    if (!v.is_number())
-      fail(path, std::string("expected a number, got ") + detail::jsonTypeName(v));
-    const double x = v.get<double>();
-    if (!std::isfinite(x)) fail(path, "number is not finite");
-    if (x < lo || x > hi || (exclusiveLo && x == lo)) {
-      fail(path, fmt(x) + " is outside " + (exclusiveLo ? "(" : "[") + fmt(lo) + ", " +
-                     (hi == kInf ? "inf)" : fmt(hi) + "]"));
-    }
-    return x;
-  }
-  std::optional<double> number(const json& obj, const std::string& path, const char* key,
-                               double lo = -kInf, double hi = kInf,
-                               bool exclusiveLo = false) const {
-    const json* v = find(obj, key);
-    if (!v) return std::nullopt;
-    return checkedNumber(*v, member(path, key), lo, hi, exclusiveLo);
-  }
-  std::optional<glm::dvec3> vec3(const json& obj, const std::string& path, const char* key,
-                                 double lo = -kInf, double hi = kInf) const {
-    const json* v = find(obj, key);
-    if (!v) return std::nullopt;
-    const std::string p = member(path, key);
-    if (!v->is_array() || v->size() != 3) {
-      fail(p, std::string("expected an array of 3 numbers, got ") +
-                  (v->is_array() ? "an array of " + std::to_string(v->size())
-                                 : std::string(detail::jsonTypeName(*v))));
-    }
-    glm::dvec3 r;
-    for (int c = 0; c < 3; ++c) {
-      r[c] = checkedNumber((*v)[size_t(c)], p + "[" + std::to_string(c) + "]", lo, hi, false);
-    }
-    return r;
+    m_json.fail(path, what);
   }
 
   glm::dvec3 toWorld(const glm::dvec3& p) const { return m_center + p * m_scale; }
@@ -230,10 +145,11 @@ class RigReader {
   void readLight(const json& l, const std::string& p, size_t index,
                  std::vector<std::string>& names) {
     if (!l.is_object()) fail(p, std::string("expected an object, got ") + detail::jsonTypeName(l));
-    allowKeys(l, p,
-              {"name", "type", "color", "intensity", "range", "position", "direction", "target",
-               "innerConeAngle", "outerConeAngle"});
-    const std::string name = string(l, p, "name", "rig light " + std::to_string(index));
+    m_json.allowKeys(l, p,
+                     {"name", "type", "color", "intensity", "range", "position", "direction",
+                      "target", "innerConeAngle", "outerConeAngle", "angularDiameter"});
+    const std::string name =
+        m_json.string(l, p, "name").value_or("rig light " + std::to_string(index));
     if (name.empty()) fail(member(p, "name"), "must not be empty");
     if (std::find(names.begin(), names.end(), name) != names.end()) {
       fail(member(p, "name"), "'" + name + "' is used by an earlier rig light");
@@ -250,23 +166,24 @@ class RigReader {
     const bool isNew = targets.empty();
     if (isNew) targets.push_back(&fresh);
 
-    const json* typeJson = find(l, "type");
+    const json* typeJson = m_json.find(l, "type");
     if (typeJson) {
-      const std::string t = string(l, p, "type", "");
+      const std::string t = m_json.string(l, p, "type").value_or(std::string());
       if (t != "point" && t != "spot" && t != "directional") {
         fail(member(p, "type"), "'" + t + "' is not one of point, spot, directional");
       }
     } else if (isNew) {
       fail(member(p, "type"), "required for a new light (no scene light is named '" + name + "')");
     }
-    const auto color = vec3(l, p, "color", 0, 1);
-    const auto intensity = number(l, p, "intensity", 0);
-    const auto range = number(l, p, "range", 0);
-    const auto position = vec3(l, p, "position");
-    const auto direction = vec3(l, p, "direction");
-    const auto target = vec3(l, p, "target");
-    const auto inner = number(l, p, "innerConeAngle", 0, kPi / 2);
-    const auto outer = number(l, p, "outerConeAngle", 0, kPi / 2, true);
+    const auto color = m_json.vec3(l, p, "color", 0, 1);
+    const auto intensity = m_json.number(l, p, "intensity", 0);
+    const auto range = m_json.number(l, p, "range", 0);
+    const auto position = m_json.vec3(l, p, "position");
+    const auto direction = m_json.vec3(l, p, "direction");
+    const auto target = m_json.vec3(l, p, "target");
+    const auto inner = m_json.number(l, p, "innerConeAngle", 0, kPi / 2);
+    const auto outer = m_json.number(l, p, "outerConeAngle", 0, kPi / 2, true);
+    const auto angular = detail::angularDiameter(m_json, l, p);
     if (direction && target) fail(p, "give either 'direction' or 'target', not both");
     if (direction && glm::length(*direction) == 0) fail(member(p, "direction"), "has zero length");
 
@@ -302,21 +219,30 @@ class RigReader {
                  fmt(double(out.outerConeAngle)));
       }
       if (out.type == formats::LightType::Directional) out.range = 0;
+      if (angular) {
+        if (out.type != formats::LightType::Directional) {
+          fail(member(p, "angularDiameter"),
+               "only a directional light has an angular diameter (this one is " +
+                   std::string(formats::toString(out.type)) + ")");
+        }
+        out.angularDiameter = float(*angular);
+      }
+      if (out.type != formats::LightType::Directional) out.angularDiameter = 0.0f;
     }
     if (isNew) m_lights.push_back(std::move(fresh));
   }
 
   void readCamera(const json& c, const std::string& p) {
-    allowKeys(c, p, {"name", "position", "target", "up", "yfov", "znear", "zfar"});
-    const auto position = vec3(c, p, "position");
-    const auto target = vec3(c, p, "target");
+    m_json.allowKeys(c, p, {"name", "position", "target", "up", "yfov", "znear", "zfar"});
+    const auto position = m_json.vec3(c, p, "position");
+    const auto target = m_json.vec3(c, p, "target");
     if (!position) fail(member(p, "position"), "required key is missing");
     if (!target) fail(member(p, "target"), "required key is missing");
-    const glm::dvec3 up = vec3(c, p, "up").value_or(glm::dvec3(0, 1, 0));
-    const double yfov = number(c, p, "yfov", 0, kPi, true).value_or(0.7);
+    const glm::dvec3 up = m_json.vec3(c, p, "up").value_or(glm::dvec3(0, 1, 0));
+    const double yfov = m_json.number(c, p, "yfov", 0, kPi, true).value_or(0.7);
     if (yfov >= kPi) fail(member(p, "yfov"), fmt(yfov) + " is not < pi");
-    const double znear = number(c, p, "znear", 0, kInf, true).value_or(0.01) * m_scale;
-    const double zfar = number(c, p, "zfar", 0).value_or(0.0) * m_scale;
+    const double znear = m_json.number(c, p, "znear", 0, kInf, true).value_or(0.01) * m_scale;
+    const double zfar = m_json.number(c, p, "zfar", 0).value_or(0.0) * m_scale;
     if (zfar != 0 && !(zfar > znear)) {
       fail(member(p, "zfar"), "must be 0 (infinite) or > znear");
     }
@@ -332,7 +258,7 @@ class RigReader {
     const glm::dvec3 x = glm::normalize(xRaw);
     const glm::dvec3 y = glm::cross(z, x);
     Camera cam;
-    cam.name = string(c, p, "name", "rig");
+    cam.name = m_json.string(c, p, "name").value_or("rig");
     cam.transform = glm::mat4(
         glm::dmat4(glm::dvec4(x, 0), glm::dvec4(y, 0), glm::dvec4(z, 0), glm::dvec4(eye, 1)));
     cam.yfov = float(yfov);
@@ -350,12 +276,12 @@ class RigReader {
   }
 
   void readGround(const json& g, const std::string& p) {
-    allowKeys(g, p, {"enabled", "offset", "size", "baseColor", "roughness"});
-    const bool enabled = boolean(g, p, "enabled", true);
-    const double offset = number(g, p, "offset").value_or(0.0) * m_scale;
-    const double size = number(g, p, "size", 0, kInf, true).value_or(4.0) * m_scale;
-    const glm::dvec3 color = vec3(g, p, "baseColor", 0, 1).value_or(glm::dvec3(0.8));
-    const double roughness = number(g, p, "roughness", 0, 1).value_or(1.0);
+    m_json.allowKeys(g, p, {"enabled", "offset", "size", "baseColor", "roughness"});
+    const bool enabled = m_json.boolean(g, p, "enabled", true);
+    const double offset = m_json.number(g, p, "offset").value_or(0.0) * m_scale;
+    const double size = m_json.number(g, p, "size", 0, kInf, true).value_or(4.0) * m_scale;
+    const glm::dvec3 color = m_json.vec3(g, p, "baseColor", 0, 1).value_or(glm::dvec3(0.8));
+    const double roughness = m_json.number(g, p, "roughness", 0, 1).value_or(1.0);
     if (!enabled) return;
     for (const Mesh& m : m_scene.meshes) {
       if (m.name == "rig_ground") fail(p, "the scene already has a mesh named 'rig_ground'");
@@ -387,7 +313,7 @@ class RigReader {
     m_ground = std::move(ground);
   }
 
-  const fs::path& m_file;
+  detail::StrictJson m_json;
   const Scene& m_scene;
   Bounds m_bounds;
   glm::dvec3 m_center{0.0};
@@ -395,6 +321,7 @@ class RigReader {
   std::vector<Light> m_lights;
   std::vector<Camera> m_cameras;
   std::optional<Ground> m_ground;
+  detail::EnvironmentKeys m_environment;
 };
 
 }  // namespace

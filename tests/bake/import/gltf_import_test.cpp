@@ -705,6 +705,116 @@ TEST(GltfImport, LightUsedByTwoNodesGetsTwoNamedCopies) {
   expectVec3(scene.lights[1].position, {1, 0, 0});
 }
 
+// --- extras: the environment, ambient and the sun's disc (docs/gltf-import.md) ----------------
+
+TEST(GltfImport, SceneExtrasGiveTheEnvironmentRelativeToTheGltf) {
+  TempDir dir;
+  fs::create_directories(dir / "skies");
+  writeFile(dir / "skies" / "noon.hdr", std::string("#?RADIANCE\n"));
+  GltfBuilder b;
+  b.setScene({b.addNode({{"name", "empty"}})});
+  b.json()["scenes"][0]["extras"] = {
+      {"author", "free-form extras stay free-form"},
+      {"caustics",
+       {{"environment",
+         {{"color", {0.5, 0.25, 1.0}}, {"intensity", 2}, {"image", "skies/noon.hdr"}}},
+        {"ambient", 0.03}}}};
+  const Scene scene = importGltf(b.writeGltf(dir.path(), "sky"));
+  expectVec3(scene.environment.color, {0.5f, 0.25f, 1.0f});
+  EXPECT_EQ(scene.environment.intensity, 2.0f);
+  EXPECT_EQ(scene.environment.image, dir / "skies" / "noon.hdr");
+  EXPECT_NEAR(scene.environment.ambient, 0.03f, 1e-7f);
+  ASSERT_FALSE(scene.sourceFiles.empty());
+  EXPECT_EQ(scene.sourceFiles.back(), dir / "skies" / "noon.hdr") << "the image is a source file";
+
+  // Without extras: no environment, no ambient (the physically based default).
+  GltfBuilder plain;
+  plain.setScene({plain.addNode({{"name", "empty"}})});
+  const Scene dark = importGltf(plain.writeGltf(dir.path(), "dark"));
+  expectVec3(dark.environment.color, {0, 0, 0});
+  EXPECT_EQ(dark.environment.ambient, 0.0f);
+  EXPECT_TRUE(dark.environment.image.empty());
+
+  // An environment object without a colour is white, intensity 1.
+  GltfBuilder white;
+  white.setScene({white.addNode({{"name", "empty"}})});
+  white.json()["scenes"][0]["extras"]["caustics"]["environment"] = json::object();
+  const Scene lit = importGltf(white.writeGltf(dir.path(), "white"));
+  expectVec3(lit.environment.color, {1, 1, 1});
+  EXPECT_EQ(lit.environment.intensity, 1.0f);
+  EXPECT_EQ(lit.environment.ambient, 0.0f);
+}
+
+TEST(GltfImport, BadCausticsExtrasAreRejectedWithTheirJsonPath) {
+  TempDir dir;
+  writeFile(dir / "sky.png", tinyPng());
+  struct Case {
+    json caustics;
+    std::vector<std::string> expect;
+  };
+  const std::vector<Case> cases = {
+      {{{"ambiant", 0.1}}, {"scenes[0].extras.caustics.ambiant", "unknown key"}},
+      {{{"ambient", -0.1}}, {"scenes[0].extras.caustics.ambient", "outside [0, inf)"}},
+      {{{"environment", {{"image", "absent.exr"}}}},
+       {"scenes[0].extras.caustics.environment.image", "file not found", "absent.exr"}},
+      {{{"environment", {{"image", "sky.png"}}}},
+       {"environment.image", "not an equirectangular .exr or .hdr"}},
+      {{{"environment", {{"color", {1, -1, 1}}}}},
+       {"scenes[0].extras.caustics.environment.color[1]", "outside"}},
+      {{{"environment", {{"intensity", "bright"}}}},
+       {"environment.intensity", "expected a number, got string"}},
+      {{{"environment", 1}}, {"scenes[0].extras.caustics.environment", "expected an object"}},
+      {json::array({1}), {"scenes[0].extras.caustics", "expected an object"}},
+  };
+  for (const Case& c : cases) {
+    GltfBuilder b;
+    b.setScene({b.addNode({{"name", "empty"}})});
+    b.json()["scenes"][0]["extras"]["caustics"] = c.caustics;
+    const fs::path path = b.writeGltf(dir.path(), "bad");
+    const std::string err = importError(path);
+    std::vector<std::string> expect = c.expect;
+    expect.push_back(path.string());
+    EXPECT_TRUE(containsAll(err, expect)) << c.caustics.dump() << "\n-> " << err;
+  }
+}
+
+TEST(GltfImport, DirectionalLightExtrasGiveTheAngularDiameter) {
+  TempDir dir;
+  GltfBuilder b;
+  b.json()["extensions"]["KHR_lights_punctual"]["lights"] = json::array({
+      {{"name", "sun"}, {"type", "directional"}, {"extras", {{"angularDiameter", 0.0093}}}},
+      {{"name", "bulb"}, {"type", "point"}, {"extras", {{"angularDiameter", 0.1}}}},
+      {{"name", "plain"}, {"type", "directional"}, {"extras", "not an object: ignored"}},
+  });
+  std::vector<int> roots;
+  for (int i = 0; i < 3; ++i) {
+    json n;
+    n["extensions"]["KHR_lights_punctual"]["light"] = i;
+    roots.push_back(b.addNode(n));
+  }
+  b.setScene(roots);
+  const Scene scene = importGltf(b.writeGltf(dir.path(), "sun"));
+  ASSERT_EQ(scene.lights.size(), 3u);
+  EXPECT_NEAR(scene.lights[0].angularDiameter, 0.0093f, 1e-9f);
+  EXPECT_EQ(scene.lights[1].angularDiameter, 0.0f) << "ignored on a point light";
+  EXPECT_EQ(scene.lights[2].angularDiameter, 0.0f);
+  const std::string w = joinWarnings(scene);
+  EXPECT_TRUE(containsAll(w, {"light 1 'bulb'", "angularDiameter ignored"})) << w;
+
+  for (double bad : {-0.01, 1.5707963267948966, 2.0}) {
+    GltfBuilder e;
+    e.json()["extensions"]["KHR_lights_punctual"]["lights"] = json::array(
+        {{{"name", "sun"}, {"type", "directional"}, {"extras", {{"angularDiameter", bad}}}}});
+    json n;
+    n["extensions"]["KHR_lights_punctual"]["light"] = 0;
+    e.setScene({e.addNode(n)});
+    const std::string err = importError(e.writeGltf(dir.path(), "badsun"));
+    EXPECT_TRUE(containsAll(
+        err, {"extensions.KHR_lights_punctual.lights[0].extras.angularDiameter", "outside [0, "}))
+        << bad << " -> " << err;
+  }
+}
+
 TEST(GltfImport, PerspectiveCameraIsPlacedRigidlyAndOrthographicSkipped) {
   TempDir dir;
   GltfBuilder b;

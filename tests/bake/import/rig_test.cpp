@@ -319,6 +319,103 @@ TEST(Rig, InvalidValuesAreRejectedNamingTheJsonPath) {
   }
 }
 
+TEST(Rig, EnvironmentAndAmbientAreReadAndOverrideTheScenes) {
+  TempDir dir;
+  test::writeFile(dir / "studio.exr", std::string("v/1\x01"));
+  Scene scene = modelScene();
+  // As if the glTF's extras.caustics had given an environment and an ambient term.
+  scene.environment.color = {0.1f, 0.1f, 0.1f};
+  scene.environment.ambient = 0.5f;
+  const fs::path rig = writeRig(dir, R"({ "version": 1,
+      "environment": { "color": [0.25, 0.5, 1], "intensity": 3, "image": "studio.exr" } })");
+  applyRig(scene, rig);
+  expectVec3(scene.environment.color, {0.25f, 0.5f, 1.0f});
+  EXPECT_EQ(scene.environment.intensity, 3.0f);
+  EXPECT_EQ(scene.environment.image, dir / "studio.exr") << "relative to the rig file";
+  EXPECT_EQ(scene.environment.ambient, 0.5f) << "the rig gave no ambient: the scene's stays";
+  ASSERT_GE(scene.sourceFiles.size(), 2u);
+  EXPECT_EQ(scene.sourceFiles[scene.sourceFiles.size() - 2], rig);
+  EXPECT_EQ(scene.sourceFiles.back(), dir / "studio.exr") << "the image follows the rig";
+
+  Scene other = modelScene();
+  other.environment.color = {0.1f, 0.1f, 0.1f};
+  applyRig(other,
+           writeRig(dir, R"({ "version": 1, "environment": {}, "ambient": 0.03 })", "white.json"));
+  expectVec3(other.environment.color, {1, 1, 1});  // given at all: white by default
+  EXPECT_EQ(other.environment.intensity, 1.0f);
+  EXPECT_TRUE(other.environment.image.empty());
+  EXPECT_NEAR(other.environment.ambient, 0.03f, 1e-7f);
+
+  Scene untouched = modelScene();
+  applyRig(untouched, writeRig(dir, R"({ "version": 1 })", "none.json"));
+  expectVec3(untouched.environment.color, {0, 0, 0});
+  EXPECT_EQ(untouched.environment.ambient, 0.0f) << "ambient is off by default";
+}
+
+TEST(Rig, DirectionalAngularDiameter) {
+  TempDir dir;
+  Scene scene = modelScene();
+  applyRig(scene, writeRig(dir, R"({ "version": 1, "lights": [
+      { "name": "sun", "type": "directional", "direction": [0, -1, 0],
+        "angularDiameter": 0.0093 } ] })"));
+  ASSERT_EQ(scene.lights.size(), 2u);
+  EXPECT_NEAR(scene.lights[1].angularDiameter, 0.0093f, 1e-9f);
+  EXPECT_EQ(scene.lights[0].angularDiameter, 0.0f);
+
+  // A scene light turned into a point light loses its disc.
+  Scene sunny = modelScene();
+  sunny.lights[0].type = formats::LightType::Directional;
+  sunny.lights[0].angularDiameter = 0.01f;
+  applyRig(sunny, writeRig(dir, R"({ "version": 1, "lights": [
+      { "name": "lamp", "type": "point", "position": [0, 1, 0] } ] })",
+                           "point.json"));
+  EXPECT_EQ(sunny.lights[0].angularDiameter, 0.0f);
+}
+
+TEST(Rig, BadEnvironmentAmbientAndAngularDiameterAreRejectedNamingTheJsonPath) {
+  TempDir dir;
+  test::writeFile(dir / "sky.jpg", std::string("not a sky"));
+  struct Case {
+    const char* rig;
+    std::vector<std::string> expect;
+  };
+  const std::vector<Case> cases = {
+      {R"({ "version": 1, "ambient": -0.5 })", {"ambient", "outside [0, inf)"}},
+      {R"({ "version": 1, "ambient": "some" })", {"ambient", "expected a number"}},
+      {R"({ "version": 1, "environment": [1, 1, 1] })", {"environment", "expected an object"}},
+      {R"({ "version": 1, "environment": { "colour": [1, 1, 1] } })",
+       {"environment.colour", "unknown key"}},
+      {R"({ "version": 1, "environment": { "color": [1, -1, 1] } })",
+       {"environment.color[1]", "outside"}},
+      {R"({ "version": 1, "environment": { "color": [1, 1] } })",
+       {"environment.color", "3 numbers"}},
+      {R"({ "version": 1, "environment": { "intensity": -2 } })",
+       {"environment.intensity", "outside"}},
+      {R"({ "version": 1, "environment": { "image": "absent.hdr" } })",
+       {"environment.image", "file not found", "absent.hdr"}},
+      {R"({ "version": 1, "environment": { "image": "sky.jpg" } })",
+       {"environment.image", "not an equirectangular .exr or .hdr"}},
+      {R"({ "version": 1, "environment": { "image": "" } })", {"environment.image", "empty"}},
+      {R"({ "version": 1, "environment": { "image": 3 } })",
+       {"environment.image", "expected a string"}},
+      {R"({ "version": 1, "lights": [ { "name": "lamp", "angularDiameter": 0.01 } ] })",
+       {"lights[0].angularDiameter", "only a directional light", "point"}},
+      {R"({ "version": 1, "lights": [ { "name": "s", "type": "spot", "position": [0, 1, 0],
+            "direction": [0, -1, 0], "angularDiameter": 0.01 } ] })",
+       {"lights[0].angularDiameter", "only a directional light", "spot"}},
+      {R"({ "version": 1, "lights": [ { "name": "d", "type": "directional",
+            "direction": [0, -1, 0], "angularDiameter": 1.5707963267948966 } ] })",
+       {"lights[0].angularDiameter", "outside [0, 1.57079633)"}},
+      {R"({ "version": 1, "lights": [ { "name": "d", "type": "directional",
+            "direction": [0, -1, 0], "angularDiameter": -0.001 } ] })",
+       {"lights[0].angularDiameter", "outside"}},
+  };
+  for (const Case& c : cases) {
+    const std::string err = rigError(dir, c.rig);
+    EXPECT_TRUE(containsAll(err, c.expect)) << c.rig << "\n-> " << err;
+  }
+}
+
 TEST(Rig, BoundsUnitsNeedGeometry) {
   TempDir dir;
   Scene empty;
