@@ -30,6 +30,14 @@ layout(set = 0, binding = kSceneBindingLights, scalar) readonly buffer SceneLigh
 layout(set = 0, binding = kSceneBindingCamera, scalar) readonly buffer SceneCamera {
   GpuCamera camera;
 };
+layout(set = 0, binding = kSceneBindingEmitters, scalar) readonly buffer SceneEmitters {
+  GpuEmitter emitters[];
+};
+layout(set = 0, binding = kSceneBindingEnvironment, scalar) readonly buffer SceneEnvironment {
+  GpuEnvironment environment;
+  float environmentTables[];  // marginal CDF (height + 1), then per-row CDFs (width + 1 each)
+};
+layout(set = 0, binding = kSceneBindingEnvironmentMap) uniform sampler2D environmentMap;
 layout(set = 0, binding = kSceneBindingTextures) uniform sampler2D textures[];
 
 // Material parameters at a surface point (textures applied; glTF 2.0 §3.9.2: metallic in B,

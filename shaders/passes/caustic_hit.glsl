@@ -4,13 +4,13 @@
 // the scene buffers via the instance custom index (GpuInstance), gl_GeometryIndexEXT and
 // gl_PrimitiveID. Both passes' paths thus see the same surface (albedo included).
 // Include in a closest-hit stage after shared/scene_types.h, shared/caustics.h and
-// passes/caustic_scene.glsl. Declares the scene's textures (binding 17, kCausticBindingTextures).
+// passes/caustic_scene.glsl. Declares the scene's textures (kCausticBindingTextures).
 #ifndef CAUSTICS_SHADERS_PASSES_CAUSTIC_HIT_GLSL
 #define CAUSTICS_SHADERS_PASSES_CAUSTIC_HIT_GLSL
 
 #extension GL_EXT_nonuniform_qualifier : require
 
-layout(set = 0, binding = 17) uniform sampler2D textures[];
+layout(set = 0, binding = kCausticBindingTextures) uniform sampler2D textures[];
 
 struct TriangleHit {
   GpuVertex v0, v1, v2;  // the triangle's vertices (object space)

@@ -31,6 +31,10 @@ layout(set = 0, binding = 15, scalar) readonly buffer LayerViews {
 layout(set = 0, binding = 16, scalar) readonly buffer ViewInstances {
   uint viewInstances[];
 };
+// The area lights' triangles (world space): where their caustic rays start.
+layout(set = 0, binding = kCausticBindingEmitters, scalar) readonly buffer Emitters {
+  GpuEmitter emitters[];
+};
 
 // The light maps of one texture array (one layer per light view).
 layout(set = 0, binding = 12,

@@ -8,6 +8,9 @@
 #ifndef CAUSTICS_SHADERS_PASSES_CAUSTIC_TEXEL_RAYS_GLSL
 #define CAUSTICS_SHADERS_PASSES_CAUSTIC_TEXEL_RAYS_GLSL
 
+#include "shared/optics.h"
+#include "common/ray_offset.glsl"
+
 // One texel's ray set.
 struct TexelRays {
   uint view;  // light view (index into lightViews)
@@ -15,7 +18,36 @@ struct TexelRays {
   float nRays;   // rays per texel N (may be fractional): every ray carries Phi / N
   vec2 ndcSize;  // the texel's NDC extent
   vec2 size;     // the texel's rectangle on the view's plane z = -1 (texelFlux)
+  // The ray's source factor: 1 for point, spot and directional lights; for an area light
+  // A cos(theta_y), the emitter's area times the cosine at the ray's start (texelFlux).
+  float source;
 };
+
+// Area lights (docs/runtime.md, "Area lights"): a ray of an area light's view starts at a point
+// y of the emitter chosen uniformly by area (GpuEmitter::lightCdf) and keeps the texel's direction
+// w: it carries the flux of a point light of intensity L A cos(theta_y) at y through the texel's
+// solid angle (the emitter's radiant intensity, sampled by area: E[L A cos] = integral of
+// L cos dA). The baker fits the view so that every direction from the whole emitter toward its
+// specular surfaces is inside it. Returns A cos(theta_y), 0 where w leaves the back of a
+// one-sided emitter.
+float areaLightOrigin(GpuLight light, vec3 dir, out vec3 origin) {
+  float u = rnd();
+  uint lo = light.firstEmitter, hi = light.firstEmitter + light.emitterCount - 1u;
+  while (lo < hi) {
+    uint mid = (lo + hi) / 2u;
+    if (emitters[mid].lightCdf > u)
+      hi = mid;
+    else
+      lo = mid + 1u;
+  }
+  GpuEmitter e = emitters[lo];
+  vec2 b = sampleTriangleBarycentric(rnd(), rnd());
+  vec3 y = e.p0 + b.x * e.e1 + b.y * e.e2;
+  float c = dot(e.normal, dir);
+  if (light.twoSided != 0u) c = abs(c);
+  origin = offsetOrigin(y, e.normal, dir, 0.0);
+  return c > 0.0 ? light.area * c : 0.0;
+}
 
 // The includer's ray: traces (origin, dir), the ray through NDC point ndc of the texel.
 // rngState is seeded for this ray and has been advanced past the jitter.
@@ -30,14 +62,18 @@ uint traceTexelRays(uvec3 id) {
   t.v = lightViews[t.view];
   // A light that emits nothing (intensity 0: switched off, e.g. the viewer's light toggle)
   // deposits nothing: trace none of its rays.
-  if (all(equal(lights[t.v.light].intensity, vec3(0.0)))) return 0u;
+  GpuLight light = lights[t.v.light];
+  if (all(equal(light.intensity, vec3(0.0)))) return 0u;
+  if (light.type == kLightArea && light.emitterCount == 0u) return 0u;
   // Reference mode (pc.reference): every texel of every view, so no light the mask misses (a
   // surface edge the texel centre misses, a view the baker gave no budget) is lost; a ray that
   // does not land on a specular instance of the view carries nothing (traceTexelRay).
   if (t.v.rayBudget == 0u && pc.reference == 0u) return 0u;
-  // The visibility map is the ray density: texels without a specular surface get no rays.
+  // The visibility map is the ray density: texels without a specular surface get no rays. An
+  // area light's map is rasterized from its centroid, but its rays start all over the emitter:
+  // every texel of its (tightly fitted) view is traced.
   ivec3 texel = ivec3(id);
-  if (pc.reference == 0u &&
+  if (pc.reference == 0u && light.type != kLightArea &&
       (imageLoad(mapPosition, texel).w == 0.0 || imageLoad(mapMaterial, texel).x == 0u))
     return 0u;
   vec2 ndc = texelNdc(id.xy, pc.resolution);
@@ -66,6 +102,14 @@ uint traceTexelRays(uvec3 id) {
     vec2 ndcJ = ndc + (vec2(rnd(), rnd()) - 0.5) * t.ndcSize;
     vec3 origin, dir;
     texelRay(t.v, ndcJ, origin, dir);
+    t.source = 1.0;
+    if (light.type == kLightArea) {
+      t.source = areaLightOrigin(light, dir, origin);
+      if (t.source <= 0.0) continue;
+    } else if (light.type == kLightDirectional && light.cosSourceRadius < 1.0) {
+      // A source with an angular size (the sun's disc): the direction uniform in its cone.
+      dir = toWorld(makeBasis(dir), sampleUniformCone(light.cosSourceRadius, rnd(), rnd()));
+    }
     traceTexelRay(t, ndcJ, origin, dir);
     rays++;
   }

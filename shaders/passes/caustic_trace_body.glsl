@@ -168,7 +168,11 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 albedo, vec3 d, vec3 ph
 // the point on z = -1 is x = (ndc.x + P[2][0]) / P[0][0] (off-centre frusta included) and
 // Phi = I * Omega_texel * spot falloff * range window; orthographic: the rectangle is an area,
 // Phi = E * A.
-vec3 texelFlux(GpuLightView v, GpuLight light, vec2 ndc, vec2 size, vec3 dir, float dist) {
+//
+// Area lights: `source` = A cos(theta_y) (passes/caustic_texel_rays.glsl) turns the radiance
+// L = light.intensity into the sample's intensity L A cos(theta_y); 1 for the other lights.
+vec3 texelFlux(GpuLightView v, GpuLight light, vec2 ndc, vec2 size, vec3 dir, float dist,
+               float source) {
   mat4 P = v.proj;
   if (v.projection != 0u) return light.intensity * (size.x * size.y);
   vec2 plane = (ndc + vec2(P[2][0], P[2][1])) / vec2(P[0][0], P[1][1]);
@@ -178,7 +182,7 @@ vec3 texelFlux(GpuLightView v, GpuLight light, vec2 ndc, vec2 size, vec3 dir, fl
   // rectangle at the point (equal to second order in the texel size).
   float omega = pc.reference != 0u ? size.x * size.y * pow(1.0 + dot(plane, plane), -1.5)
                                    : planeSolidAngle(plane, size);
-  vec3 phi = light.intensity * omega * rangeWindow(dist, light.range);
+  vec3 phi = light.intensity * (omega * source) * rangeWindow(dist, light.range);
   if (light.type == kLightSpot)
     phi *= spotFalloff(dot(dir, light.direction), light.cosInnerCone, light.cosOuterCone);
   return phi;
@@ -197,7 +201,7 @@ void traceTexelRay(TexelRays t, vec2 ndc, vec3 origin, vec3 dir) {
   if (hit.t < 0.0 || !viewCoversInstance(t.view, hit.instance) ||
       materials[hit.material].materialClass == kMaterialDiffuse)
     return;
-  vec3 phi = texelFlux(t.v, lights[t.v.light], ndc, t.size, dir, hit.t) / t.nRays;
+  vec3 phi = texelFlux(t.v, lights[t.v.light], ndc, t.size, dir, hit.t, t.source) / t.nRays;
   tracePath(hit.position, hit.normal, hit.geoNormal, hit.material, hit.baseColor, dir, phi);
 }
 

@@ -6,7 +6,9 @@
 // Inside glass, Beer-Lambert absorption (KHR_materials_volume): T = attenuationColor^(t / d).
 // The path is shaded at its first diffuse hit with direct light + shadow rays (common/lighting),
 // scaled by (n_camera / n_surface)^2 (method.md, (1)); a mixed hit adds its diffuse part and
-// continues. A miss adds kEnvironmentRadiance. Specular lobes are treated as perfect (delta).
+// continues, the delta lights deterministic, the Monte Carlo lights (area, environment, angular
+// sources) one sample per hit (common/lighting.glsl). A miss adds the environment's radiance
+// (0 without one). Specular lobes are treated as perfect (delta).
 // The camera's medium: air, unless the G-buffer surface is the back side of a closed (non
 // thin-walled) transmissive mesh, i.e. the camera is inside it: then the path starts inside with
 // n_camera = ior and Beer-Lambert from the camera to the surface. eta = 1/ior entering, ior leaving
@@ -29,7 +31,7 @@ float nextRandom() {
 }
 
 float luminance(vec3 c) {
-  return dot(c, vec3(0.2126, 0.7152, 0.0722));
+  return luminance709(c);
 }
 
 void main() {
@@ -102,7 +104,7 @@ void main() {
     // Radiance scales with n^2 across interfaces: (n_camera / n_surface)^2, method.md (1).
     float nRatio = cameraIor / mediumIor;
     if (payload.t < 0.0) {
-      radiance += throughput * kEnvironmentRadiance * (nRatio * nRatio);
+      radiance += throughput * environmentRadiance(d) * (nRatio * nRatio);
       break;
     }
     if (inside && mediumDistance > 0.0) {
@@ -120,8 +122,9 @@ void main() {
       // Diffuse or mixed: shade the diffuse part here.
       vec3 ns = dot(n, d) > 0.0 ? -n : n;
       vec3 rho = diffuseAlbedo(m);
-      vec3 shaded = directLight(p, ns, rho, pc.lightCount, reach) + kAmbient * rho +
-                    materials[matIndex].emissive;
+      vec3 shaded = directLight(p, ns, rho, pc.lightCount, reach) +
+                    sampledLight(p, ns, rho, pc.lightCount, reach, rngState) +
+                    environment.ambient * rho + materials[matIndex].emissive;
       radiance += throughput * shaded * (nRatio * nRatio);
       if (m.materialClass == kMaterialDiffuse) break;
     }

@@ -1,25 +1,41 @@
 #version 460
-// Direct light per G-buffer pixel: Lambert diffuse (baseColor (1-metallic)(1-transmission)) from
-// every light with ray-traced shadows, plus kAmbient * diffuse albedo and emission. Specular
-// parts are left to the observation pass; background pixels get kEnvironmentRadiance.
-// Host: common/pixel_trace.glsl's bindings (output: direct); miss 0 = shadow.rmiss; one (empty)
-// hit group.
+// Direct light per G-buffer pixel (docs/runtime.md, "Light"): Lambert diffuse (baseColor
+// (1-metallic)(1-transmission)) with ray-traced shadows. `output` (direct) holds the
+// deterministic part: the delta lights, emission, the optional (non-physical, default 0) ambient
+// fill, and on background pixels the environment seen along the camera ray; `sampled` holds the
+// Monte Carlo part: area lights, directional lights with an angular size, the environment's
+// light (common/lighting.glsl, sampledLight). Specular parts are left to the observation pass.
+// Host: common/pixel_trace.glsl's bindings (output: direct) + kPassBindingSampled; miss 0 =
+// shadow.rmiss; one (empty) hit group.
 #extension GL_EXT_ray_tracing : require
 #extension GL_GOOGLE_include_directive : require
 
 #include "common/pixel_trace.glsl"
 
+layout(set = 1, binding = kPassBindingSampled, rgba32f) uniform writeonly image2D sampledImage;
+
+// The camera ray through the centre of `pixel` (unit, world space).
+vec3 cameraRayDirection(ivec2 pixel) {
+  vec2 ndc = (vec2(pixel) + 0.5) / camera.resolution * 2.0 - 1.0;
+  vec4 v = camera.projInverse * vec4(ndc, 0.5, 1.0);
+  return normalize(mat3(camera.viewInverse) * (v.xyz / v.w));
+}
+
 void main() {
   ivec2 pixel = ivec2(gl_LaunchIDEXT.xy);
   GbufferTexel g = loadGbuffer(pixel);
   if (g.background) {
-    imageStore(outImage, pixel, vec4(vec3(kEnvironmentRadiance), 1.0));
+    imageStore(outImage, pixel, vec4(environmentRadiance(cameraRayDirection(pixel)), 1.0));
+    imageStore(sampledImage, pixel, vec4(0.0, 0.0, 0.0, 1.0));
     return;
   }
   vec3 rho = diffuseAlbedo(g.m);
   // The offset's reach: the camera distance (the G-buffer point's error, common/ray_offset.glsl).
-  vec3 radiance =
-      directLight(g.position, g.normal, rho, pc.lightCount, distance(camera.position, g.position)) +
-      kAmbient * rho + materials[g.material].emissive;
+  float reach = distance(camera.position, g.position);
+  vec3 radiance = directLight(g.position, g.normal, rho, pc.lightCount, reach) +
+                  environment.ambient * rho + materials[g.material].emissive;
+  uint rng = lightStream(pc.seed, pc.frame, uvec2(pixel), gl_LaunchSizeEXT.x, 0x68E31DA4u);
+  vec3 sampled = sampledLight(g.position, g.normal, rho, pc.lightCount, reach, rng);
   imageStore(outImage, pixel, vec4(radiance, 1.0));
+  imageStore(sampledImage, pixel, vec4(sampled, 1.0));
 }

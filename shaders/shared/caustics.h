@@ -46,7 +46,8 @@ CAUSTICS_CONST(uint, kCausticBindingMapNormal, 13u);
 CAUSTICS_CONST(uint, kCausticBindingMapMaterial, 14u);
 CAUSTICS_CONST(uint, kCausticBindingLayerViews, 15u);     // uint per layer: light view, ~0u none
 CAUSTICS_CONST(uint, kCausticBindingViewInstances, 16u);  // bitset per view over instances
-CAUSTICS_CONST(uint, kCausticBindingTextures, 17u);       // the scene's sampler2D[] (bindless)
+CAUSTICS_CONST(uint, kCausticBindingEmitters, 17u);       // GpuEmitter[] (area lights)
+CAUSTICS_CONST(uint, kCausticBindingTextures, 18u);  // the scene's sampler2D[] (bindless: last)
 
 CAUSTICS_CONST(uint, kCausticNoView, 0xFFFFFFFFu);
 
@@ -80,7 +81,7 @@ struct CausticPush {
   uint frame;
   float specularRoughness;  // GGX lobes up to this roughness are traced (the bake threshold)
   float depthRelTolerance;  // camera depth test: |d - d_gbuffer| <= rel * d + abs
-  float depthAbsTolerance;   // CausticOptions::depthSceneTolerance x the scene's radius
+  float depthAbsTolerance;  // CausticOptions::depthSceneTolerance x the scene's radius
   // Reference mode (FrameSettings::reference; docs/runtime.md, "Reference"), 0 / 1: every texel
   // of every view gets rays (no light-map mask, zero budgets too), the flux is the exact density
   // at the jittered point, and a deposit is tested with a visibility ray to the camera instead of

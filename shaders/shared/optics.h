@@ -140,6 +140,55 @@ CAUSTICS_FN vec3 toWorld(Basis f, vec3 v) {
   return v.x * f.t + v.y * f.b + v.z * f.n;
 }
 
+// ---- Sampling (pbrt-v4 4th ed. §A.5, "Sampling Multidimensional Functions") --------------------
+
+// The equirectangular environment's parameterization (docs/runtime.md, "Environment"): +y up,
+// u = 0.5 + atan2(d.x, -d.z) / (2 pi) (u = 0.5 looks down -z), v = acos(d.y) / pi (v = 0 is +y,
+// the image's top row). The Jacobian is dOmega = 2 pi^2 sin(theta) du dv.
+CAUSTICS_FN vec3 equirectDirection(vec2 uv) {
+  float phi = 2.0f * CAUSTICS_PI * (uv.x - 0.5f);
+  float theta = CAUSTICS_PI * uv.y;
+  float st = sin(theta);
+  return vec3(st * sin(phi), cos(theta), -st * cos(phi));
+}
+CAUSTICS_FN vec2 equirectUv(vec3 d) {
+  float u = 0.5f + atan(d.x, -d.z) * (0.5f * CAUSTICS_INV_PI);
+  float v = acos(clamp(d.y, -1.0f, 1.0f)) * CAUSTICS_INV_PI;
+  return vec2(u - floor(u), v);
+}
+
+// Cosine-weighted direction around +z (Malley's method): pdf = cos(theta) / pi.
+CAUSTICS_FN vec3 sampleCosineHemisphere(float u1, float u2) {
+  float r = sqrt(u1);
+  float phi = 2.0f * CAUSTICS_PI * u2;
+  return vec3(r * cos(phi), r * sin(phi), sqrt(max(0.0f, 1.0f - u1)));
+}
+
+// Uniform direction inside the cone of half-angle acos(cosMax) around +z:
+// pdf = 1 / (2 pi (1 - cosMax)).
+CAUSTICS_FN vec3 sampleUniformCone(float cosMax, float u1, float u2) {
+  float c = 1.0f - u1 * (1.0f - cosMax);
+  float s = sqrt(max(0.0f, 1.0f - c * c));
+  float phi = 2.0f * CAUSTICS_PI * u2;
+  return vec3(s * cos(phi), s * sin(phi), c);
+}
+
+// Uniform point on a triangle as barycentric weights of (p1, p2): p = p0 + b.x e1 + b.y e2.
+CAUSTICS_FN vec2 sampleTriangleBarycentric(float u1, float u2) {
+  float r = sqrt(u1);
+  return vec2(r * (1.0f - u2), r * u2);
+}
+
+// The balance heuristic's weight of a sample from strategy a (one sample per strategy).
+CAUSTICS_FN float misBalance(float pdfA, float pdfB) {
+  return pdfA + pdfB > 0.0f ? pdfA / (pdfA + pdfB) : 0.0f;
+}
+
+// Rec. 709 luminance of linear RGB: the weight of every luminance-importance decision.
+CAUSTICS_FN float luminance709(vec3 c) {
+  return dot(c, vec3(0.2126f, 0.7152f, 0.0722f));
+}
+
 // PCG hash (Jarzynski & Olano 2020, "Hash Functions for GPU Rendering"): the per-ray random
 // stream, seeded from (texel, frame seed) so the same seed gives bit-identical images.
 CAUSTICS_FN uint pcgHash(uint v) {

@@ -16,7 +16,11 @@ CAUSTICS_CONST(uint, kSceneBindingInstances, 4u);   // GpuInstance[]
 CAUSTICS_CONST(uint, kSceneBindingMaterials, 5u);   // GpuMaterial[]
 CAUSTICS_CONST(uint, kSceneBindingLights, 6u);      // GpuLight[]
 CAUSTICS_CONST(uint, kSceneBindingCamera, 7u);      // GpuCamera
-CAUSTICS_CONST(uint, kSceneBindingTextures, 8u);    // sampler2D[] (variable count)
+CAUSTICS_CONST(uint, kSceneBindingEmitters, 8u);    // GpuEmitter[]
+// GpuEnvironment, then its sampling tables (float[]).
+CAUSTICS_CONST(uint, kSceneBindingEnvironment, 9u);
+CAUSTICS_CONST(uint, kSceneBindingEnvironmentMap, 10u);  // sampler2D (1x1 black without a map)
+CAUSTICS_CONST(uint, kSceneBindingTextures, 11u);        // sampler2D[] (variable count: last)
 
 // Set 1 of the per-pixel passes: the G-buffer (storage images) and the pass's output.
 CAUSTICS_CONST(uint, kPassBindingPosition, 0u);  // rgba32f: world position, linear view depth
@@ -25,6 +29,9 @@ CAUSTICS_CONST(uint, kPassBindingAlbedo, 2u);    // rgba8: base colour (linear)
 CAUSTICS_CONST(uint, kPassBindingMaterial,
                3u);                            // rgba16f: metallic, roughness, transmission, class
 CAUSTICS_CONST(uint, kPassBindingOutput, 4u);  // rgba32f
+// shading only: its Monte Carlo part (environment, area lights, sources with an angular size),
+// rgba32f; `output` holds the deterministic part (delta lights, emission, ambient, background).
+CAUSTICS_CONST(uint, kPassBindingSampled, 5u);
 
 // Composite (compute): set 0.
 CAUSTICS_CONST(uint, kCompositeBindingDirect, 0u);
@@ -39,12 +46,7 @@ CAUSTICS_CONST(uint, kCompositeSourceNone, 0u);
 CAUSTICS_CONST(uint, kCompositeSourceBuffer, 1u);    // the raw accumulation buffer
 CAUSTICS_CONST(uint, kCompositeSourceDenoised, 2u);  // the denoiser's image
 
-// Radiance of the constant environment seen by rays that leave the scene (W/(sr m^2), linear
-// RGB): a dim grey sky, so glass and mirrors show something where they look out of the scene.
-CAUSTICS_CONST(float, kEnvironmentRadiance, 0.05f);
-// Ambient term of the direct pass: kAmbient * diffuse albedo, a stand-in for indirect light
-// (the method's global illumination stage is out of scope here).
-CAUSTICS_CONST(float, kAmbient, 0.03f);
+CAUSTICS_CONST(uint, kCompositeBindingSampled, 7u);  // shading's Monte Carlo part (rgba32f)
 
 struct GbufferPush {
   uint instance;

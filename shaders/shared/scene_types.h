@@ -17,6 +17,7 @@ CAUSTICS_CONST(uint, kMaterialMixed, 2u);
 CAUSTICS_CONST(uint, kLightPoint, 0u);
 CAUSTICS_CONST(uint, kLightSpot, 1u);
 CAUSTICS_CONST(uint, kLightDirectional, 2u);
+CAUSTICS_CONST(uint, kLightArea, 3u);  // emissive triangles (GpuEmitter), Lambertian
 
 // Instance mask bits, as formats::InstanceMask (diffuse = 1, specular = 2).
 CAUSTICS_CONST(uint, kMaskDiffuse, 1u);
@@ -76,21 +77,65 @@ struct GpuMaterial {
 };
 CAUSTICS_ASSERT_SIZE(GpuMaterial, 112);
 
-// A punctual light (kept or culled: culled lights still light the scene directly, they only
-// produce no caustics).
+// A light (kept or culled: culled lights still light the scene directly, they only produce no
+// caustics).
 struct GpuLight {
-  vec3 position;
-  uint type;       // kLightPoint / kLightSpot / kLightDirectional
-  vec3 direction;  // unit, the direction light travels
+  vec3 position;   // area: the emitter's centroid
+  uint type;       // kLightPoint / kLightSpot / kLightDirectional / kLightArea
+  vec3 direction;  // unit, the direction light travels; area: the mean normal
   float range;     // 0: infinite
-  vec3 intensity;  // color * intensity: W/sr (point, spot) or W/m^2 (directional)
+  // color * intensity: W/sr (point, spot), W/m^2 (directional), W/(sr m^2) (area: radiance).
+  vec3 intensity;
   float cosInnerCone;
   float cosOuterCone;
   uint culled;
-  uint _pad0;
-  uint _pad1;
+  // Directional: cos of the source's angular radius (1: a delta direction; the sun: cos 0.27 deg).
+  float cosSourceRadius;
+  uint twoSided;  // area: both faces emit
+  // Area: emitters[firstEmitter, firstEmitter + emitterCount) are its triangles, `area` their
+  // world area, `radius` the largest vertex distance from `position`.
+  uint firstEmitter;
+  uint emitterCount;
+  float area;
+  float radius;
 };
-CAUSTICS_ASSERT_SIZE(GpuLight, 64);
+CAUSTICS_ASSERT_SIZE(GpuLight, 80);
+
+// One emitting triangle of an area light, in world space (runtime/scene builds them from the
+// package's emissive geometries). `cdf` is the inclusive prefix sum of every emitter's share of
+// the scene's emitted power (the shading pass picks one emitter with it: importance by power);
+// `lightCdf` the prefix sum of the triangle's share of its own light's area (caustic rays start at
+// a point of the light chosen with it).
+struct GpuEmitter {
+  vec3 p0;
+  float cdf;
+  vec3 e1;  // p1 - p0
+  uint light;
+  vec3 e2;  // p2 - p0
+  float area;
+  vec3 normal;  // unit geometric normal, cross(e1, e2) / |.|: the emitting side
+  float lightCdf;
+};
+CAUSTICS_ASSERT_SIZE(GpuEmitter, 64);
+
+// The environment: radiance seen by rays that leave the scene (docs/runtime.md, "Environment"),
+// followed in its buffer by the sampling tables of an equirectangular map (width x height texels,
+// u = 0.5 + atan2(d.x, -d.z) / 2pi, v = acos(d.y) / pi): the marginal CDF over rows (height + 1
+// floats) then one CDF per row (width + 1 floats each), of luminance * sin(theta) (pbrt-v4's
+// piecewise-constant 2D distribution).
+struct GpuEnvironment {
+  vec3 radiance;  // color * intensity: the constant radiance, or the map's scale
+  uint hasMap;    // 1: the map (kSceneBindingEnvironmentMap) multiplies `radiance`
+  uint width;
+  uint height;
+  float integral;      // of luminance * sin(theta) over [0,1]^2 in (u, v), for the map's pdf
+  float ambient;       // NON-PHYSICAL fill: ambient * albedo on diffuse surfaces (default 0)
+  uint enabled;        // 0: black (no environment): shading traces no environment rays
+  uint emitterCount;   // emitters[] entries (area lights' triangles)
+  float emitterPower;  // their summed luminance power (W), the emitter cdf's total
+  uint _pad0;
+};
+CAUSTICS_ASSERT_SIZE(GpuEnvironment, 48);
 
 // The camera of a frame (right-handed view looking down -z, Vulkan clip space).
 struct GpuCamera {

@@ -136,7 +136,8 @@ struct Options {
   bool validation = false;
   // Overrides (0: the sweep's).
   uint32_t width = 0, height = 0, frames = 0, refFrames = 0;
-  double deadline = 0.0;  // seconds; 0: none. Settings not started by then are skipped.
+  double deadline = 0.0;        // seconds; 0: none. Settings not started by then are skipped.
+  scene::LightOverrides light;  // --environment, --environment-intensity, --ambient
 };
 
 // The atrium's out-of-view camera of scripts/bench_gpu.sh: west end of the court, looking up
@@ -146,6 +147,13 @@ constexpr float kOutOfView[7] = {-5.0f, 1.7f, 0.0f, -5.0f, 50.0f, 0.0f, 20.0f};
 struct SceneFiles {
   fs::path gltf, package;
 };
+
+// A scene's package with the command line's environment and ambient overrides applied.
+formats::Package loadWithLight(const SceneFiles& files, const scene::LightOverrides& light) {
+  formats::Package p = scene::loadPackage(files.gltf, files.package);
+  scene::applyLightOverrides(p.environment, light);
+  return p;
+}
 
 class SceneStore {
  public:
@@ -693,6 +701,10 @@ int runBench(Options& o) {
   summary["height"] = b.s.height;
   summary["frames"] = b.s.frames;
   summary["reference_frames"] = b.s.refFrames;
+  summary["light_overrides"] = {
+      {"environment", o.light.environment.value_or("")},
+      {"environment_intensity", o.light.environmentIntensity.value_or(-1.0f)},
+      {"ambient", o.light.ambient.value_or(-1.0f)}};
 
   for (const std::string& sceneName : b.s.errorScenes) {
     if (!want(sceneName)) continue;
@@ -701,7 +713,7 @@ int runBench(Options& o) {
       continue;
     }
     const SceneFiles files = store.get(sceneName, sceneName, {});
-    scene::GpuScene scene(device, scene::loadPackage(files.gltf, files.package), files.gltf);
+    scene::GpuScene scene(device, loadWithLight(files, o.light), files.gltf);
     const shader::GpuCamera cam = packageCamera(scene, b.s.width, b.s.height, nullptr);
     std::string mode;
     const RunResult ref = b.reference(scene, cam, mode);
@@ -1035,7 +1047,7 @@ int runBench(Options& o) {
   bench::Series vis{"visible", {}, {}, true, true, false},
       oov{"out of view", {}, {}, true, true, true};
   const auto timeScene = [&](const SceneFiles& files, const float* lookAt) {
-    scene::GpuScene scene(device, scene::loadPackage(files.gltf, files.package), files.gltf);
+    scene::GpuScene scene(device, loadWithLight(files, o.light), files.gltf);
     passes::FrameSettings f = b.base();
     f.maxDepth = 1;  // the 1.3 / 1.05 ms anchor's setting (scripts/bench_gpu.sh vis_k / oov_k)
     const shader::GpuCamera cam = packageCamera(scene, b.s.width, b.s.height, lookAt);
@@ -1130,6 +1142,12 @@ int main(int argc, char** argv) {
                  "seconds; settings not started by then are skipped (listed in summary.json)");
   app.add_option("--device", o.device, "Vulkan physical device index");
   app.add_flag("--validation", o.validation, "enable the Vulkan validation layer");
+  app.add_option("--environment", o.light.environment,
+                 "environment light for every scene, overriding the packages': none, G, R,G,B or "
+                 "an .exr/.hdr map");
+  app.add_option("--environment-intensity", o.light.environmentIntensity,
+                 "scale of the environment's radiance");
+  app.add_option("--ambient", o.light.ambient, "NON-physical fill (default: the packages', 0)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -61,6 +61,7 @@ struct Options {
   uint32_t orbit = 0;   // --orbit N: N poses on a full circle (0: off)
   bool denoise = false;
   passes::DenoiseSettings denoiser;
+  scene::LightOverrides light;  // --environment, --environment-intensity, --ambient
 };
 
 struct UsageError : std::runtime_error {
@@ -374,6 +375,11 @@ int run(const Options& o) {
   const bool sequence = !o.cameraPath.empty() || o.orbit > 0;
 
   formats::Package package = scene::loadPackage(o.scene, o.package);
+  try {
+    scene::applyLightOverrides(package.environment, o.light);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
 
   vk::InstanceDesc id;
   id.appName = "caustics-render";
@@ -568,6 +574,15 @@ int run(const Options& o) {
                        {"denoise_iterations", o.denoiser.atrousIterations},
                        {"denoise_history", o.denoiser.maxHistory},
                        {"denoise_clamp", o.denoiser.clampSigma}};
+      // The light the image had (package values after the command line's overrides).
+      const formats::EnvironmentRecord& env = gpuScene.package().environment;
+      j["environment"] = {{"color", env.color},
+                          {"intensity", env.intensity},
+                          {"image", env.image},
+                          {"ambient", env.ambient}};
+      j["area_lights"] = std::count_if(
+          gpuScene.package().lights.begin(), gpuScene.package().lights.end(),
+          [](const formats::LightRecord& l) { return l.type == formats::LightType::Area; });
       j["command"] = o.command;
       j["lights_traced"] =
           stats.count("lights_traced") ? stats["lights_traced"] / totalFrames : 0.0;
@@ -677,6 +692,14 @@ int main(int argc, char** argv) {
   app.add_option("--denoise-history", o.denoiser.maxHistory, "frames of history, 1..1024");
   app.add_option("--denoise-clamp", o.denoiser.clampSigma,
                  "history clamp: neighbourhood mean +- this many std, [0, 64]");
+  app.add_option("--environment", o.light.environment,
+                 "environment light, overriding the package's: none, a grey radiance G, R,G,B, "
+                 "or an equirectangular .exr/.hdr map (W/(sr m^2); docs/runtime.md)");
+  app.add_option("--environment-intensity", o.light.environmentIntensity,
+                 "scale of the environment's radiance (overrides the package's)");
+  app.add_option("--ambient", o.light.ambient,
+                 "NON-physical fill: ambient * albedo on every diffuse surface (default: the "
+                 "package's, 0 unless the rig or glTF sets it)");
   app.add_option("--timings", o.timings, "write pass timings and counters (JSON)");
   app.add_option("--device", o.device, "Vulkan physical device index");
   app.add_option("--exposure", o.exposure, "PNG exposure (linear scale before tone mapping)");

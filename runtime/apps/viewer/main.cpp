@@ -43,6 +43,13 @@ int main(int argc, char** argv) {
   app.add_flag("--validation", o.validation,
                "Vulkan validation layer on; any warning or error fails the run");
   app.add_option("--device", o.device, "Vulkan physical device index");
+  app.add_option("--environment", o.light.environment,
+                 "environment light, overriding the package's: none, a grey radiance G, R,G,B, or "
+                 "an equirectangular .exr/.hdr map");
+  app.add_option("--environment-intensity", o.light.environmentIntensity,
+                 "scale of the environment's radiance (also a slider)");
+  app.add_option("--ambient", o.light.ambient,
+                 "NON-physical fill: ambient * albedo (default: the package's, 0 unless set)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -53,6 +60,16 @@ int main(int argc, char** argv) {
   if (o.screenshot.empty() && o.frames != 0) usage = "--frames needs --screenshot";
   if (!o.screenshot.empty() && o.screenshot.extension() != ".png") {
     usage = "--screenshot: the file name must end in .png";
+  }
+  std::string lightError;
+  try {  // a malformed --environment / --ambient is a command-line error (exit 2)
+    caustics::formats::EnvironmentRecord probe;
+    caustics::scene::applyLightOverrides(probe, o.light);
+  } catch (const std::invalid_argument& e) {
+    lightError = e.what();
+    usage = lightError.c_str();
+  } catch (const std::exception&) {
+    // a missing map is bad input: reported (exit 1) when the scene is built
   }
   std::string layerError;
   if (!layers.empty()) {

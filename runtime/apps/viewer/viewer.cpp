@@ -206,6 +206,7 @@ void Viewer::loadInitial() {
 void Viewer::buildScene(formats::Package package) {
   m_renderer.reset();
   m_scene.reset();
+  scene::applyLightOverrides(package.environment, m_o.light);
   m_scene = std::make_unique<scene::GpuScene>(*m_device, std::move(package), m_o.scene);
   const glm::vec3 lo = m_scene->boundsMin(), hi = m_scene->boundsMax();
   const bool first = m_sceneRadius <= 0.0f;
@@ -491,6 +492,18 @@ void Viewer::drawPanel() {
                        ImGuiSliderFlags_Logarithmic);
   }
   if (ImGui::CollapsingHeader("Lights", sections)) {
+    // The environment and the (non-physical, default 0) ambient fill: live, no re-bake.
+    formats::EnvironmentRecord env = m_scene->package().environment;
+    float intensity = env.intensity, ambient = env.ambient;
+    bool changed = ImGui::SliderFloat("environment", &intensity, 0.0f, 16.0f, "%.3f",
+                                      ImGuiSliderFlags_Logarithmic);
+    changed |= ImGui::SliderFloat("ambient (non-physical)", &ambient, 0.0f, 1.0f, "%.3f");
+    if (changed) {
+      m_o.light.environmentIntensity = intensity;
+      m_o.light.ambient = ambient;
+      m_scene->setEnvironmentLevels(env.color, intensity, ambient);
+      m_frame = 0;  // restart the accumulation
+    }
     if (m_rebake || m_causticsStale) {
       ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.2f, 1.0f),
                          m_rebake ? "re-baking light views: caustics hidden"

@@ -4,6 +4,8 @@
 // No raw vk* here: the window side of Vulkan is caustics_vk_window (runtime/vk).
 #pragma once
 
+#include "caustics/scene/gpu_scene.h"
+
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -35,6 +37,9 @@ struct ViewerOptions {
   // drag in the panel (direct light at once, caustics after the re-bake). A --screenshot waits
   // for the re-bake.
   std::map<std::string, glm::vec3> moveLights;
+  // --environment, --environment-intensity, --ambient: override the package's (and every
+  // re-bake's) environment and ambient fill.
+  scene::LightOverrides light;
 };
 
 // Runs the viewer until the window closes (or the screenshot is written). Returns the exit code;

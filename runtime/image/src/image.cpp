@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -216,6 +217,52 @@ std::vector<uint8_t> readPng(const std::filesystem::path& path, uint32_t& width,
   width = static_cast<uint32_t>(w);
   height = static_cast<uint32_t>(h);
   channels = n;
+  return out;
+}
+
+RgbImage readRadianceImage(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path))
+    throw std::runtime_error(path.string() + ": environment image not found");
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  RgbImage out;
+  if (ext == ".exr") {
+    const Image img = readExr(path);
+    const Layer* main = img.find("");
+    if (!main || main->channels() < 3)
+      throw std::runtime_error(path.string() + ": environment image has no R, G, B channels");
+    out.width = img.width;
+    out.height = img.height;
+    out.rgb.resize(size_t(img.width) * img.height * 3);
+    const size_t c = main->channels();
+    for (size_t i = 0; i < size_t(img.width) * img.height; ++i)
+      for (size_t k = 0; k < 3; ++k)
+        out.rgb[i * 3 + k] = main->pixels[i * c + k];
+  } else if (ext == ".hdr") {
+    int w = 0, h = 0, n = 0;
+    float* data = stbi_loadf(path.c_str(), &w, &h, &n, 3);
+    if (!data) {
+      throw std::runtime_error(path.string() +
+                               ": cannot read Radiance HDR: " + stbi_failure_reason());
+    }
+    out.width = static_cast<uint32_t>(w);
+    out.height = static_cast<uint32_t>(h);
+    out.rgb.assign(data, data + size_t(w) * size_t(h) * 3);
+    stbi_image_free(data);
+  } else {
+    throw std::runtime_error(path.string() + ": environment image must be .exr or .hdr, not '" +
+                             ext + "'");
+  }
+  if (out.width == 0 || out.height == 0)
+    throw std::runtime_error(path.string() + ": environment image is empty");
+  for (size_t i = 0; i < out.rgb.size(); ++i) {
+    if (!std::isfinite(out.rgb[i]) || out.rgb[i] < 0.0f) {
+      throw std::runtime_error(path.string() + ": environment texel " + std::to_string(i / 3) +
+                               " (x " + std::to_string((i / 3) % out.width) + ", y " +
+                               std::to_string((i / 3) / out.width) + ") is negative or not finite");
+    }
+  }
   return out;
 }
 

@@ -11,6 +11,7 @@ namespace caustics::passes {
 PassIo CompositePass::io() const {
   PassIo io;
   io.inputs.push_back({res::kDirect, ResourceKind::Image, vk::state::kComputeRead, false});
+  io.inputs.push_back({res::kDirectSampled, ResourceKind::Image, vk::state::kComputeRead, false});
   io.inputs.push_back({res::kObservation, ResourceKind::Image, vk::state::kComputeRead, false});
   io.inputs.push_back(
       {res::kCausticsIllumination, ResourceKind::Buffer, vk::state::kComputeRead, true});
@@ -40,6 +41,7 @@ void CompositePass::setScene(scene::GpuScene& scene, FrameResources& resources,
   m_setLayout = vk::DescriptorSetLayout(
       device,
       {{kCompositeBindingDirect, img, 1, cs, false, false, "direct"},
+       {kCompositeBindingSampled, img, 1, cs, false, false, "direct_sampled"},
        {kCompositeBindingObservation, img, 1, cs, false, false, "observation"},
        {kCompositeBindingIllumination, buf, 1, cs, false, false, "caustics_illumination"},
        {kCompositeBindingMixed, buf, 1, cs, false, false, "caustics_mixed"},
@@ -60,6 +62,8 @@ void CompositePass::setScene(scene::GpuScene& scene, FrameResources& resources,
   };
   vk::DescriptorWriter(m_setLayout)
       .image(kCompositeBindingDirect, resources.image(res::kDirect), VK_IMAGE_LAYOUT_GENERAL)
+      .image(kCompositeBindingSampled, resources.image(res::kDirectSampled),
+             VK_IMAGE_LAYOUT_GENERAL)
       .image(kCompositeBindingObservation, resources.image(res::kObservation),
              VK_IMAGE_LAYOUT_GENERAL)
       .buffer(kCompositeBindingIllumination,

@@ -212,6 +212,7 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
        binding(shader::kCausticBindingLayerViews, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "layer views"),
        binding(shader::kCausticBindingViewInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                "view instances"),
+       binding(shader::kCausticBindingEmitters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "emitters"),
        // Base-colour textures of the caustic paths' hits (caustic.rchit.glsl).
        {shader::kCausticBindingTextures, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
         scene.textureCount(), kRtStages, true, false, "textures"}},
@@ -316,7 +317,8 @@ void CausticState::writeSet(MapArray& m, vk::Buffer* camera, vk::Image* gbufferP
       .image(shader::kCausticBindingMapNormal, m.normal, VK_IMAGE_LAYOUT_GENERAL)
       .image(shader::kCausticBindingMapMaterial, m.material, VK_IMAGE_LAYOUT_GENERAL)
       .buffer(shader::kCausticBindingLayerViews, m.layerViews)
-      .buffer(shader::kCausticBindingViewInstances, m_viewInstances);
+      .buffer(shader::kCausticBindingViewInstances, m_viewInstances)
+      .buffer(shader::kCausticBindingEmitters, scene.emitters());
   for (uint32_t i = 0; i < scene.textureCount(); ++i) {
     w.image(shader::kCausticBindingTextures, scene.texture(i),
             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, scene.sampler(), i);

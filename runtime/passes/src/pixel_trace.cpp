@@ -10,9 +10,10 @@ const char* const kGbufferInputs[] = {res::kPosition, res::kNormal, res::kAlbedo
 }  // namespace
 
 PixelTracePass::PixelTracePass(std::string name, std::string output, std::string raygen,
-                               bool observation)
+                               bool observation, std::string sampledOutput)
     : m_name(std::move(name)),
       m_output(std::move(output)),
+      m_sampledOutput(std::move(sampledOutput)),
       m_raygen(std::move(raygen)),
       m_observation(observation) {}
 
@@ -23,6 +24,10 @@ PassIo PixelTracePass::io() const {
     io.inputs.push_back({n, ResourceKind::Image, vk::state::kRayTracingRead, false});
   }
   io.outputs.push_back({m_output, ResourceKind::Image, vk::state::kRayTracingReadWrite, false});
+  if (!m_sampledOutput.empty()) {
+    io.outputs.push_back(
+        {m_sampledOutput, ResourceKind::Image, vk::state::kRayTracingReadWrite, false});
+  }
   return io;
 }
 
@@ -32,28 +37,35 @@ void PixelTracePass::setScene(scene::GpuScene& scene, FrameResources& resources,
   vk::Device& device = scene.device();
   m_image = makeFrameImage(device, settings.width, settings.height, m_output);
   resources.set(m_output, m_image);
+  if (!m_sampledOutput.empty()) {
+    m_sampledImage = makeFrameImage(device, settings.width, settings.height, m_sampledOutput);
+    resources.set(m_sampledOutput, m_sampledImage);
+  }
 
   m_sceneSet = SceneSet(device, scene, resources.buffer(res::kCamera));
   const VkShaderStageFlags rgen = VK_SHADER_STAGE_RAYGEN_BIT_KHR;
   const VkDescriptorType img = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-  m_setLayout =
-      vk::DescriptorSetLayout(device,
-                              {{kPassBindingPosition, img, 1, rgen, false, false, "position"},
-                               {kPassBindingNormal, img, 1, rgen, false, false, "normal"},
-                               {kPassBindingAlbedo, img, 1, rgen, false, false, "albedo"},
-                               {kPassBindingMaterial, img, 1, rgen, false, false, "material"},
-                               {kPassBindingOutput, img, 1, rgen, false, false, "output"}},
-                              m_name);
+  std::vector<vk::DescriptorBinding> bindings = {
+      {kPassBindingPosition, img, 1, rgen, false, false, "position"},
+      {kPassBindingNormal, img, 1, rgen, false, false, "normal"},
+      {kPassBindingAlbedo, img, 1, rgen, false, false, "albedo"},
+      {kPassBindingMaterial, img, 1, rgen, false, false, "material"},
+      {kPassBindingOutput, img, 1, rgen, false, false, "output"}};
+  if (!m_sampledOutput.empty())
+    bindings.push_back({kPassBindingSampled, img, 1, rgen, false, false, "sampled"});
+  m_setLayout = vk::DescriptorSetLayout(device, bindings, m_name);
   const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {{&m_setLayout, 1}};
   m_pool = vk::DescriptorPool(device, sets, m_name);
   m_set = m_pool.allocate(m_setLayout, 0, m_name);
   vk::DescriptorWriter w(m_setLayout);
-  const uint32_t bindings[] = {kPassBindingPosition, kPassBindingNormal, kPassBindingAlbedo,
-                               kPassBindingMaterial};
+  const uint32_t gbufferBindings[] = {kPassBindingPosition, kPassBindingNormal, kPassBindingAlbedo,
+                                      kPassBindingMaterial};
   for (int i = 0; i < 4; ++i) {
-    w.image(bindings[i], resources.image(kGbufferInputs[i]), VK_IMAGE_LAYOUT_GENERAL);
+    w.image(gbufferBindings[i], resources.image(kGbufferInputs[i]), VK_IMAGE_LAYOUT_GENERAL);
   }
   w.image(kPassBindingOutput, m_image, VK_IMAGE_LAYOUT_GENERAL);
+  if (!m_sampledOutput.empty())
+    w.image(kPassBindingSampled, m_sampledImage, VK_IMAGE_LAYOUT_GENERAL);
   w.update(device, m_set);
 
   const VkDescriptorSetLayout layouts[] = {m_sceneSet.layout().handle(), m_setLayout.handle()};
@@ -97,7 +109,8 @@ void PixelTracePass::execute(FrameContext& ctx) {
 }
 
 std::unique_ptr<Pass> makeShadingPass() {
-  return std::make_unique<PixelTracePass>("shading", res::kDirect, "shading", false);
+  return std::make_unique<PixelTracePass>("shading", res::kDirect, "shading", false,
+                                          res::kDirectSampled);
 }
 
 std::unique_ptr<Pass> makeObservationPass() {

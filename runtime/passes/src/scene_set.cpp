@@ -22,6 +22,10 @@ SceneSet::SceneSet(vk::Device& device, scene::GpuScene& scene, vk::Buffer& camer
        {kSceneBindingMaterials, storage, 1, all, false, false, "materials"},
        {kSceneBindingLights, storage, 1, all, false, false, "lights"},
        {kSceneBindingCamera, storage, 1, all, false, false, "camera"},
+       {kSceneBindingEmitters, storage, 1, all, false, false, "emitters"},
+       {kSceneBindingEnvironment, storage, 1, all, false, false, "environment"},
+       {kSceneBindingEnvironmentMap, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, all, false,
+        false, "environment map"},
        {kSceneBindingTextures, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, scene.textureCount(), all,
         true, false, "textures"}},
       "scene");
@@ -36,7 +40,11 @@ SceneSet::SceneSet(vk::Device& device, scene::GpuScene& scene, vk::Buffer& camer
       .buffer(kSceneBindingInstances, scene.instances())
       .buffer(kSceneBindingMaterials, scene.materials())
       .buffer(kSceneBindingLights, scene.lights())
-      .buffer(kSceneBindingCamera, camera);
+      .buffer(kSceneBindingCamera, camera)
+      .buffer(kSceneBindingEmitters, scene.emitters())
+      .buffer(kSceneBindingEnvironment, scene.environment())
+      .image(kSceneBindingEnvironmentMap, scene.environmentMap(),
+             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, scene.environmentSampler());
   for (uint32_t i = 0; i < scene.textureCount(); ++i) {
     w.image(kSceneBindingTextures, scene.texture(i), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
             scene.sampler(), i);

@@ -10,6 +10,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "caustics/formats/package_io.h"
+#include "caustics/image/image.h"
 #include "caustics/rt/blas.h"
 #include "caustics/rt/tlas.h"
 #include "caustics/vk/commands.h"
@@ -123,6 +124,13 @@ shader::GpuLight toGpuLight(const formats::LightRecord& l) {
     g.cosOuterCone = -1.0f;
   }
   g.culled = l.culled ? 1u : 0u;
+  // A directional source's angular radius: half its diameter.
+  g.cosSourceRadius = l.type == formats::LightType::Directional && l.angularDiameter > 0.0f
+                          ? std::cos(0.5f * l.angularDiameter)
+                          : 1.0f;
+  g.twoSided = l.twoSided ? 1u : 0u;
+  g.area = l.area;
+  g.radius = l.radius;
   return g;
 }
 
@@ -178,7 +186,7 @@ std::vector<shader::GpuInstance> toGpuInstances(const formats::Package& p) {
 struct GpuScene::Impl {
   explicit Impl(vk::Device& device) : tlas(device, "scene") {}
   rt::TlasBuilder tlas;
-  vk::Sampler sampler;
+  vk::Sampler sampler, environmentSampler;
 };
 
 GpuScene::GpuScene(vk::Device& device, formats::Package package,
@@ -260,9 +268,54 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
   for (const auto& v : p.vertices) {
     vertices.push_back({toVec3(v.position), v.uv[0], toVec3(v.normal), v.uv[1]});
   }
+  const EmitterTable emitterTable = buildEmitters(p);
   std::vector<shader::GpuLight> lights;
-  for (const auto& l : p.lights)
-    lights.push_back(toGpuLight(l));
+  for (size_t i = 0; i < p.lights.size(); ++i) {
+    shader::GpuLight g = toGpuLight(p.lights[i]);
+    g.firstEmitter = emitterTable.firstEmitter[i];
+    g.emitterCount = emitterTable.emitterCount[i];
+    lights.push_back(g);
+  }
+
+  // The environment (docs/runtime.md, "Environment"): the map, if any, relative to the glTF's
+  // folder (an absolute path stays as it is: render-time overrides give one).
+  const formats::EnvironmentRecord& env = p.environment;
+  std::vector<float> envBuffer;
+  {
+    shader::GpuEnvironment& h = m_environmentHeader;
+    std::vector<float> mapTexels = {0.0f, 0.0f, 0.0f, 1.0f};
+    uint32_t mapWidth = 1, mapHeight = 1;
+    EnvironmentTables tables;
+    if (!env.image.empty()) {
+      const std::filesystem::path path = gltfPath.parent_path() / env.image;
+      const image::RgbImage map = image::readRadianceImage(path);
+      tables = buildEnvironmentTables(map.width, map.height, map.rgb);
+      mapWidth = map.width;
+      mapHeight = map.height;
+      mapTexels.assign(size_t(mapWidth) * mapHeight * 4, 1.0f);
+      for (size_t i = 0; i < size_t(mapWidth) * mapHeight; ++i)
+        for (size_t c = 0; c < 3; ++c)
+          mapTexels[i * 4 + c] = map.rgb[i * 3 + c];
+      h.hasMap = 1u;
+      h.width = mapWidth;
+      h.height = mapHeight;
+    }
+    m_mapIntegral = tables.integral;
+    h.emitterCount = static_cast<uint32_t>(emitterTable.emitters.size());
+    h.emitterPower = emitterTable.totalPower;
+    envBuffer.resize(sizeof(shader::GpuEnvironment) / sizeof(float));
+    envBuffer.insert(envBuffer.end(), tables.tables.begin(), tables.tables.end());
+    vk::ImageDesc d;
+    d.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    d.width = mapWidth;
+    d.height = mapHeight;
+    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    d.name = env.image.empty() ? "environment (none)" : "environment '" + env.image + "'";
+    m_environmentMap = std::make_unique<vk::Image>(device, d);
+    batch.upload(*m_environmentMap, std::as_bytes(std::span(mapTexels)), vk::state::kShaderSampled);
+    setEnvironmentHeader(m_environmentHeader, env.color, env.intensity, env.ambient, m_mapIntegral);
+    std::memcpy(envBuffer.data(), &m_environmentHeader, sizeof(shader::GpuEnvironment));
+  }
   std::vector<shader::GpuLightView> views;
   for (const auto& v : p.lightViews)
     views.push_back(toGpuLightView(v));
@@ -277,6 +330,9 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
   makeBuffer(m_materials, device, batch, materials, 0, "materials");
   makeBuffer(m_lights, device, batch, lights, 0, "lights");
   makeBuffer(m_lightViews, device, batch, views, 0, "light views");
+  makeBuffer(m_emitters, device, batch, emitterTable.emitters, 0, "emitters");
+  makeBuffer(m_environment, device, batch, envBuffer, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+             "environment");
   batch.submitAndWait();
 
   // One BLAS per mesh, its geometries as BLAS geometries (geometry index = gl_GeometryIndexEXT).
@@ -326,7 +382,7 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
       [&](vk::CommandBuffer& cmd) {
         m_impl->tlas.cmdBuild(cmd);
         for (vk::Buffer* b : {&m_vertices, &m_indices, &m_geometries, &m_instances, &m_materials,
-                              &m_lights, &m_lightViews}) {
+                              &m_lights, &m_lightViews, &m_emitters, &m_environment}) {
           cmd.transition(*b, kSceneRead);
         }
         cmd.flushBarriers();
@@ -357,6 +413,36 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
   s.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
   if (device.caps().samplerAnisotropy) s.maxAnisotropy = 8.0f;
   m_impl->sampler = vk::Sampler(device, s);
+  vk::SamplerDesc es;
+  es.name = "environment";
+  es.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  es.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;  // u repeats (the seam), v clamps
+  m_impl->environmentSampler = vk::Sampler(device, es);
+}
+
+void setEnvironmentHeader(shader::GpuEnvironment& h, const formats::Vec3& color, float intensity,
+                          float ambient, float mapIntegral) {
+  h.radiance = glm::vec3(color[0], color[1], color[2]) * intensity;
+  h.ambient = ambient;
+  h.integral = mapIntegral;
+  // A black environment (or a black map) lights nothing: no environment rays at all.
+  const bool black = !(std::max(h.radiance.x, std::max(h.radiance.y, h.radiance.z)) > 0.0f) ||
+                     (h.hasMap != 0u && !(mapIntegral > 0.0f));
+  h.enabled = black ? 0u : 1u;
+}
+
+void GpuScene::setEnvironmentLevels(const formats::Vec3& color, float intensity, float ambient) {
+  setEnvironmentHeader(m_environmentHeader, color, intensity, ambient, m_mapIntegral);
+  m_package.environment.color = color;
+  m_package.environment.intensity = intensity;
+  m_package.environment.ambient = ambient;
+  vk::StagingBatch batch(*m_device);
+  batch.upload(m_environment, std::as_bytes(std::span(&m_environmentHeader, size_t(1))));
+  batch.submitAndWait();
+}
+
+VkSampler GpuScene::environmentSampler() const {
+  return m_impl->environmentSampler.handle();
 }
 
 GpuScene::~GpuScene() = default;

@@ -329,6 +329,8 @@ Sampler::Sampler(const Device& device, const SamplerDesc& desc) : m_device(&devi
   info.minFilter = desc.filter;
   info.mipmapMode = desc.mipmapMode;
   info.addressModeU = info.addressModeV = info.addressModeW = desc.addressMode;
+  if (desc.addressModeV != VK_SAMPLER_ADDRESS_MODE_MAX_ENUM)
+    info.addressModeV = info.addressModeW = desc.addressModeV;
   // Anisotropy is a quality hint, not a correctness requirement: without the feature it is off,
   // and it never exceeds the device limit.
   const bool anisotropy = desc.maxAnisotropy > 0.0f && device.caps().samplerAnisotropy;

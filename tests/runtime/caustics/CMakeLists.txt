@@ -33,3 +33,13 @@ add_dependencies(runtime_reference_test caustics_pass_shaders)
 target_compile_definitions(runtime_reference_test PRIVATE CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}")
 target_include_directories(runtime_reference_test PRIVATE ${CMAKE_SOURCE_DIR}/shaders
                            ${CMAKE_SOURCE_DIR}/tests/runtime)
+
+# Physically based light (docs/runtime.md, "Light"): the environment (constant, map, black),
+# area lights in shading and as caustic sources, directional sources with an angular size.
+caustics_add_test(runtime_light_test
+  SOURCES ../vk_test_env.cpp caustic_harness.cpp light_test.cpp
+  LIBS caustics_passes caustics_scene caustics_bake_core caustics_image nlohmann_json::nlohmann_json)
+add_dependencies(runtime_light_test caustics_pass_shaders)
+target_compile_definitions(runtime_light_test PRIVATE CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}")
+target_include_directories(runtime_light_test PRIVATE ${CMAKE_SOURCE_DIR}/shaders
+                           ${CMAKE_SOURCE_DIR}/tests/runtime)

@@ -1,5 +1,8 @@
 #include "caustic_harness.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -32,11 +35,57 @@ TestMesh makeQuad(glm::vec3 corner, glm::vec3 edgeU, glm::vec3 edgeV, glm::vec3 
   return m;
 }
 
+TestMesh makeSphere(glm::vec3 centre, float radius, uint32_t rings, uint32_t segments,
+                    uint32_t material) {
+  TestMesh m;
+  m.material = material;
+  for (uint32_t r = 0; r <= rings; ++r) {
+    const float theta = 3.14159265f * float(r) / float(rings);
+    for (uint32_t s = 0; s <= segments; ++s) {
+      const float phi = 2.0f * 3.14159265f * float(s) / float(segments);
+      const glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
+                        std::sin(theta) * std::sin(phi));
+      m.positions.push_back(centre + radius * n);
+      m.normals.push_back(n);
+    }
+  }
+  for (uint32_t r = 0; r < rings; ++r) {
+    for (uint32_t s = 0; s < segments; ++s) {
+      const uint32_t a = r * (segments + 1) + s, b = a + segments + 1;
+      // Counter-clockwise seen from outside (theta grows downward, phi toward +z).
+      if (r > 0) m.indices.insert(m.indices.end(), {a, a + 1, b});
+      if (r + 1 < rings) m.indices.insert(m.indices.end(), {a + 1, b + 1, b});
+    }
+  }
+  return m;
+}
+
+TestMesh makeDisc(glm::vec3 centre, float radius, glm::vec3 normal, uint32_t segments,
+                  uint32_t material) {
+  TestMesh m;
+  m.material = material;
+  const glm::vec3 n = glm::normalize(normal);
+  const glm::vec3 t = glm::normalize(std::abs(n.y) < 0.9f ? glm::cross(n, glm::vec3(0, 1, 0))
+                                                          : glm::cross(n, glm::vec3(1, 0, 0)));
+  const glm::vec3 b = glm::cross(n, t);  // (t, b, n) right-handed: t -> b is counter-clockwise
+  m.positions.push_back(centre);
+  m.normals.push_back(n);
+  for (uint32_t i = 0; i < segments; ++i) {
+    const float phi = 2.0f * 3.14159265f * float(i) / float(segments);
+    m.positions.push_back(centre + radius * (std::cos(phi) * t + std::sin(phi) * b));
+    m.normals.push_back(n);
+  }
+  for (uint32_t i = 0; i < segments; ++i)
+    m.indices.insert(m.indices.end(), {0u, 1u + i, 1u + (i + 1) % segments});
+  return m;
+}
+
 std::filesystem::path writeGltf(const std::filesystem::path& dir, const std::string& name,
                                 const std::vector<TestMesh>& meshes,
                                 const std::vector<TestMaterial>& materials,
                                 const std::vector<TestPointLight>& lights,
-                                const std::vector<TestDirectionalLight>& directional) {
+                                const std::vector<TestDirectionalLight>& directional,
+                                const nlohmann::json& sceneExtras) {
   using nlohmann::json;
   std::filesystem::create_directories(dir);
   std::vector<uint8_t> bin;
@@ -103,8 +152,9 @@ std::filesystem::path writeGltf(const std::filesystem::path& dir, const std::str
     sceneNodes.push_back(nodes.size());
     nodes.push_back({{"rotation", {q.x, q.y, q.z, q.w}},
                      {"extensions", {{"KHR_lights_punctual", {{"light", jlights.size()}}}}}});
-    jlights.push_back(
-        {{"type", "directional"}, {"color", {1.0, 1.0, 1.0}}, {"intensity", l.intensity}});
+    json jl = {{"type", "directional"}, {"color", {1.0, 1.0, 1.0}}, {"intensity", l.intensity}};
+    if (l.angularDiameter > 0.0f) jl["extras"] = {{"angularDiameter", l.angularDiameter}};
+    jlights.push_back(jl);
   }
   json jmaterials = json::array(), images = json::array(), textures = json::array();
   for (const TestMaterial& m : materials) {
@@ -116,7 +166,10 @@ std::filesystem::path writeGltf(const std::filesystem::path& dir, const std::str
       textures.push_back({{"source", images.size()}});
       images.push_back({{"uri", m.baseColorTexture}});
     }
-    jmaterials.push_back({{"pbrMetallicRoughness", pbr}});
+    json jm = {{"pbrMetallicRoughness", pbr}};
+    for (const auto& [k, v] : m.extra.items())
+      jm[k] = v;
+    jmaterials.push_back(jm);
   }
   json doc = {{"asset", {{"version", "2.0"}}},
               {"extensionsUsed", {"KHR_lights_punctual"}},
@@ -129,6 +182,13 @@ std::filesystem::path writeGltf(const std::filesystem::path& dir, const std::str
               {"buffers", {{{"uri", name + ".bin"}, {"byteLength", bin.size()}}}},
               {"bufferViews", views},
               {"accessors", accessors}};
+  if (!sceneExtras.is_null()) doc["scenes"][0]["extras"] = sceneExtras;
+  std::vector<std::string> used = {"KHR_lights_punctual"};
+  for (const auto& jm : jmaterials)
+    if (jm.contains("extensions"))
+      for (const auto& [k, v] : jm["extensions"].items())
+        if (std::find(used.begin(), used.end(), k) == used.end()) used.push_back(k);
+  doc["extensionsUsed"] = used;
   if (!images.empty()) {
     doc["images"] = images;
     doc["textures"] = textures;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <map>
@@ -28,6 +29,9 @@ struct TestMaterial {
   float metallic;
   float roughness;
   std::string baseColorTexture;  // image file in the glTF's folder (sRGB), empty: none
+  // Merged into the glTF material object: emissiveFactor, extensions (transmission, volume,
+  // ior, emissive_strength), doubleSided, ...
+  nlohmann::json extra = nlohmann::json::object();
 };
 struct TestMesh {
   std::vector<glm::vec3> positions;
@@ -43,17 +47,27 @@ struct TestPointLight {
 struct TestDirectionalLight {
   glm::vec3 direction{0.0f, -1.0f, 0.0f};  // where the light travels
   float intensity = 1.0f;                  // lux, taken as W/m^2
+  float angularDiameter = 0.0f;            // radians (extras.angularDiameter); 0: a delta
 };
 
 // An axis-aligned quad (4 vertices, 2 triangles, counter-clockwise seen from `normal`).
 TestMesh makeQuad(glm::vec3 corner, glm::vec3 edgeU, glm::vec3 edgeV, glm::vec3 normal,
                   uint32_t material);
+// A UV sphere (outward normals, counter-clockwise from outside): `rings` x `segments` quads.
+TestMesh makeSphere(glm::vec3 centre, float radius, uint32_t rings, uint32_t segments,
+                    uint32_t material);
+// A flat disc of `segments` triangles around `centre` in the plane normal to `normal` (its
+// front face: counter-clockwise seen from `normal`).
+TestMesh makeDisc(glm::vec3 centre, float radius, glm::vec3 normal, uint32_t segments,
+                  uint32_t material);
 // Writes `dir`/`name`.gltf + .bin (KHR_lights_punctual point lights, then directional ones).
+// `sceneExtras`: the scene's extras (e.g. {"caustics": {"environment": ...}}).
 std::filesystem::path writeGltf(const std::filesystem::path& dir, const std::string& name,
                                 const std::vector<TestMesh>& meshes,
                                 const std::vector<TestMaterial>& materials,
                                 const std::vector<TestPointLight>& lights,
-                                const std::vector<TestDirectionalLight>& directional = {});
+                                const std::vector<TestDirectionalLight>& directional = {},
+                                const nlohmann::json& sceneExtras = nullptr);
 formats::Package bake(const std::filesystem::path& gltf);
 
 shader::GpuCamera makeCamera(glm::vec3 position, glm::vec3 target, glm::vec3 up, float yfov,

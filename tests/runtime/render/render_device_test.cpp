@@ -99,14 +99,14 @@ class RenderTest : public VulkanTest {
   static inline fs::path s_dir, s_analyticGltf, s_analyticPkg, s_glassPkg;
 };
 
-// Direct radiance of the analytic floor at p: Lambert from the point light + ambient.
+// Direct radiance of the analytic floor at p: Lambert from the point light, rho I cos / (pi d^2)
+// (no ambient, no environment: the scene's light alone).
 float floorDirect(const glm::vec3& p) {
   const glm::vec3 d = kLightPos - p;
   const float dist = glm::length(d);
   return shader::lambertPointLight(glm::vec3(kFloorAlbedo), glm::vec3(kLightIntensity), d.y / dist,
                                    dist)
-             .x +
-         shader::kAmbient * kFloorAlbedo;
+      .x;
 }
 
 // Where the segment p -> light crosses the occluder's plane y = 1, relative to its rectangle:
@@ -201,15 +201,14 @@ TEST_F(RenderTest, GlassSphereShadowsTheFloorThroughTheTlas) {
       const glm::vec3 d = light - p;
       const float t = glm::clamp(glm::dot(centre - p, d) / glm::dot(d, d), 0.0f, 1.0f);
       const float miss = glm::length(p + t * d - centre);
-      const float ambient = shader::kAmbient * albedo;
       if (miss < 0.9f * radius) {
-        EXPECT_NEAR(f.direct[i], ambient, 1e-3f) << "shadowed floor pixel " << x << "," << y;
+        // No hidden light: a shadowed floor point gets nothing directly (its light is caustic).
+        EXPECT_EQ(f.direct[i], 0.0f) << "shadowed floor pixel " << x << "," << y;
         ++shadowed;
       } else if (miss > 1.1f * radius) {
         const float dist = glm::length(d);
         const float expected =
-            shader::lambertPointLight(glm::vec3(albedo), glm::vec3(intensity), d.y / dist, dist).x +
-            ambient;
+            shader::lambertPointLight(glm::vec3(albedo), glm::vec3(intensity), d.y / dist, dist).x;
         EXPECT_NEAR(f.direct[i], expected, 0.02f * expected) << "lit floor pixel " << x << "," << y;
         ++lit;
       }
@@ -219,14 +218,21 @@ TEST_F(RenderTest, GlassSphereShadowsTheFloorThroughTheTlas) {
   EXPECT_GT(lit, 200);
 }
 
-TEST_F(RenderTest, DirectLightOnTheFloorMatchesLambertAndShadowsAreAmbient) {
+TEST_F(RenderTest, DirectLightOnTheFloorMatchesLambertShadowsAndBackgroundAreBlack) {
   const glm::mat4 cam = analyticCamera();
   const Frame f = render(s_analyticGltf, s_analyticPkg, &cam, glm::radians(70.0f), 64, 64);
-  int lit = 0, shadowed = 0;
+  int lit = 0, shadowed = 0, background = 0;
   for (uint32_t y = 0; y < f.height; ++y) {
     for (uint32_t x = 0; x < f.width; ++x) {
       const size_t i = f.at(x, y);
-      if (f.position[i + 3] <= 0.0f || f.normal[i + 3] != 0.0f) continue;
+      if (f.position[i + 3] <= 0.0f) {
+        // The background: no environment in the scene, so exactly 0 (no constant sky).
+        for (int c = 0; c < 3; ++c)
+          EXPECT_EQ(f.direct[i + c], 0.0f) << "background pixel " << x << "," << y;
+        ++background;
+        continue;
+      }
+      if (f.normal[i + 3] != 0.0f) continue;
       const glm::vec3 p(f.position[i], f.position[i + 1], f.position[i + 2]);
       EXPECT_NEAR(p.y, 0.0f, 1e-4f);
       const int s = floorShadow(p);
@@ -237,15 +243,15 @@ TEST_F(RenderTest, DirectLightOnTheFloorMatchesLambertAndShadowsAreAmbient) {
         }
         ++lit;
       } else if (s > 0) {
-        EXPECT_NEAR(f.direct[i], shader::kAmbient * kFloorAlbedo, 1e-4f)
-            << "shadowed pixel " << x << "," << y;
+        EXPECT_EQ(f.direct[i], 0.0f) << "shadowed pixel " << x << "," << y;
         ++shadowed;
       }
     }
   }
   EXPECT_GT(lit, 500);
   EXPECT_GT(shadowed, 5);
-  // The floor point directly under the light: L = (rho / pi) I / d^2 (+ ambient).
+  EXPECT_GT(background, 0);
+  // The floor point directly under the light: L = (rho / pi) I / d^2.
   const glm::vec2 px = project(f.camera, {0.0f, 0.0f, 0.0f});
   const size_t i = f.at(uint32_t(px.x), uint32_t(px.y));
   const glm::vec3 p(f.position[i], f.position[i + 1], f.position[i + 2]);

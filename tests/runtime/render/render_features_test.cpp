@@ -245,8 +245,7 @@ TEST_F(RenderFeaturesTest, NormalMapTiltsTheGbufferNormalAndTheShading) {
       const float dist = glm::length(l);
       auto lambert = [&](glm::vec3 normal) {
         const float cosL = std::max(0.0f, glm::dot(normal, l / dist));
-        return shader::lambertPointLight(glm::vec3(albedo), glm::vec3(intensity), cosL, dist).x +
-               shader::kAmbient * albedo;
+        return shader::lambertPointLight(glm::vec3(albedo), glm::vec3(intensity), cosL, dist).x;
       };
       const float mapped = lambert(expected), flat = lambert({0, 1, 0});
       EXPECT_NEAR(f.direct[i], mapped, 0.01f * mapped + 1e-4f);
@@ -327,8 +326,7 @@ TEST_F(RenderFeaturesTest, CameraInsideGlassSeesTheOutsideThroughTheFresnelTrans
       const glm::vec3 l = light - q;
       const float dist = glm::length(l);
       const float wallL =
-          shader::lambertPointLight(glm::vec3(albedo), glm::vec3(intensity), l.z / dist, dist).x +
-          shader::kAmbient * albedo;
+          shader::lambertPointLight(glm::vec3(albedo), glm::vec3(intensity), l.z / dist, dist).x;
       const float obs = f.observation[i];
       if (obs == 0.0f) {
         ++reflected;

@@ -64,4 +64,16 @@ void writePngRgb8(const std::filesystem::path& path, uint32_t width, uint32_t he
 std::vector<uint8_t> readPng(const std::filesystem::path& path, uint32_t& width, uint32_t& height,
                              int& channels);
 
+// An equirectangular environment map (docs/runtime.md, "Environment"): linear RGB, row 0 at the
+// top (+y), 3 floats per texel.
+struct RgbImage {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  std::vector<float> rgb;
+};
+// Reads an .exr (its main R, G, B channels) or a Radiance .hdr (stb_image) into linear RGB.
+// Throws std::runtime_error naming the file: missing, unreadable, another extension, no RGB,
+// an empty image, or a negative or non-finite texel (the first one is named).
+RgbImage readRadianceImage(const std::filesystem::path& path);
+
 }  // namespace caustics::image

@@ -36,7 +36,9 @@ inline constexpr const char* kMaterial = "gbuffer.material";  // RGBA16F metal, 
 // RG32F: current pixel position minus the pixel position of the same world point in the previous
 // frame (pixels; 0 on the background).
 inline constexpr const char* kMotion = "gbuffer.motion";
-inline constexpr const char* kDirect = "direct";            // RGBA32F
+inline constexpr const char* kDirect = "direct";  // RGBA32F
+// RGBA32F: shading's Monte Carlo part (area lights, environment light, angular sources).
+inline constexpr const char* kDirectSampled = "direct_sampled";
 inline constexpr const char* kObservation = "observation";  // RGBA32F
 // Caustic accumulation buffers: per pixel RGB, float or fixed-point (shaders/shared/caustics.h).
 inline constexpr const char* kCausticsIllumination = "caustics_illumination";  // buffer

@@ -35,10 +35,12 @@ class GbufferPass : public Pass {
   vk::Pipeline m_pipeline;
 };
 
-// A ray-tracing pass with one raygen per G-buffer pixel writing one RGBA32F image.
+// A ray-tracing pass with one raygen per G-buffer pixel writing one RGBA32F image (and, where
+// `sampledOutput` names one, a second: shading's Monte Carlo part, kPassBindingSampled).
 class PixelTracePass : public Pass {
  public:
-  PixelTracePass(std::string name, std::string output, std::string raygen, bool observation);
+  PixelTracePass(std::string name, std::string output, std::string raygen, bool observation,
+                 std::string sampledOutput = {});
   std::string_view name() const override { return m_name; }
   PassIo io() const override;
   void setScene(scene::GpuScene& scene, FrameResources& resources,
@@ -47,9 +49,9 @@ class PixelTracePass : public Pass {
   std::map<std::string, double> stats() const override { return m_stats; }
 
  private:
-  std::string m_name, m_output, m_raygen;
+  std::string m_name, m_output, m_sampledOutput, m_raygen;
   bool m_observation;
-  vk::Image m_image;
+  vk::Image m_image, m_sampledImage;
   SceneSet m_sceneSet;
   vk::DescriptorSetLayout m_setLayout;
   vk::DescriptorPool m_pool;
@@ -60,7 +62,8 @@ class PixelTracePass : public Pass {
   std::map<std::string, double> m_stats;
 };
 
-// Direct light (Lambert + shadow rays + ambient) -> `direct`.
+// Direct light (Lambert + shadow rays): delta lights, emission, ambient -> `direct`; the Monte
+// Carlo lights (area, environment, angular sources) -> `direct_sampled`.
 std::unique_ptr<Pass> makeShadingPass();
 // Observation caustics through mirrors and glass -> `observation`.
 std::unique_ptr<Pass> makeObservationPass();

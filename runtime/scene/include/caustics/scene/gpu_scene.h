@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,43 @@ shader::GpuLightView toGpuLightView(const formats::LightViewRecord& v);
 std::vector<shader::GpuInstance> toGpuInstances(const formats::Package& p);
 std::vector<shader::GpuGeometry> toGpuGeometries(const formats::Package& p);
 
+// The area lights' triangles in world space (runtime/scene/src/lighting.cpp): emitters of light
+// l are emitters[firstEmitter[l], + emitterCount[l]); GpuEmitter::cdf runs over the scene's
+// emitted power (luminance), GpuEmitter::lightCdf over each light's area. Throws naming the light
+// whose emitter indices are out of range.
+struct EmitterTable {
+  std::vector<shader::GpuEmitter> emitters;
+  std::vector<uint32_t> firstEmitter, emitterCount;  // per light (0 for non-area lights)
+  float totalPower = 0.0f;                           // W, luminance
+};
+EmitterTable buildEmitters(const formats::Package& p);
+
+// The sampling tables of an equirectangular map (GpuEnvironment's layout: marginal CDF over rows,
+// then a CDF per row, of luminance * sin(theta)) and the integral of that function over [0,1]^2.
+struct EnvironmentTables {
+  std::vector<float> tables;
+  float integral = 0.0f;
+};
+EnvironmentTables buildEnvironmentTables(uint32_t width, uint32_t height,
+                                         const std::vector<float>& rgb);
+// Render-time overrides of the package's environment and ambient fill (caustics-render,
+// caustics-bench, the viewer: --environment, --environment-intensity, --ambient).
+struct LightOverrides {
+  // "none" (black), one number (grey radiance), "R,G,B", or the path of an .exr / .hdr
+  // equirectangular map (its colour is white; made absolute here, relative to the working folder).
+  std::optional<std::string> environment;
+  std::optional<float> environmentIntensity;
+  std::optional<float> ambient;  // the NON-physical fill (0: off)
+};
+// Applies `o` to `env`. Throws std::invalid_argument naming the option for a malformed or
+// out-of-range value, std::runtime_error naming a missing image file.
+void applyLightOverrides(formats::EnvironmentRecord& env, const LightOverrides& o);
+
+// The header's levels: radiance = color * intensity, the ambient fill, and `enabled` (0 for a
+// black environment or a black map: shading then traces no environment rays).
+void setEnvironmentHeader(shader::GpuEnvironment& h, const formats::Vec3& color, float intensity,
+                          float ambient, float mapIntegral);
+
 class GpuScene {
  public:
   // Uploads everything and builds the BLASes and the TLAS (waits for completion).
@@ -54,6 +92,16 @@ class GpuScene {
   vk::Buffer& materials() { return m_materials; }    // GpuMaterial[]
   vk::Buffer& lights() { return m_lights; }          // GpuLight[] (all lights, culled included)
   vk::Buffer& lightViews() { return m_lightViews; }  // GpuLightView[]
+  vk::Buffer& emitters() { return m_emitters; }      // GpuEmitter[] (area lights' triangles)
+  // GpuEnvironment + the map's sampling tables (shared/scene_types.h).
+  vk::Buffer& environment() { return m_environment; }
+  // The equirectangular map (RGBA32F; 1x1 black without one), linear filter, repeat in u.
+  const vk::Image& environmentMap() const { return *m_environmentMap; }
+  VkSampler environmentSampler() const;
+  const shader::GpuEnvironment& environmentHeader() const { return m_environmentHeader; }
+  // Changes the environment's colour, intensity and the ambient fill in place (the viewer's
+  // sliders); the image stays. Waits for the upload.
+  void setEnvironmentLevels(const formats::Vec3& color, float intensity, float ambient);
   const vk::AccelerationStructure& tlas() const;
   const vk::AccelerationStructure& blas(uint32_t mesh) const { return m_blases.at(mesh); }
 
@@ -77,6 +125,10 @@ class GpuScene {
   vk::Device* m_device;
   formats::Package m_package;
   vk::Buffer m_vertices, m_indices, m_geometries, m_instances, m_materials, m_lights, m_lightViews;
+  vk::Buffer m_emitters, m_environment;
+  std::unique_ptr<vk::Image> m_environmentMap;
+  shader::GpuEnvironment m_environmentHeader{};
+  float m_mapIntegral = 0.0f;
   std::vector<std::unique_ptr<vk::Image>> m_textures;
   std::vector<vk::AccelerationStructure> m_blases;
   glm::vec3 m_boundsMin{0.0f}, m_boundsMax{0.0f};

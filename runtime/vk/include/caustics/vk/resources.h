@@ -243,6 +243,9 @@ struct SamplerDesc {
   VkFilter filter = VK_FILTER_LINEAR;
   VkSamplerMipmapMode mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
   VkSamplerAddressMode addressMode = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  // v (and w) only, where it differs (an equirectangular map repeats in u, clamps in v);
+  // VK_SAMPLER_ADDRESS_MODE_MAX_ENUM: addressMode.
+  VkSamplerAddressMode addressModeV = VK_SAMPLER_ADDRESS_MODE_MAX_ENUM;
   float maxAnisotropy = 0.0f;  // 0: off
   std::string name;
 };

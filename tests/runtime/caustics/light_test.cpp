@@ -1,0 +1,347 @@
+// Physically based light (docs/runtime.md, "Light"): no hidden light, the environment (constant
+// and equirectangular, importance sampled), area lights (emissive triangles) in the shading pass
+// and as caustic sources, directional sources with an angular size. Analytic answers on small
+// scenes, through the full Renderer on a validated device.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <random>
+
+#include "caustic_harness.h"
+#include "caustics/image/image.h"
+#include "caustics/passes/renderer.h"
+#include "caustics/scene/gpu_scene.h"
+#include "shared/optics.h"
+#include "vk_test_env.h"
+
+namespace caustics::test {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+constexpr double kPiD = 3.14159265358979;
+constexpr float kRho = 0.5f;  // the floor's albedo
+
+std::filesystem::path tempDir(const std::string& name) {
+  const auto d = std::filesystem::path(CAUSTICS_BINARY_DIR) / "tests" / "light" / name;
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+TestMaterial diffuse(float rho) {
+  return TestMaterial(glm::vec4(rho, rho, rho, 1.0f), 0.0f, 1.0f);
+}
+
+// An emissive material: radiance = factor * strength (KHR_materials_emissive_strength), black
+// base colour so it reflects nothing.
+TestMaterial emitter(float radiance, bool doubleSided = false) {
+  TestMaterial m(glm::vec4(0.0f, 0.0f, 0.0f, 1.0f), 0.0f, 1.0f);
+  m.extra = {
+      {"emissiveFactor", {1.0, 1.0, 1.0}},
+      {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", radiance}}}}},
+      {"doubleSided", doubleSided}};
+  return m;
+}
+
+// Solid glass (IOR 1.5, KHR_materials_volume: it refracts in and out).
+TestMaterial glass() {
+  TestMaterial m(glm::vec4(1.0f), 0.0f, 0.0f);
+  m.extra = {{"extensions",
+              {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+               {"KHR_materials_volume", {{"thicknessFactor", 1.0}}},
+               {"KHR_materials_ior", {{"ior", 1.5}}}}}};
+  return m;
+}
+
+// Per-pixel layers averaged over frames.
+struct Layers {
+  uint32_t width = 0, height = 0;
+  std::vector<float> position, direct, sampled, observation, illumination;  // 4 / 3 floats
+  size_t at(uint32_t x, uint32_t y) const { return size_t(y) * width + x; }
+  glm::vec3 pos(size_t i) const {
+    return {position[4 * i], position[4 * i + 1], position[4 * i + 2]};
+  }
+  bool surface(size_t i) const { return position[4 * i + 3] > 0.0f; }
+};
+
+class LightTest : public VulkanTest {
+ protected:
+  // Renders `frames` frames (frame index 0..frames-1) of the package with `overrides` applied.
+  Layers render(const std::filesystem::path& gltf, formats::Package package,
+                const shader::GpuCamera& camera, uint32_t frames, bool caustics = false,
+                const scene::LightOverrides& overrides = {}) {
+    scene::applyLightOverrides(package.environment, overrides);
+    scene::GpuScene s(device(), std::move(package), gltf);
+    passes::FrameSettings settings;
+    settings.width = uint32_t(camera.resolution.x);
+    settings.height = uint32_t(camera.resolution.y);
+    settings.caustics = caustics;
+    settings.mixedCaustics = false;
+    passes::Renderer r(device(), s, settings);
+    Layers out;
+    out.width = settings.width;
+    out.height = settings.height;
+    const size_t n = size_t(out.width) * out.height;
+    out.direct.assign(n * 4, 0.0f);
+    out.sampled.assign(n * 4, 0.0f);
+    out.observation.assign(n * 4, 0.0f);
+    out.illumination.assign(n * 3, 0.0f);
+    auto add = [&](std::vector<float>& sum, const std::vector<float>& v) {
+      for (size_t i = 0; i < sum.size() && i < v.size(); ++i)
+        sum[i] += v[i] / float(frames);
+    };
+    for (uint32_t f = 0; f < frames; ++f) {
+      shader::GpuCamera c = camera;
+      c.frame = f;
+      r.renderFrame(c, f);
+      add(out.direct, r.readImage(passes::res::kDirect));
+      add(out.sampled, r.readImage(passes::res::kDirectSampled));
+      add(out.observation, r.readImage(passes::res::kObservation));
+      if (caustics) add(out.illumination, r.readCaustics(passes::res::kCausticsIllumination));
+    }
+    out.position = r.readImage(passes::res::kPosition);
+    return out;
+  }
+};
+
+shader::GpuCamera lookAt(glm::vec3 eye, glm::vec3 target, float yfovDeg, uint32_t w, uint32_t h) {
+  return passes::makeCamera(passes::lookAtCameraToWorld(eye, target), glm::radians(yfovDeg), w, h,
+                            0.01f, 100.0f);
+}
+
+// A floor y = 0 of albedo kRho (20 x 20 m).
+TestMesh floorMesh(uint32_t material) {
+  return makeQuad({-10, 0, -10}, {20, 0, 0}, {0, 0, 20}, {0, 1, 0}, material);
+}
+
+// ---- Environment ---------------------------------------------------------------------------
+
+// A white-ish unoccluded plane under a constant environment L reads rho L: every cosine-weighted
+// environment ray leaves the scene (visibility 1), so the estimate rho L V is exact per sample.
+// The background reads L, nothing else adds light.
+TEST_F(LightTest, UnoccludedPlaneUnderAConstantEnvironmentReadsRhoL) {
+  const auto dir = tempDir("constant_env");
+  const auto gltf = writeGltf(dir, "plane", {floorMesh(0)}, {diffuse(kRho)}, {});
+  scene::LightOverrides o;
+  o.environment = "0.25,0.5,1";
+  const Layers l =
+      render(gltf, bake(gltf), lookAt({0, 3, 6}, {0, 0, 0}, 60.0f, 48, 32), 1, false, o);
+  int plane = 0, background = 0;
+  const float rho = std::round(kRho * 255.0f) / 255.0f;  // the G-buffer's RGBA8 albedo
+  for (size_t i = 0; i < size_t(l.width) * l.height; ++i) {
+    const glm::vec3 expect = l.surface(i) ? rho * glm::vec3(0.25f, 0.5f, 1.0f) : glm::vec3(0.0f);
+    for (int c = 0; c < 3; ++c) {
+      if (l.surface(i)) {
+        ASSERT_NEAR(l.sampled[4 * i + c], expect[c], 1e-5f) << "pixel " << i;
+        ASSERT_EQ(l.direct[4 * i + c], 0.0f) << "pixel " << i;  // no ambient, no lights
+      } else {
+        ASSERT_NEAR(l.direct[4 * i + c], (c == 0 ? 0.25f : c == 1 ? 0.5f : 1.0f), 1e-6f);
+        ASSERT_EQ(l.sampled[4 * i + c], 0.0f);
+      }
+    }
+    (l.surface(i) ? plane : background)++;
+  }
+  EXPECT_GT(plane, 300);
+  EXPECT_GT(background, 100);
+}
+
+// An equirectangular map (64 x 32): sky 1 above the horizon with a 4 x 2-texel sun patch of 400
+// at theta ~ 30 degrees, and 50 below theta = 135 degrees (light the plane cannot see: the map
+// sampling draws most of its directions there and they must be rejected, not counted). The
+// plane's outgoing radiance is (rho / pi) * sum over the upper-hemisphere texels of L_t * (the
+// texel's cosine-weighted solid angle), integrated here finely; the MIS estimate (cosine + map
+// samples, balance heuristic) converges to it.
+TEST_F(LightTest, EnvironmentMapImportanceSamplingConvergesToTheIrradianceIntegral) {
+  const auto dir = tempDir("env_map");
+  constexpr uint32_t W = 64, H = 32;
+  image::Image map;
+  map.width = W;
+  map.height = H;
+  image::Layer rgb = image::makeLayer("", {"R", "G", "B"}, W, H);
+  auto texel = [&](uint32_t x, uint32_t y) {
+    if (y >= 24) return 50.0f;                                // theta > 135 degrees
+    if (y >= 5 && y < 7 && x >= 20 && x < 24) return 400.0f;  // the sun patch
+    return 1.0f;
+  };
+  for (uint32_t y = 0; y < H; ++y)
+    for (uint32_t x = 0; x < W; ++x)
+      for (int c = 0; c < 3; ++c)
+        rgb.pixels[(size_t(y) * W + x) * 3 + size_t(c)] = texel(x, y);
+  map.layers.push_back(rgb);
+  image::writeExr(dir / "sky.exr", map);
+  // The expected radiance: (rho / pi) * integral of L cos(theta) dOmega over the upper
+  // hemisphere, texel values nearest (the GPU's bilinear lookup moves a little energy between
+  // neighbours: within the tolerance).
+  double irradiance = 0.0;
+  const int sub = 16;
+  for (uint32_t y = 0; y < H / 2; ++y) {
+    for (uint32_t x = 0; x < W; ++x) {
+      for (int j = 0; j < sub; ++j) {
+        const double theta = kPiD * (y + (j + 0.5) / sub) / H;
+        // dOmega = 2 pi^2 sin(theta) du dv
+        irradiance += double(texel(x, y)) * std::cos(theta) * 2.0 * kPiD * kPiD * std::sin(theta) /
+                      (double(W) * H * sub);
+      }
+    }
+  }
+  const double expected = double(kRho) / kPiD * irradiance;
+  const auto gltf = writeGltf(dir, "plane", {floorMesh(0)}, {diffuse(kRho)}, {});
+  scene::LightOverrides o;
+  o.environment = (dir / "sky.exr").string();
+  const Layers l =
+      render(gltf, bake(gltf), lookAt({0, 3, 5}, {0, 0, 0}, 50.0f, 32, 24), 48, false, o);
+  double sum = 0.0;
+  int n = 0;
+  for (size_t i = 0; i < size_t(l.width) * l.height; ++i) {
+    if (!l.surface(i)) continue;
+    sum += double(l.sampled[4 * i]);
+    ++n;
+  }
+  ASSERT_GT(n, 200);
+  const double mean = sum / n;
+  std::cout << "[ env map ] plane radiance " << mean << ", expected " << expected << "\n";
+  EXPECT_NEAR(mean, expected, 0.02 * expected);
+}
+
+// A black environment map lights nothing and is seen as black: the same image as no
+// environment at all, bit for bit (the shading pass traces no environment ray for it).
+TEST_F(LightTest, BlackEnvironmentMapRendersLikeNoEnvironment) {
+  const auto dir = tempDir("black_env");
+  image::Image map;
+  map.width = 8;
+  map.height = 4;
+  map.layers.push_back(image::makeLayer("", {"R", "G", "B"}, 8, 4));
+  image::writeExr(dir / "black.exr", map);
+  const auto gltf = writeGltf(
+      dir, "lit", {floorMesh(0), makeQuad({-1, 1, -1}, {2, 0, 0}, {0, 0, 2}, {0, 1, 0}, 0)},
+      {diffuse(kRho)}, {{{0, 3, 0}, 5.0f}});
+  const formats::Package p = bake(gltf);
+  const shader::GpuCamera cam = lookAt({0, 4, 5}, {0, 0, 0}, 60.0f, 32, 24);
+  scene::LightOverrides black;
+  black.environment = (dir / "black.exr").string();
+  const Layers a = render(gltf, p, cam, 2);
+  const Layers b = render(gltf, p, cam, 2, false, black);
+  EXPECT_EQ(a.direct, b.direct);
+  EXPECT_EQ(a.sampled, b.sampled);
+  EXPECT_EQ(a.observation, b.observation);
+  for (size_t i = 0; i < b.sampled.size(); ++i) {
+    if (i % 4 == 3) continue;  // alpha
+    ASSERT_EQ(b.sampled[i], 0.0f);
+  }
+}
+
+// ---- Area lights ---------------------------------------------------------------------------
+
+// The floor's radiance under a downward-facing emissive disc (radius r at height h, radiance
+// L) against a point light at the disc's centre with the disc's on-axis radiant intensity
+// I = L A: a Lambertian emitter's intensity falls as cos(theta_y) = h / d off its axis, so the
+// point light's radiance times h / d is what the disc must give; at h = 20 r they agree within
+// 1 % (the exact on-axis ratio is h^2 / (h^2 + r^2) = 0.9975).
+TEST_F(LightTest, SmallEmissiveDiscApproachesThePointLightOfItsIntensity) {
+  const auto dir = tempDir("small_disc");
+  const float r = 0.05f, h = 20.0f * r, L = 400.0f;
+  const uint32_t segments = 32;
+  const float area = 0.5f * segments * r * r * std::sin(2.0f * kPi / segments);  // the polygon
+  const auto discGltf =
+      writeGltf(dir, "disc", {floorMesh(0), makeDisc({0, h, 0}, r, {0, -1, 0}, segments, 1)},
+                {diffuse(kRho), emitter(L)}, {});
+  const auto pointGltf =
+      writeGltf(dir, "point", {floorMesh(0)}, {diffuse(kRho)}, {{{0, h, 0}, L * area}});
+  const formats::Package disc = bake(discGltf);
+  ASSERT_EQ(std::count_if(
+                disc.lights.begin(), disc.lights.end(),
+                [](const formats::LightRecord& l) { return l.type == formats::LightType::Area; }),
+            1);
+  const shader::GpuCamera cam = lookAt({0.0f, 0.6f, 0.9f}, {0, 0, 0}, 40.0f, 48, 32);
+  const Layers a = render(discGltf, disc, cam, 8);
+  const Layers b = render(pointGltf, bake(pointGltf), cam, 1);
+  double sa = 0.0, sb = 0.0;
+  int n = 0;
+  for (size_t i = 0; i < size_t(a.width) * a.height; ++i) {
+    if (!a.surface(i) || glm::length(a.pos(i)) > 0.25f || a.pos(i).y > 1e-3f) continue;
+    EXPECT_EQ(a.direct[4 * i], 0.0f) << "an area light's light is sampled, not in direct";
+    sa += double(a.sampled[4 * i]);
+    sb += double(b.direct[4 * i]) * double(h / glm::length(glm::vec3(0, h, 0) - a.pos(i)));
+    ++n;
+  }
+  ASSERT_GT(n, 40);
+  std::cout << "[ small disc ] disc " << sa / n << ", point light " << sb / n << "\n";
+  EXPECT_NEAR(sa / sb, 1.0, 0.01);
+}
+
+// A large disc (r = 1 at h = 0.5): at distance s from its axis the irradiance is
+// E = pi L / 2 * (1 - (h^2 + s^2 - r^2) / sqrt((h^2 + s^2 + r^2)^2 - 4 r^2 s^2)) (the view
+// factor of a parallel disc; on the axis pi L r^2 / (r^2 + h^2)), so the floor reads
+// (rho / pi) E.
+TEST_F(LightTest, LargeEmissiveDiscGivesTheAnalyticOnAxisIrradiance) {
+  const auto dir = tempDir("large_disc");
+  const float r = 1.0f, h = 0.5f, L = 2.0f;
+  const uint32_t segments = 96;
+  const auto gltf =
+      writeGltf(dir, "disc", {floorMesh(0), makeDisc({0, h, 0}, r, {0, -1, 0}, segments, 1)},
+                {diffuse(kRho), emitter(L)}, {});
+  // The camera looks under the disc from the side, low.
+  const Layers l =
+      render(gltf, bake(gltf), lookAt({0.0f, 0.35f, 1.3f}, {0, 0, 0}, 30.0f, 64, 48), 64);
+  const float rho = std::round(kRho * 255.0f) / 255.0f;  // the G-buffer's RGBA8 albedo
+  double sum = 0.0, expected = 0.0;
+  int n = 0;
+  for (size_t i = 0; i < size_t(l.width) * l.height; ++i) {
+    const glm::vec3 p = l.pos(i);
+    const float s2 = p.x * p.x + p.z * p.z;
+    if (!l.surface(i) || p.y > 1e-3f || s2 > 0.3f * 0.3f) continue;
+    sum += double(l.sampled[4 * i]);
+    const double a = double(h * h + s2 + r * r);
+    const double e =
+        0.5 * (1.0 - double(h * h + s2 - r * r) / std::sqrt(a * a - 4.0 * double(r * r * s2)));
+    expected += double(rho * L) * e;  // (rho / pi) * pi L * view factor
+    ++n;
+  }
+  ASSERT_GT(n, 20);
+  std::cout << "[ large disc ] floor " << sum / n << ", analytic " << expected / n << " (" << n
+            << " px)\n";
+  // The polygon's 96 sides cut 0.07 % of the disc's area.
+  EXPECT_NEAR(sum / expected, 1.0, 0.02);
+}
+
+// An emissive disc above a glass sphere casts the sphere's caustic, with the flux of a point
+// light of the disc's intensity at its centre (the disc is small: its caustic is that of the
+// point light, a little softer).
+TEST_F(LightTest, AnEmissiveDiscCastsTheCausticOfItsPointLight) {
+  const auto dir = tempDir("disc_caustic");
+  const float r = 0.03f, L = 2000.0f;
+  const uint32_t segments = 24;
+  const float area = 0.5f * segments * r * r * std::sin(2.0f * kPi / segments);
+  const glm::vec3 centre(0, 0.8f, 0), lightPos(0, 3.0f, 0);
+  const TestMesh sphere = makeSphere(centre, 0.5f, 24, 48, 1);
+  const auto discGltf =
+      writeGltf(dir, "disc", {floorMesh(0), sphere, makeDisc(lightPos, r, {0, -1, 0}, segments, 2)},
+                {diffuse(kRho), glass(), emitter(L)}, {});
+  const auto pointGltf = writeGltf(dir, "point", {floorMesh(0), sphere}, {diffuse(kRho), glass()},
+                                   {{lightPos, L * area}});
+  const formats::Package disc = bake(discGltf);
+  bool kept = false;
+  for (const auto& l : disc.lights)
+    kept |= l.type == formats::LightType::Area && !l.culled;
+  ASSERT_TRUE(kept) << "the emitter sees the sphere: it must be kept";
+  const shader::GpuCamera cam = lookAt({0.0f, 1.2f, 2.6f}, {0, 0, 0}, 45.0f, 64, 48);
+  const Layers a = render(discGltf, disc, cam, 8, true);
+  const Layers b = render(pointGltf, bake(pointGltf), cam, 8, true);
+  double fa = 0.0, fb = 0.0, peakA = 0.0, peakB = 0.0;
+  for (size_t i = 0; i < size_t(a.width) * a.height; ++i) {
+    fa += double(a.illumination[3 * i]);
+    fb += double(b.illumination[3 * i]);
+    peakA = std::max(peakA, double(a.illumination[3 * i]));
+    peakB = std::max(peakB, double(b.illumination[3 * i]));
+  }
+  std::cout << "[ disc caustic ] flux " << fa << " vs point " << fb << ", peak " << peakA << " vs "
+            << peakB << "\n";
+  ASSERT_GT(fb, 0.0);
+  EXPECT_NEAR(fa / fb, 1.0, 0.05);
+  EXPECT_GT(peakA, 0.3 * peakB);  // still a focus
+}
+
+}  // namespace
+}  // namespace caustics::test
