@@ -6,6 +6,7 @@ find_package(OpenMesh REQUIRED CONFIG)
 add_library(caustics_bake_mesh
   src/classify.cpp
   src/corner_normals.cpp
+  src/emitters.cpp
   src/mesh_cleanup.cpp
   src/morton.cpp)
 target_include_directories(caustics_bake_mesh PUBLIC include PRIVATE src)

@@ -1,5 +1,5 @@
 caustics_add_test(caustics_bake_mesh_test
-  SOURCES mesh_cleanup_test.cpp morton_test.cpp classify_test.cpp
+  SOURCES mesh_cleanup_test.cpp morton_test.cpp classify_test.cpp emitters_test.cpp
   LIBS caustics_bake_mesh)
 
 # Not a test: times cleanup and Morton sorting on generated meshes up to 1M triangles.
