@@ -45,3 +45,15 @@ if(TARGET caustics_bake_core)
     target_compile_definitions(render_path_test PRIVATE CAUSTICS_HAVE_METRICS)
   endif()
 endif()
+
+if(TARGET caustics_bake_core)
+  # The whole image against Blender Cycles / pbrt-v4 (../shared/references; skipped without it).
+  caustics_add_test(shared_reference_test
+    SOURCES ${CMAKE_SOURCE_DIR}/tests/runtime/vk_test_env.cpp shared_reference_test.cpp
+            render_test_scenes.cpp
+    LIBS caustics_passes caustics_scene caustics_image caustics_bake_core)
+  target_include_directories(shared_reference_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/runtime)
+  target_compile_definitions(shared_reference_test PRIVATE
+    CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}" CAUSTICS_RENDER_EXE="$<TARGET_FILE:caustics-render>")
+  add_dependencies(shared_reference_test caustics-render caustics_pass_shaders)
+endif()
