@@ -14,4 +14,4 @@ target_include_directories(caustics_bake_visibility
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(caustics_bake_visibility
   PUBLIC caustics_bake_scene
-  PRIVATE embree Threads::Threads caustics_warnings)
+  PRIVATE caustics_bake_mesh embree Threads::Threads caustics_warnings)

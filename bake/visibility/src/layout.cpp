@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "caustics/bake/emitters.h"
 #include "caustics/bake/error.h"
 #include "layout_math.h"
 #include "parallel.h"
@@ -122,9 +123,12 @@ struct Scratch {
 
 // A perspective view from the light along `axis`, fitted to the points (light-relative): the
 // minimal-area rectangle of their tangent-plane projections (x/-z, y/-z), which fixes the roll,
-// and near/far from their depths. nullopt when every point sits at the light.
+// and near/far from their depths. nullopt when every point sits at the light. nearAtApex: the
+// points bound a volume around the light (an area light inside its targets' grown bounds), so
+// the near plane goes as close as it can.
 std::optional<ViewDraft> fitPerspective(const glm::dvec3& lightPosition, const glm::dvec3& axis,
-                                        const std::vector<glm::dvec3>& points, Scratch& scratch) {
+                                        const std::vector<glm::dvec3>& points, bool nearAtApex,
+                                        Scratch& scratch) {
   const Frame unrolled = detail::frameLookingAlong(axis);
   double maxDepth = 0.0;
   for (const glm::dvec3& q : points)
@@ -147,7 +151,8 @@ std::optional<ViewDraft> fitPerspective(const glm::dvec3& lightPosition, const g
   widen(rect.y0, rect.y1, kMinTangentWidth);
   const Frame frame = detail::rollFrame(unrolled, rect.angle);
   const double far = kFarScale * maxDepth;
-  const double near = std::max(kNearScale * minDepth, kMinNearFraction * far);
+  const double near =
+      nearAtApex ? kMinNearFraction * far : std::max(kNearScale * minDepth, kMinNearFraction * far);
   ViewDraft v;
   v.projection = formats::Projection::Perspective;
   v.view = detail::viewMatrix(lightPosition, frame);
@@ -158,9 +163,12 @@ std::optional<ViewDraft> fitPerspective(const glm::dvec3& lightPosition, const g
 
 // An orthographic box looking along the light's direction, fitted to world-space points: the
 // minimal-area rectangle of their projections across the direction (which fixes the roll), the
-// depth range along it with a margin, the eye behind the geometry.
-ViewDraft fitOrthographic(const glm::dvec3& direction, const std::vector<glm::dvec3>& points,
-                          Scratch& scratch) {
+// depth range along it with a margin, the eye behind the geometry. A source of angular radius
+// `halfAngle` (the sun's disc) sends rays up to halfAngle off the axis: one that reaches a point
+// at distance z behind the eye plane starts up to z tan(halfAngle) beside it there, so the
+// rectangle grows by that much for the deepest point on every side.
+ViewDraft fitOrthographic(const glm::dvec3& direction, double halfAngle,
+                          const std::vector<glm::dvec3>& points, Scratch& scratch) {
   glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
   for (const glm::dvec3& p : points)
     lo = glm::min(lo, p), hi = glm::max(hi, p);
@@ -187,7 +195,8 @@ ViewDraft fitOrthographic(const glm::dvec3& direction, const std::vector<glm::dv
   const double margin = 0.05 * (d1 - d0) + 1e-3 * scale;
   const Frame frame = detail::rollFrame(unrolled, rect.angle);
   const double cx = 0.5 * (rect.x0 + rect.x1), cy = 0.5 * (rect.y0 + rect.y1);
-  const double hw = 0.5 * (rect.x1 - rect.x0), hh = 0.5 * (rect.y1 - rect.y0);
+  const double cone = std::tan(halfAngle) * ((d1 - d0) + margin);
+  const double hw = 0.5 * (rect.x1 - rect.x0) + cone, hh = 0.5 * (rect.y1 - rect.y0) + cone;
   const glm::dvec3 eye = centre + cx * frame.right + cy * frame.up + (d0 - margin) * frame.forward;
   ViewDraft v;
   v.projection = formats::Projection::Orthographic;
@@ -210,7 +219,7 @@ double sampleWeightSum(const LightVisibility& lv) {
 std::vector<ViewDraft> fitRegions(const LightModel& light, const LightVisibility& lv,
                                   const std::vector<SpecularMesh>& meshes,
                                   const detail::DirectionRegions& regions,
-                                  const std::vector<bool>& active, bool axisIsSpot,
+                                  const std::vector<bool>& active, bool axisIsSpot, bool nearAtApex,
                                   Scratch& scratch) {
   const size_t regionCount = regions.size();
   if (scratch.regionPoints.size() < regionCount) scratch.regionPoints.resize(regionCount);
@@ -285,7 +294,8 @@ std::vector<ViewDraft> fitRegions(const LightModel& light, const LightVisibility
       // cone is never wider; guard anyway, every point must be in front of the view.
       axis = cone.halfAngle < 89.0 * kDegree ? cone.axis : centre;
     }
-    std::optional<ViewDraft> view = fitPerspective(light.position, axis, points, scratch);
+    std::optional<ViewDraft> view =
+        fitPerspective(light.position, axis, points, nearAtApex, scratch);
     if (!view) continue;
     view->instances = scratch.regionInstances[r];
     regionView[r] = static_cast<int>(views.size());
@@ -308,7 +318,7 @@ std::vector<ViewDraft> fitRegions(const LightModel& light, const LightVisibility
 
 std::vector<ViewDraft> fitLight(const LightModel& light, const LightVisibility& lv,
                                 const std::vector<SpecularMesh>& meshes,
-                                const LayoutOptions& options, Scratch& scratch) {
+                                const LayoutOptions& options, bool nearAtApex, Scratch& scratch) {
   std::vector<ViewDraft> views;
   size_t vertexCount = 0;
   for (uint32_t k : lv.visibleInstances)
@@ -320,7 +330,7 @@ std::vector<ViewDraft> fitLight(const LightModel& light, const LightVisibility& 
     for (uint32_t k : lv.visibleInstances) {
       points.insert(points.end(), meshes[k].positions.begin(), meshes[k].positions.end());
     }
-    views.push_back(fitOrthographic(light.direction, points, scratch));
+    views.push_back(fitOrthographic(light.direction, light.halfAngle, points, scratch));
     views.back().instances = lv.visibleInstances;
     views.back().flux = sampleWeightSum(lv);
   } else {
@@ -347,7 +357,8 @@ std::vector<ViewDraft> fitLight(const LightModel& light, const LightVisibility& 
     if (insideSpot && cone.halfAngle <= maxHalf) {
       // One view around the geometry's own cone: every point is within maxHalf (< 90 degrees)
       // of the axis, so in front of the light.
-      std::optional<ViewDraft> view = fitPerspective(light.position, cone.axis, points, scratch);
+      std::optional<ViewDraft> view =
+          fitPerspective(light.position, cone.axis, points, nearAtApex, scratch);
       if (view) {
         view->instances = lv.visibleInstances;
         view->flux = sampleWeightSum(lv);
@@ -362,8 +373,8 @@ std::vector<ViewDraft> fitLight(const LightModel& light, const LightVisibility& 
       p.u = f.right, p.v = f.up, p.w = f.forward;
       p.u0 = p.v0 = -std::tan(outer);
       p.u1 = p.v1 = std::tan(outer);
-      views =
-          fitRegions(light, lv, meshes, detail::DirectionRegions::single(p), {true}, true, scratch);
+      views = fitRegions(light, lv, meshes, detail::DirectionRegions::single(p), {true}, true,
+                         nearAtApex, scratch);
     } else {
       // Too wide for one view: cube-face tiles of directions, n x n per face so that each tile
       // spans at most maxHalf around its centre (the central tile's corner is atan(sqrt(2)/n)
@@ -384,12 +395,51 @@ std::vector<ViewDraft> fitLight(const LightModel& light, const LightVisibility& 
           active[r] = toCentre - p.angularRadius() <= outer + 1e-9;
         }
       }
-      views = fitRegions(light, lv, meshes, regions, active, false, scratch);
+      views = fitRegions(light, lv, meshes, regions, active, false, nearAtApex, scratch);
     }
   }
   for (ViewDraft& v : views)
     v.flux *= light.power;
   return views;
+}
+
+// What an area light's views must cover, as stand-in specular meshes (indexed like
+// visibility.specularInstances, only the visible ones filled). The runtime starts each ray of an
+// area view at a point p of the emitter, within `radius` of the centroid c, in the texel's
+// direction; a ray from p toward a target point t has the direction t - p = (t - (p - c)) - c,
+// from c toward a point of t's ball of radius `radius`. So the views, fitted from c like a point
+// light's, cover each visible instance's bounds enlarged by the radius (its Minkowski sum with the
+// ball lies in the box grown by the radius), as the box's 12 triangles. A flat one-sided emitter
+// sends nothing behind its plane: the boxes are clipped to the half-space dot(q - c, n) >= 0
+// (directions at or behind the plane carry cos <= 0).
+std::vector<SpecularMesh> areaLightTargets(const LightModel& light, bool frontOnly,
+                                           const VisibilityResult& vis, const LightVisibility& lv) {
+  static constexpr int kBoxTriangles[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6},
+                                               {0, 1, 5}, {0, 5, 4}, {2, 6, 7}, {2, 7, 3},
+                                               {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  std::vector<SpecularMesh> targets(vis.specularInstances.size());
+  std::vector<glm::dvec3> polygon, scratch;
+  for (uint32_t k : lv.visibleInstances) {
+    const SpecularInstance& si = vis.specularInstances[k];
+    const glm::dvec3 lo = glm::dvec3(si.boundsMin) - light.radius;
+    const glm::dvec3 hi = glm::dvec3(si.boundsMax) + light.radius;
+    glm::dvec3 corners[8];
+    for (int c = 0; c < 8; ++c)
+      corners[c] = glm::dvec3(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z);
+    SpecularMesh& mesh = targets[k];
+    for (const auto& tri : kBoxTriangles) {
+      polygon.assign({corners[tri[0]] - light.position, corners[tri[1]] - light.position,
+                      corners[tri[2]] - light.position});
+      if (frontOnly) detail::clipToHalfSpace(polygon, light.direction, scratch);
+      // A fan: the clipped triangle is convex.
+      const uint32_t first = static_cast<uint32_t>(mesh.positions.size());
+      for (const glm::dvec3& q : polygon)
+        mesh.positions.push_back(q + light.position);
+      for (uint32_t v = 2; v < polygon.size(); ++v)
+        mesh.indices.insert(mesh.indices.end(), {first, first + v - 1, first + v});
+    }
+  }
+  return targets;
 }
 
 formats::Mat4 toMat4(const glm::dmat4& m) {
@@ -423,6 +473,7 @@ LayoutResult fitLayouts(const Scene& scene, const VisibilityResult& visibility,
   for (const LightVisibility& lv : visibility.lights) {
     if (lv.cull != formats::CullReason::None) continue;
     kept.push_back(lv.light);
+    if (scene.lights[lv.light].type == formats::LightType::Area) continue;  // fitted to bounds
     for (uint32_t k : lv.visibleInstances)
       needed[k] = true;
   }
@@ -436,8 +487,27 @@ LayoutResult fitLayouts(const Scene& scene, const VisibilityResult& visibility,
   std::vector<Scratch> scratch(std::max<size_t>(1, std::min<size_t>(threads, kept.size())));
   detail::parallelForChunks(threads, kept.size(), [&](size_t i, uint32_t worker) {
     const uint32_t l = kept[i];
-    perLight[i] = fitLight(detail::makeLightModel(scene.lights[l]), visibility.lights[l], meshes,
-                           options, scratch[worker]);
+    const Light& light = scene.lights[l];
+    const LightModel model = detail::makeLightModel(light);
+    if (light.type == formats::LightType::Area) {
+      const bool frontOnly =
+          !light.twoSided && emitterShape(scene, light.emitterInstance, light.emitterGeometry).flat;
+      const std::vector<SpecularMesh> targets =
+          areaLightTargets(model, frontOnly, visibility, visibility.lights[l]);
+      // Inside a grown box, targets can be arbitrarily close to the emitter.
+      bool inside = false;
+      for (uint32_t k : visibility.lights[l].visibleInstances) {
+        const SpecularInstance& si = visibility.specularInstances[k];
+        inside =
+            inside ||
+            (glm::all(glm::greaterThan(model.position, glm::dvec3(si.boundsMin) - model.radius)) &&
+             glm::all(glm::lessThan(model.position, glm::dvec3(si.boundsMax) + model.radius)));
+      }
+      perLight[i] =
+          fitLight(model, visibility.lights[l], targets, options, inside, scratch[worker]);
+    } else {
+      perLight[i] = fitLight(model, visibility.lights[l], meshes, options, false, scratch[worker]);
+    }
   });
 
   LayoutResult result;

@@ -249,23 +249,27 @@ double Pyramid::angularRadius() const {
   return std::acos(std::clamp(minDot, -1.0, 1.0));
 }
 
+void clipToHalfSpace(std::vector<glm::dvec3>& polygon, const glm::dvec3& plane,
+                     std::vector<glm::dvec3>& scratch) {
+  if (polygon.empty()) return;
+  scratch.clear();
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const glm::dvec3& a = polygon[i];
+    const glm::dvec3& b = polygon[(i + 1) % polygon.size()];
+    const double da = glm::dot(a, plane), db = glm::dot(b, plane);
+    if (da >= 0.0) scratch.push_back(a);
+    if ((da >= 0.0) != (db >= 0.0)) scratch.push_back(a + (da / (da - db)) * (b - a));
+  }
+  polygon.swap(scratch);
+}
+
 void clipToPyramid(std::vector<glm::dvec3>& polygon, const Pyramid& p,
                    std::vector<glm::dvec3>& scratch) {
   // Inside is dot(q, plane) >= 0 for the 4 side planes through the apex.
   const glm::dvec3 planes[4] = {p.u - p.u0 * p.w, p.u1 * p.w - p.u, p.v - p.v0 * p.w,
                                 p.v1 * p.w - p.v};
-  for (const glm::dvec3& plane : planes) {
-    if (polygon.empty()) return;
-    scratch.clear();
-    for (size_t i = 0; i < polygon.size(); ++i) {
-      const glm::dvec3& a = polygon[i];
-      const glm::dvec3& b = polygon[(i + 1) % polygon.size()];
-      const double da = glm::dot(a, plane), db = glm::dot(b, plane);
-      if (da >= 0.0) scratch.push_back(a);
-      if ((da >= 0.0) != (db >= 0.0)) scratch.push_back(a + (da / (da - db)) * (b - a));
-    }
-    polygon.swap(scratch);
-  }
+  for (const glm::dvec3& plane : planes)
+    clipToHalfSpace(polygon, plane, scratch);
 }
 
 DirectionRegions DirectionRegions::cubeTiles(const glm::dvec3& e0, const glm::dvec3& e1,

@@ -60,6 +60,10 @@ struct Pyramid {
   glm::dvec3 centerDirection() const;
   double angularRadius() const;  // max angle between centerDirection() and a corner ray
 };
+// Sutherland-Hodgman against one plane through the origin: keeps dot(q, plane) >= 0; polygon in
+// place (empty: no overlap).
+void clipToHalfSpace(std::vector<glm::dvec3>& polygon, const glm::dvec3& plane,
+                     std::vector<glm::dvec3>& scratch);
 // Sutherland-Hodgman against the pyramid's 4 planes; polygon in place (empty: no overlap).
 void clipToPyramid(std::vector<glm::dvec3>& polygon, const Pyramid& p,
                    std::vector<glm::dvec3>& scratch);

@@ -26,7 +26,7 @@ void validateLight(const Scene& scene, uint32_t index) {
     throw BakeError(scene.gltfPath, describeLight(scene, index), what);
   };
   const uint8_t type = static_cast<uint8_t>(l.type);
-  if (type > static_cast<uint8_t>(formats::LightType::Directional)) {
+  if (type > static_cast<uint8_t>(formats::LightType::Area)) {
     fail("unknown light type " + std::to_string(type));
   }
   if (!std::isfinite(l.intensity) || l.intensity < 0.0f) {
@@ -46,8 +46,26 @@ void validateLight(const Scene& scene, uint32_t index) {
       fail("direction is " + str(l.direction) + " (must be finite and non-zero)");
     }
   }
+  const float halfPi = std::numbers::pi_v<float> / 2.0f;
+  if (l.type == formats::LightType::Directional &&
+      !(l.angularDiameter >= 0.0f && l.angularDiameter < halfPi)) {
+    fail("angularDiameter is " + std::to_string(l.angularDiameter) + " (must be in [0, pi/2))");
+  }
+  if (l.type == formats::LightType::Area) {
+    if (!(std::isfinite(l.area) && l.area > 0.0f)) {
+      fail("area is " + std::to_string(l.area) + " (must be finite and > 0)");
+    }
+    if (!(std::isfinite(l.radius) && l.radius >= 0.0f)) {
+      fail("radius is " + std::to_string(l.radius) + " (must be finite and >= 0)");
+    }
+    if (l.emitterInstance >= scene.instances.size() ||
+        l.emitterGeometry >=
+            scene.meshes[scene.instances[l.emitterInstance].mesh].geometries.size()) {
+      fail("emitter (instance " + std::to_string(l.emitterInstance) + ", geometry " +
+           std::to_string(l.emitterGeometry) + ") is not a geometry of the scene");
+    }
+  }
   if (l.type == formats::LightType::Spot) {
-    const float halfPi = std::numbers::pi_v<float> / 2.0f;
     if (!(l.outerConeAngle > 0.0f && l.outerConeAngle <= halfPi)) {
       fail("outerConeAngle is " + std::to_string(l.outerConeAngle) + " (must be in (0, pi/2])");
     }
@@ -136,6 +154,7 @@ void validateScene(const Scene& scene) {
            "), expected (0, 0, 0, 1)");
     }
   }
+  // After the instances: an area light names one of their geometries.
   for (uint32_t li = 0; li < scene.lights.size(); ++li)
     validateLight(scene, li);
 }
@@ -179,6 +198,13 @@ LightModel makeLightModel(const Light& light) {
   const double luminance = 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z;
   m.power = static_cast<double>(light.intensity) * luminance;
   m.emits = light.intensity > 0.0f && (c.x > 0.0 || c.y > 0.0 || c.z > 0.0);
+  m.halfAngle = 0.5 * static_cast<double>(light.angularDiameter);
+  if (light.type == formats::LightType::Area) {
+    m.area = static_cast<double>(light.area);
+    m.radius = static_cast<double>(light.radius);
+    m.twoSided = light.twoSided;
+    m.emits = m.emits && light.area > 0.0f;
+  }
   if (light.type == formats::LightType::Spot) {
     m.cosOuter = std::cos(static_cast<double>(light.outerConeAngle));
     m.cosInner = std::cos(static_cast<double>(light.innerConeAngle));

@@ -38,7 +38,7 @@ struct SpecularMesh {
 };
 SpecularMesh buildSpecularMesh(const Scene& scene, uint32_t instance);
 
-// Light model (KHR_lights_punctual), in double precision.
+// Light model (KHR_lights_punctual, and area lights), in double precision.
 struct LightModel {
   formats::LightType type = formats::LightType::Point;
   glm::dvec3 position{0.0};
@@ -48,8 +48,14 @@ struct LightModel {
   // glTF spot falloff: t = clamp(cos * scale + offset, 0, 1), attenuation = t^2.
   double spotScale = 1.0, spotOffset = 0.0;
   // Luminous intensity (cd) or illuminance (lux) after colour: intensity * luminance(color).
+  // Area: the emitted radiance's luminance (cd/m^2).
   double power = 0.0;
-  bool emits = false;  // intensity > 0 and some colour channel > 0
+  bool emits = false;      // intensity > 0 and some colour channel > 0 (area: and area > 0)
+  double halfAngle = 0.0;  // directional: half the angular diameter (radians)
+  // Area: the emitter's world area, radius around `position` (its centroid; `direction` is its
+  // mean front normal) and sidedness.
+  double area = 0.0, radius = 0.0;
+  bool twoSided = false;
 };
 LightModel makeLightModel(const Light& light);
 

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <string>
 
+#include "caustics/bake/emitters.h"
 #include "caustics/bake/error.h"
 #include "occluder_scene.h"
 #include "parallel.h"
@@ -65,6 +66,12 @@ void validateOptions(const Scene& scene, const VisibilityOptions& o) {
   }
   if (!std::isfinite(o.relativeOffset) || o.relativeOffset < 0.0f || o.relativeOffset > 1e-2f) {
     fail("relativeOffset is " + std::to_string(o.relativeOffset) + " (must be in [0, 0.01])");
+  }
+  if (o.emitterSamples == 0 || o.emitterSamples > 65536) {
+    fail("emitterSamples is " + std::to_string(o.emitterSamples) + " (must be in [1, 65536])");
+  }
+  if (o.raysPerAreaSample == 0 || o.raysPerAreaSample > 8) {
+    fail("raysPerAreaSample is " + std::to_string(o.raysPerAreaSample) + " (must be in [1, 8])");
   }
   if (o.threads > 1024) fail("threads is " + std::to_string(o.threads) + " (must be <= 1024)");
 }
@@ -204,18 +211,40 @@ double boxShadowArea(const glm::dvec3& extent, const glm::dvec3& d) {
          std::abs(d.z) * extent.x * extent.y;
 }
 
-// Prepares one shadow ray from `s` toward the light; returns the sample's weight (0: the light
-// cannot reach it whatever the occluders, no ray).
+// The ray offset at a point: relative to the scene size plus a floor in ulps of its coordinates
+// ("Robust offsets").
+double offsetAt(const glm::dvec3& p, double sceneOffset) {
+  return sceneOffset + kOffsetUlps * static_cast<double>(FLT_EPSILON) * maxAbs(p);
+}
+
+// The shadow ray from sample `s` to the point `target` (a punctual light, a point of an area
+// light): the origin offset along the geometric normal toward the target's side (specular
+// surfaces are lit from either side), the far end shortened by the same offset at the target, so
+// the ray cannot hit a surface the target sits on (an emitter's own triangles: a relative tmin
+// from the light's side). False when the target is within the offset of the surface.
+bool segmentTo(const glm::dvec3& target, const SurfaceSample& s, double cosTheta,
+               double sceneOffset, glm::vec3& org, glm::vec3& dir, float& tfar) {
+  const double eps = offsetAt(s.position, sceneOffset);
+  const glm::dvec3 origin = s.position + (cosTheta > 0.0 ? eps : -eps) * s.normal;
+  const glm::dvec3 span = target - origin;
+  const double length = glm::length(span);
+  const double t = length - std::max(eps, offsetAt(target, sceneOffset));
+  if (!(t > 0.0)) return false;
+  org = glm::vec3(origin);
+  dir = glm::vec3(span / length);
+  tfar = static_cast<float>(t);
+  return true;
+}
+
+// Prepares one shadow ray from `s` toward a punctual light; returns the sample's weight (0: the
+// light cannot reach it whatever the occluders, no ray).
 double setupShadowRay(const LightModel& light, const SurfaceSample& s, double sceneOffset,
                       glm::vec3& org, glm::vec3& dir, float& tfar) {
-  // Offset along the geometric normal, toward the light's side (specular surfaces are lit from
-  // either side): relative to the scene size plus a floor in ulps of the coordinates.
-  const double eps =
-      sceneOffset + kOffsetUlps * static_cast<double>(FLT_EPSILON) * maxAbs(s.position);
   if (light.type == formats::LightType::Directional) {
     const glm::dvec3 toLight = -light.direction;
     const double cosTheta = glm::dot(s.normal, toLight);
     if (cosTheta == 0.0) return 0.0;
+    const double eps = offsetAt(s.position, sceneOffset);
     const glm::dvec3 origin = s.position + (cosTheta > 0.0 ? eps : -eps) * s.normal;
     org = glm::vec3(origin);
     dir = glm::vec3(toLight);
@@ -235,19 +264,34 @@ double setupShadowRay(const LightModel& light, const SurfaceSample& s, double sc
     falloff = detail::spotFalloff(light, glm::dot(-unit, light.direction));
     if (falloff <= 0.0) return 0.0;
   }
-  const glm::dvec3 origin = s.position + (cosTheta > 0.0 ? eps : -eps) * s.normal;
-  const glm::dvec3 span = light.position - origin;
-  const double length = glm::length(span);
-  // Shorten by the same offset (and the light's own coordinate floor) so the ray cannot hit a
-  // surface the light sits on.
-  const double epsLight =
-      sceneOffset + kOffsetUlps * static_cast<double>(FLT_EPSILON) * maxAbs(light.position);
-  const double t = length - std::max(eps, epsLight);
-  if (!(t > 0.0)) return 0.0;  // the light is within the offset of the surface
-  org = glm::vec3(origin);
-  dir = glm::vec3(span / length);
-  tfar = static_cast<float>(t);
+  if (!segmentTo(light.position, s, cosTheta, sceneOffset, org, dir, tfar)) return 0.0;
   return s.area * std::abs(cosTheta) * falloff / dist2;
+}
+
+// One of a specular sample's rays to an area light, to emitter point `e`: the pair's share of the
+// emitter-to-surface form factor times both areas, (A_e / rays) cos_e |cos_s| A_s / d^2 (m^2 sr;
+// Lambertian emission of radiance L gives the flux L * weight). 0 when `e` emits away from the
+// sample (one-sided: cos_e <= 0, the front face only) or the sample is edge-on.
+double setupAreaShadowRay(const LightModel& light, const EmitterSample& e, const SurfaceSample& s,
+                          double sceneOffset, uint32_t rays, glm::vec3& org, glm::vec3& dir,
+                          float& tfar) {
+  const glm::dvec3 toLight = e.position - s.position;
+  const double dist2 = glm::dot(toLight, toLight);
+  if (dist2 == 0.0) return 0.0;
+  const glm::dvec3 unit = toLight / std::sqrt(dist2);
+  const double cosEmitter = -glm::dot(e.normal, unit);
+  if (light.twoSided ? cosEmitter == 0.0 : !(cosEmitter > 0.0)) return 0.0;
+  const double cosTheta = glm::dot(s.normal, unit);
+  if (cosTheta == 0.0) return 0.0;
+  if (!segmentTo(e.position, s, cosTheta, sceneOffset, org, dir, tfar)) return 0.0;
+  return light.area / rays * std::abs(cosEmitter) * std::abs(cosTheta) * s.area / dist2;
+}
+
+// The emitter point of a specular sample's k-th ray: a multiplicative hash (Knuth) spreads the
+// consecutive samples of one instance over the whole emitter.
+size_t emitterPointFor(size_t sample, uint32_t k, uint32_t rays, size_t points) {
+  const uint64_t i = (static_cast<uint64_t>(sample) * rays + k) * 2654435761ull;
+  return static_cast<size_t>(i % points);
 }
 
 }  // namespace
@@ -342,8 +386,20 @@ VisibilityResult computeVisibility(const Scene& scene, const VisibilityOptions& 
   const std::vector<SurfaceSample> samples =
       sampleSurfaces(world, tables, counts, scene, options.seed);
 
-  // lit[t * samples.size() + s]: whether traced light t reaches sample s (one byte each; the
-  // weights are recomputed in the reduction rather than stored).
+  // Area lights: points over each emitter, and how many of them each sample's rays go to.
+  std::vector<std::vector<EmitterSample>> emitterPoints(traced.size());
+  std::vector<uint32_t> raysPerSample(traced.size(), 1);
+  for (size_t t = 0; t < traced.size(); ++t) {
+    const Light& l = scene.lights[traced[t]];
+    if (l.type != formats::LightType::Area) continue;
+    emitterPoints[t] =
+        sampleEmitter(scene, l.emitterInstance, l.emitterGeometry, options.emitterSamples);
+    raysPerSample[t] = options.raysPerAreaSample;
+  }
+
+  // lit[t * samples.size() + s]: bit k is set when traced light t reaches sample s by its k-th
+  // ray (punctual lights: one ray, bit 0; the weights are recomputed in the reduction rather
+  // than stored).
   std::vector<uint8_t> lit(traced.size() * samples.size(), 0);
   const double sceneOffset = static_cast<double>(options.relativeOffset) * sceneDiagonal;
   if (!samples.empty()) {
@@ -352,42 +408,51 @@ VisibilityResult computeVisibility(const Scene& scene, const VisibilityOptions& 
     detail::parallelForChunks(threads, traced.size() * chunksPerLight, [&](size_t chunk) {
       const size_t t = chunk / chunksPerLight;
       const LightModel& light = models[traced[t]];
+      const std::vector<EmitterSample>& emitter = emitterPoints[t];
+      const uint32_t raysEach = raysPerSample[t];
       const size_t begin = (chunk % chunksPerLight) * kChunkSamples;
       const size_t end = std::min(samples.size(), begin + kChunkSamples);
       uint8_t* out = lit.data() + t * samples.size();
       RTCIntersectContext context;
       rtcInitIntersectContext(&context);
       for (size_t first = begin; first < end; first += 16) {
-        RTCRay16 rays;
-        alignas(64) int valid[16];
-        bool any = false;
-        for (int i = 0; i < 16; ++i) {
-          const size_t s = first + static_cast<size_t>(i);
-          glm::vec3 org(0.0f), dir(0.0f, 0.0f, 1.0f);
-          float tfar = -1.0f;
-          const bool candidate =
-              s < end && setupShadowRay(light, samples[s], sceneOffset, org, dir, tfar) > 0.0;
-          valid[i] = candidate ? -1 : 0;
-          any = any || candidate;
-          rays.org_x[i] = org.x;
-          rays.org_y[i] = org.y;
-          rays.org_z[i] = org.z;
-          rays.dir_x[i] = dir.x;
-          rays.dir_y[i] = dir.y;
-          rays.dir_z[i] = dir.z;
-          rays.tnear[i] = 0.0f;
-          rays.tfar[i] = candidate ? tfar : -1.0f;
-          rays.time[i] = 0.0f;
-          rays.mask[i] = 0xFFFFFFFFu;
-          rays.id[i] = static_cast<unsigned>(i);
-          rays.flags[i] = 0;
-        }
-        if (!any) continue;
-        rtcOccluded16(valid, occluders.handle(), &context, &rays);
-        for (int i = 0; i < 16; ++i) {
-          // Embree marks an occluded ray by setting tfar to -inf.
-          if (valid[i] && rays.tfar[i] != -std::numeric_limits<float>::infinity()) {
-            out[first + static_cast<size_t>(i)] = 1;
+        for (uint32_t k = 0; k < raysEach; ++k) {
+          RTCRay16 rays;
+          alignas(64) int valid[16];
+          bool any = false;
+          for (int i = 0; i < 16; ++i) {
+            const size_t s = first + static_cast<size_t>(i);
+            glm::vec3 org(0.0f), dir(0.0f, 0.0f, 1.0f);
+            float tfar = -1.0f;
+            const bool candidate =
+                s < end &&
+                (emitter.empty()
+                     ? setupShadowRay(light, samples[s], sceneOffset, org, dir, tfar)
+                     : setupAreaShadowRay(light,
+                                          emitter[emitterPointFor(s, k, raysEach, emitter.size())],
+                                          samples[s], sceneOffset, raysEach, org, dir, tfar)) > 0.0;
+            valid[i] = candidate ? -1 : 0;
+            any = any || candidate;
+            rays.org_x[i] = org.x;
+            rays.org_y[i] = org.y;
+            rays.org_z[i] = org.z;
+            rays.dir_x[i] = dir.x;
+            rays.dir_y[i] = dir.y;
+            rays.dir_z[i] = dir.z;
+            rays.tnear[i] = 0.0f;
+            rays.tfar[i] = candidate ? tfar : -1.0f;
+            rays.time[i] = 0.0f;
+            rays.mask[i] = 0xFFFFFFFFu;
+            rays.id[i] = static_cast<unsigned>(i);
+            rays.flags[i] = 0;
+          }
+          if (!any) continue;
+          rtcOccluded16(valid, occluders.handle(), &context, &rays);
+          for (int i = 0; i < 16; ++i) {
+            // Embree marks an occluded ray by setting tfar to -inf.
+            if (valid[i] && rays.tfar[i] != -std::numeric_limits<float>::infinity()) {
+              out[first + static_cast<size_t>(i)] |= static_cast<uint8_t>(1u << k);
+            }
           }
         }
       }
@@ -399,15 +464,27 @@ VisibilityResult computeVisibility(const Scene& scene, const VisibilityOptions& 
   detail::parallelForChunks(threads, traced.size(), [&](size_t t) {
     LightVisibility& lv = result.lights[traced[t]];
     const LightModel& light = models[traced[t]];
+    const std::vector<EmitterSample>& emitter = emitterPoints[t];
+    const uint32_t raysEach = raysPerSample[t];
     const uint8_t* isLit = lit.data() + t * samples.size();
     double sum = 0.0;
-    lv.samples.reserve(static_cast<size_t>(std::count(isLit, isLit + samples.size(), 1)));
+    lv.samples.reserve(static_cast<size_t>(
+        std::count_if(isLit, isLit + samples.size(), [](uint8_t m) { return m != 0; })));
     std::vector<uint8_t> seen(result.specularInstances.size(), 0);
     for (size_t s = 0; s < samples.size(); ++s) {
       if (!isLit[s]) continue;
       glm::vec3 org, dir;
       float tfar;
-      const double w = setupShadowRay(light, samples[s], sceneOffset, org, dir, tfar);
+      double w = 0.0;
+      if (emitter.empty()) {
+        w = setupShadowRay(light, samples[s], sceneOffset, org, dir, tfar);
+      } else {
+        for (uint32_t k = 0; k < raysEach; ++k) {
+          if (!(isLit[s] >> k & 1u)) continue;
+          w += setupAreaShadowRay(light, emitter[emitterPointFor(s, k, raysEach, emitter.size())],
+                                  samples[s], sceneOffset, raysEach, org, dir, tfar);
+        }
+      }
       sum += w;
       seen[samples[s].specularInstance] = 1;
       lv.samples.push_back(
@@ -422,7 +499,8 @@ VisibilityResult computeVisibility(const Scene& scene, const VisibilityOptions& 
     }
     // The share's denominator is what the light emits in total, in the weight's own measure:
     // point: the full sphere (4 pi sr); spot: the falloff-weighted cone; directional: the scene's
-    // bounding-box shadow (everything the sun can light).
+    // bounding-box shadow (everything the sun can light); area: pi A (times 2 two-sided), the
+    // Lambertian emitter's power per unit radiance.
     double denominator = 0.0;
     switch (light.type) {
       case formats::LightType::Point:
@@ -433,6 +511,9 @@ VisibilityResult computeVisibility(const Scene& scene, const VisibilityOptions& 
         break;
       case formats::LightType::Directional:
         denominator = boxShadowArea(sceneExtent, light.direction);
+        break;
+      case formats::LightType::Area:
+        denominator = areaLightPowerPerRadiance(scene.lights[traced[t]]);
         break;
     }
     lv.specularFluxShare =

@@ -390,6 +390,145 @@ TEST(Layout, DeterministicForAnyThreadCount) {
   }
 }
 
+// --- area lights and the sun's disc --------------------------------------------------------------
+
+// The runtime starts a ray of an area view at an emitter point e in the texel's direction: every
+// direction from e toward the covered geometry must be inside a view, i.e. centroid + (t - e).
+void expectAreaRaysCovered(const Scene& s, const VisibilityResult& vis, const LayoutResult& layout,
+                           uint32_t light) {
+  const Light& l = s.lights[light];
+  const std::vector<EmitterSample> emitter =
+      sampleEmitter(s, l.emitterInstance, l.emitterGeometry, 64);
+  for (uint32_t k : vis.lights[light].visibleInstances) {
+    for (const glm::dvec3& t : worldVertices(s, vis.specularInstances[k].instance)) {
+      for (const EmitterSample& e : emitter) {
+        const glm::dvec3 d = t - e.position;
+        if (!l.twoSided && !(glm::dot(d, e.normal) > 0.0)) continue;  // no light that way
+        const glm::dvec3 q = glm::dvec3(l.position) + d;
+        bool covered = false;
+        for (const LightViewRecord& v : layout.views)
+          covered = covered || (v.light == light && insideClip(v, q));
+        ASSERT_TRUE(covered) << "the ray from (" << e.position.x << ", " << e.position.y << ", "
+                             << e.position.z << ") to (" << t.x << ", " << t.y << ", " << t.z
+                             << ") is in no view";
+      }
+    }
+  }
+}
+
+TEST(Layout, AreaLightViewsHoldTheTargetsBoundsEnlargedByTheEmitterRadius) {
+  const Scene s = test::panelAndGlassSphere({0, 0, -1}, false);
+  const VisibilityResult vis = computeVisibility(s);
+  const LayoutResult layout = fitLayouts(s, vis);
+  ASSERT_EQ(layout.views.size(), 1u);
+  const LightViewRecord& v = layout.views[0];
+  EXPECT_EQ(v.projection, Projection::Perspective);
+  EXPECT_EQ(v.instances, std::vector<uint32_t>{0});
+  EXPECT_GT(v.rayBudget, 0u);
+  // Every corner of the sphere's bounds grown by the radius is in front of the panel: all inside.
+  const double r = static_cast<double>(s.lights[0].radius);
+  const SpecularInstance& si = vis.specularInstances[0];
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 lo = glm::dvec3(si.boundsMin) - r, hi = glm::dvec3(si.boundsMax) + r;
+    const glm::dvec3 p(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z);
+    EXPECT_TRUE(insideClip(v, p)) << "corner " << c;
+  }
+  expectAreaRaysCovered(s, vis, layout, 0);
+  // Tight: the view is the grown box's cone, barely wider than the box's own bound (the
+  // tangent of the box half-width 1.28 at the near face's distance 3.72).
+  const Frustum f = frustumOf(v);
+  const double t = (1.0 + r) / (5.0 - 1.0 - r);
+  EXPECT_NEAR(f.tx1 - f.tx0, 2.0 * t, 0.02 * t);
+  EXPECT_NEAR(f.ty1 - f.ty0, 2.0 * t, 0.02 * t);
+}
+
+TEST(Layout, OneSidedAreaLightCoversItsHemisphereNotTheCube) {
+  // The panel at the sphere's equator, facing +x: half the sphere is behind its plane.
+  Scene s;
+  s.gltfPath = "hemisphere.gltf";
+  const uint32_t glass = addMaterial(s, "glass", MaterialClass::Specular);
+  const uint32_t panel = addMaterial(s, "panel", MaterialClass::Diffuse);
+  s.materials[panel].params.emissive = {1.0f, 1.0f, 1.0f};
+  addInstance(s, "ball", addMesh(s, "ball", test::sphereGeometry(glass, 1.0f)));
+  addRect(s, "panel", panel, {0, 0, 0}, {1, 0, 0}, 0.2f, 0.2f);
+  addAreaLights(s);
+  const VisibilityResult vis = computeVisibility(s);
+  ASSERT_EQ(vis.lights[0].cull, formats::CullReason::None);
+  const LayoutResult layout = fitLayouts(s, vis);
+  ASSERT_FALSE(layout.views.empty());
+  expectAreaRaysCovered(s, vis, layout, 0);
+  // Straight behind the panel: no light goes there, and no view looks there.
+  for (const glm::dvec3& behind : {glm::dvec3(-0.5, 0, 0), glm::dvec3(-0.5, 0.3, -0.2)}) {
+    for (const LightViewRecord& v : layout.views)
+      EXPECT_FALSE(insideClip(v, behind, 0.0)) << behind.x << ", " << behind.y << ", " << behind.z;
+  }
+  // Two-sided, the same panel needs views both ways.
+  s.materials[panel].params.doubleSided = true;
+  s.lights.clear();
+  addAreaLights(s);
+  const VisibilityResult both = computeVisibility(s);
+  const LayoutResult around = fitLayouts(s, both);
+  bool behindCovered = false;
+  for (const LightViewRecord& v : around.views)
+    behindCovered = behindCovered || insideClip(v, glm::dvec3(-0.5, 0, 0));
+  EXPECT_TRUE(behindCovered);
+  expectAreaRaysCovered(s, both, around, 0);
+}
+
+TEST(Layout, AreaLightIndicesFollowTheScenesInstances) {
+  // Two panels on two instances of one two-geometry mesh: each light's views are its own.
+  Scene s = test::panelAndGlassSphere({0, 0, -1}, false);
+  Mesh& panels = s.meshes[s.instances[1].mesh];
+  panels.geometries.push_back(panels.geometries[0]);  // geometry 1: the same quad, emissive too
+  addInstance(s, "panel 2", s.instances[1].mesh,
+              glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, -10)) *
+                  glm::rotate(glm::mat4(1.0f), float(std::numbers::pi), glm::vec3(0, 1, 0)) *
+                  glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, -5)) * s.instances[1].transform);
+  s.lights.clear();
+  ASSERT_EQ(addAreaLights(s), 4u);
+  const VisibilityResult vis = computeVisibility(s);
+  const LayoutResult layout = fitLayouts(s, vis);
+  for (uint32_t l = 0; l < 4; ++l) {
+    SCOPED_TRACE(s.lights[l].name);
+    EXPECT_EQ(s.lights[l].emitterInstance, l < 2 ? 1u : 2u);
+    EXPECT_EQ(s.lights[l].emitterGeometry, l % 2);
+    EXPECT_EQ(vis.lights[l].cull, formats::CullReason::None);
+    expectAreaRaysCovered(s, vis, layout, l);
+  }
+}
+
+TEST(Layout, SunsDiscWidensTheOrthographicBoxForItsCone) {
+  // A glass sphere of radius 1 under a vertical sun: a 2 x 2 box without a disc; with one of
+  // angular diameter 2a, every ray up to a off the axis that reaches the sphere starts inside.
+  Scene s;
+  const uint32_t glass = addMaterial(s, "glass", MaterialClass::Specular);
+  addInstance(s, "ball", addMesh(s, "ball", test::sphereGeometry(glass, 1.0f)));
+  s.lights.push_back(test::directionalLight("sun", {0, -1, 0}));
+  const double halfWidth0 =
+      1.0 / static_cast<double>(fitLayouts(s, computeVisibility(s)).views[0].proj[0]);
+  EXPECT_NEAR(halfWidth0, 1.0, 2e-3);  // the 64-gon's minimal rectangle
+  const double a = 0.1;
+  s.lights[0].angularDiameter = static_cast<float>(2.0 * a);
+  const VisibilityResult vis = computeVisibility(s);
+  const LayoutResult layout = fitLayouts(s, vis);
+  ASSERT_EQ(layout.views.size(), 1u);
+  const LightViewRecord& v = layout.views[0];
+  const double hw = 1.0 / static_cast<double>(v.proj[0]), hh = 1.0 / static_cast<double>(v.proj[5]);
+  EXPECT_GT(hw, halfWidth0 + 2.0 * std::tan(a));  // at least the sphere's depth times tan(a)
+  const glm::dmat4 view = toGlm(v.view);
+  for (const glm::dvec3& t : worldVertices(s, 0)) {
+    const glm::dvec3 q(view * glm::dvec4(t, 1.0));  // view space: the eye plane is z = 0
+    ASSERT_LT(q.z, 0.0);
+    for (int k = 0; k < 8; ++k) {
+      const double phi = 2.0 * std::numbers::pi * k / 8.0;
+      const glm::dvec3 d(std::sin(a) * std::cos(phi), std::sin(a) * std::sin(phi), -std::cos(a));
+      const glm::dvec3 start = q - (q.z / d.z) * d;  // back along d to z = 0
+      EXPECT_LE(std::abs(start.x), hw * (1.0 + 1e-6));
+      EXPECT_LE(std::abs(start.y), hh * (1.0 + 1e-6));
+    }
+  }
+}
+
 TEST(Layout, RejectsAbsurdOptionsAndForeignVisibility) {
   const Scene s = mirrorFacingLight({0, 0, -4});
   const VisibilityResult vis = computeVisibility(s);

@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "caustics/bake/emitters.h"
 #include "caustics/bake/scene.h"
 
 namespace caustics::bake::test {
@@ -155,6 +156,23 @@ inline Light directionalLight(const std::string& name, glm::vec3 direction,
   l.direction = direction;
   l.intensity = intensity;
   return l;
+}
+
+// A glass sphere of radius 1 at the origin (instance 0) and an emissive 0.5 x 0.25 panel
+// (instance 1) centred at (0, 0, 5) whose front face looks along `normal`, made an area light the
+// way the baker does (addAreaLights). Radiance (1, 0.5, 0.25) * 4.
+inline Scene panelAndGlassSphere(glm::vec3 normal, bool doubleSided) {
+  Scene s;
+  s.gltfPath = "area.gltf";
+  const uint32_t glass = addMaterial(s, "glass", MaterialClass::Specular);
+  const uint32_t panel = addMaterial(s, "panel", MaterialClass::Diffuse);
+  s.materials[panel].params.emissive = {1.0f, 0.5f, 0.25f};
+  s.materials[panel].params.emissiveStrength = 4.0f;
+  s.materials[panel].params.doubleSided = doubleSided;
+  addInstance(s, "ball", addMesh(s, "ball", sphereGeometry(glass, 1.0f)));
+  addRect(s, "panel", panel, {0, 0, 5}, normal, 0.5f, 0.25f);
+  addAreaLights(s);
+  return s;
 }
 
 }  // namespace caustics::bake::test

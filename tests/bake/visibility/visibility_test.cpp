@@ -336,6 +336,91 @@ TEST(Visibility, DeterministicForAnyThreadCount) {
   EXPECT_NE(reseeded.lights[0].samples[0].position, one.lights[0].samples[0].position);
 }
 
+// --- area lights (docs/bake-visibility.md, "Area lights") ---------------------------------------
+
+TEST(Visibility, EmissivePanelFacingAGlassSphereIsAKeptAreaLight) {
+  const Scene s = test::panelAndGlassSphere({0, 0, -1}, false);
+  ASSERT_EQ(s.lights.size(), 1u);
+  const Light& l = s.lights[0];
+  EXPECT_EQ(l.type, formats::LightType::Area);
+  EXPECT_EQ(l.name, "panel emitter 0");
+  EXPECT_EQ(l.emitterInstance, 1u);
+  EXPECT_EQ(l.emitterGeometry, 0u);
+  EXPECT_NEAR(l.area, 0.125f, 1e-6f);
+  EXPECT_NEAR(glm::length(l.position - glm::vec3(0, 0, 5)), 0.0f, 1e-6f);
+  EXPECT_NEAR(glm::length(l.direction - glm::vec3(0, 0, -1)), 0.0f, 1e-6f);
+  EXPECT_NEAR(l.radius, std::sqrt(0.25f * 0.25f + 0.125f * 0.125f), 1e-6f);
+  EXPECT_FALSE(l.twoSided);
+  // Lambertian: power = pi L A per channel.
+  EXPECT_NEAR(areaLightPowerPerRadiance(l), kPi * 0.125, 1e-6);
+
+  const VisibilityResult vis = computeVisibility(s);
+  const LightVisibility& lv = vis.lights[0];
+  EXPECT_EQ(lv.cull, CullReason::None);
+  EXPECT_EQ(lv.visibleInstances, std::vector<uint32_t>{0});
+  // A small emitter facing a sphere of radius R at distance d sends the share sin^2(alpha) =
+  // (R / d)^2 of its power into it (the cosine-weighted solid angle of the sphere's cone over pi).
+  EXPECT_NEAR(lv.specularFluxShare, 0.04, 0.04 * 0.05);
+}
+
+TEST(Visibility, OneSidedPanelFacingAwayIsCulledAndTwoSidedIsKept) {
+  const VisibilityResult away = computeVisibility(test::panelAndGlassSphere({0, 0, 1}, false));
+  EXPECT_EQ(away.lights[0].cull, CullReason::NoSpecularVisible);
+  EXPECT_TRUE(away.lights[0].samples.empty());
+
+  const Scene both = test::panelAndGlassSphere({0, 0, 1}, true);
+  EXPECT_TRUE(both.lights[0].twoSided);
+  EXPECT_NEAR(areaLightPowerPerRadiance(both.lights[0]), 2.0 * kPi * 0.125, 1e-6);
+  const VisibilityResult vis = computeVisibility(both);
+  EXPECT_EQ(vis.lights[0].cull, CullReason::None);
+  // The back face sends the sphere what the front face did, out of twice the power.
+  EXPECT_NEAR(vis.lights[0].specularFluxShare, 0.02, 0.02 * 0.05);
+}
+
+TEST(Visibility, AreaLightBehindAWallIsCulledAndItsOwnTrianglesDoNotOcclude) {
+  // A wall between the panel and the sphere occludes every pair.
+  Scene walled = test::panelAndGlassSphere({0, 0, -1}, false);
+  const uint32_t paint = addMaterial(walled, "paint", MaterialClass::Diffuse);
+  addRect(walled, "wall", paint, {0, 0, 3}, {0, 0, 1}, 10.0f, 10.0f);
+  EXPECT_EQ(computeVisibility(walled).lights[0].cull, CullReason::NoSpecularVisible);
+  // The panel subdivided into a fine grid: rays start on its own triangles and edges.
+  Scene fine = test::panelAndGlassSphere({0, 0, -1}, false);
+  fine.meshes[fine.instances[1].mesh].geometries[0] =
+      test::gridGeometry(fine.meshes[fine.instances[1].mesh].geometries[0].material, 16);
+  const VisibilityResult vis = computeVisibility(fine);
+  EXPECT_EQ(vis.lights[0].cull, CullReason::None);
+  EXPECT_NEAR(vis.lights[0].specularFluxShare, 0.04, 0.04 * 0.05);
+}
+
+TEST(Visibility, EmissiveFactorZeroMakesNoLight) {
+  Scene s = test::panelAndGlassSphere({0, 0, -1}, false);
+  ASSERT_EQ(s.lights.size(), 1u);
+  s.lights.clear();
+  s.materials[1].params.emissive = {0.0f, 0.0f, 0.0f};
+  EXPECT_EQ(addAreaLights(s), 0u);
+  s.materials[1].params.emissive = {1.0f, 1.0f, 1.0f};
+  s.materials[1].params.emissiveStrength = 0.0f;
+  EXPECT_EQ(addAreaLights(s), 0u);
+  EXPECT_TRUE(s.lights.empty());
+  // Made by hand with intensity 0 anyway: culled as zero intensity, no rays.
+  s.materials[1].params.emissiveStrength = 1.0f;
+  addAreaLights(s);
+  s.lights[0].intensity = 0.0f;
+  EXPECT_EQ(computeVisibility(s).lights[0].cull, CullReason::ZeroIntensity);
+}
+
+TEST(Visibility, MalformedAreaLightsAreRejected) {
+  Scene s = test::panelAndGlassSphere({0, 0, -1}, false);
+  s.lights[0].emitterGeometry = 1;
+  EXPECT_THROW(computeVisibility(s), BakeError);
+  s = test::panelAndGlassSphere({0, 0, -1}, false);
+  s.lights[0].area = 0.0f;
+  EXPECT_THROW(computeVisibility(s), BakeError);
+  VisibilityOptions o;
+  o.raysPerAreaSample = 9;  // more than the 8 bits of a sample's mask
+  EXPECT_THROW(computeVisibility(test::panelAndGlassSphere({0, 0, -1}, false), o), BakeError);
+}
+
 TEST(Visibility, MalformedInputNamesTheObject) {
   Scene s = mirrorAndLight(false);
   s.meshes[0].geometries[0].indices[4] = 99;

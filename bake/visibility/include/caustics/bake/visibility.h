@@ -20,6 +20,10 @@ struct VisibilityOptions {
   // Shadow-ray origin offset, relative to the scene's bounding-box diagonal (plus a floor
   // proportional to the coordinate magnitude: docs/bake-visibility.md, "Robust offsets").
   float relativeOffset = 1e-5f;
+  // Area lights: points spread over each emitter (by area), and how many of them each specular
+  // sample sends a shadow ray to, in [1, 8] (docs/bake-visibility.md, "Area lights").
+  uint32_t emitterSamples = 256;
+  uint32_t raysPerAreaSample = 4;
   // Worker threads for BVH build and shadow rays; 0: $CAUSTICS_BAKE_THREADS if set, else all
   // hardware threads. The result does not depend on it.
   uint32_t threads = 0;
@@ -31,7 +35,9 @@ struct VisibleSample {
   uint32_t specularInstance;  // index into VisibilityResult::specularInstances
   // Point/spot: the solid angle (sr) this sample stands for, times the glTF spot cone falloff for
   // spots, so intensity (cd) * weight is flux (lm). Directional: projected area (m^2), so
-  // intensity (lux) * weight is flux (lm).
+  // intensity (lux) * weight is flux (lm). Area: the emitter area and solid angle
+  // (m^2 sr: A_e cos_e |cos_s| A_s / d^2, averaged over the sample's emitter points), so
+  // luminance(radiance) * weight is flux (lm).
   float weight;
 };
 
