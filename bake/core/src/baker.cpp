@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "caustics/bake/emitters.h"
 #include "caustics/bake/error.h"
 #include "caustics/bake/import.h"
 #include "caustics/bake/morton.h"
@@ -77,19 +78,23 @@ nlohmann::json reasonList(uint32_t reasons) {
 
 }  // namespace
 
+std::string relativeToGltf(const Scene& scene, const std::filesystem::path& file) {
+  // Both sides absolute: a rig given relative to the working directory must still be recorded
+  // relative to the glTF's folder, which is where checkSourceCurrent resolves it.
+  const std::filesystem::path base = std::filesystem::absolute(scene.gltfPath).parent_path();
+  const std::filesystem::path rel =
+      std::filesystem::absolute(file).lexically_normal().lexically_relative(
+          base.lexically_normal());
+  return (rel.empty() ? file : rel).generic_string();
+}
+
 formats::SourceIdentity sourceIdentity(const Scene& scene, const std::string& bakerVersion) {
   formats::SourceIdentity id;
   id.gltfPath = scene.gltfPath.generic_string();
   id.bakerVersion = bakerVersion;
-  // Both sides absolute: a rig given relative to the working directory must still be recorded
-  // relative to the glTF's folder, which is where checkSourceCurrent resolves it.
-  const std::filesystem::path base = std::filesystem::absolute(scene.gltfPath).parent_path();
   for (const std::filesystem::path& file : scene.sourceFiles) {
     formats::SourceFile sf;
-    std::filesystem::path rel =
-        std::filesystem::absolute(file).lexically_normal().lexically_relative(
-            base.lexically_normal());
-    sf.path = (rel.empty() ? file : rel).generic_string();
+    sf.path = relativeToGltf(scene, file);
     sf.hash = formats::hashFile(file, &sf.size);
     id.files.push_back(std::move(sf));
   }
@@ -117,6 +122,14 @@ formats::Package buildPackage(const Scene& scene, const VisibilityResult& visibi
     r.outerConeAngle = l.outerConeAngle;
     r.position = toVec3(l.position);
     r.direction = toVec3(l.direction);
+    r.angularDiameter = l.type == formats::LightType::Directional ? l.angularDiameter : 0.0f;
+    if (l.type == formats::LightType::Area) {
+      r.emitterInstance = l.emitterInstance;
+      r.emitterGeometry = l.emitterGeometry;
+      r.area = l.area;
+      r.radius = l.radius;
+      r.twoSided = l.twoSided;
+    }
     r.culled = vis.cull != formats::CullReason::None;
     r.cullReason = vis.cull;
     r.specularFluxShare = vis.specularFluxShare;
@@ -178,6 +191,12 @@ formats::Package buildPackage(const Scene& scene, const VisibilityResult& visibi
 
   for (const Camera& c : scene.cameras)
     pkg.cameras.push_back({c.name, toMat4(c.transform), c.yfov, c.aspect, c.znear, c.zfar});
+
+  const Environment& env = scene.environment;
+  pkg.environment.color = toVec3(env.color);
+  pkg.environment.intensity = env.intensity;
+  pkg.environment.image = env.image.empty() ? std::string() : relativeToGltf(scene, env.image);
+  pkg.environment.ambient = env.ambient;
   return pkg;
 }
 
@@ -224,16 +243,42 @@ nlohmann::json buildReport(const Scene& scene, const formats::Package& pkg,
   report["materials"] = std::move(materials);
 
   json lights = json::array();
-  for (const formats::LightRecord& l : pkg.lights) {
-    lights.push_back({{"name", l.name},
-                      {"type", formats::toString(l.type)},
-                      {"intensity", l.intensity},
-                      {"culled", l.culled},
-                      {"reason", formats::toString(l.cullReason)},
-                      {"specular_flux_share", l.specularFluxShare},
-                      {"visible_specular_instances", l.visibleSpecularInstances}});
+  for (size_t i = 0; i < pkg.lights.size(); ++i) {
+    const formats::LightRecord& l = pkg.lights[i];
+    json entry = {{"name", l.name},
+                  {"type", formats::toString(l.type)},
+                  {"intensity", l.intensity},
+                  {"culled", l.culled},
+                  {"reason", formats::toString(l.cullReason)},
+                  {"specular_flux_share", l.specularFluxShare},
+                  {"visible_specular_instances", l.visibleSpecularInstances}};
+    if (l.type == formats::LightType::Directional) entry["angular_diameter"] = l.angularDiameter;
+    if (l.type == formats::LightType::Area) {
+      // Power per channel: pi L A (times 2 two-sided), L = color * intensity (docs/bake.md).
+      const double perRadiance = areaLightPowerPerRadiance(scene.lights[i]);
+      json power = json::array();
+      for (float c : l.color)
+        power.push_back(static_cast<double>(c) * static_cast<double>(l.intensity) * perRadiance);
+      uint32_t views = 0;
+      for (const formats::LightViewRecord& v : pkg.lightViews)
+        views += v.light == i ? 1u : 0u;
+      entry["emitter"] = {{"instance", l.emitterInstance},
+                          {"instance_name", pkg.instances.at(l.emitterInstance).name},
+                          {"geometry", l.emitterGeometry}};
+      entry["area"] = l.area;
+      entry["radius"] = l.radius;
+      entry["two_sided"] = l.twoSided;
+      entry["power"] = std::move(power);
+      entry["views"] = views;
+    }
+    lights.push_back(std::move(entry));
   }
   report["lights"] = std::move(lights);
+  const formats::EnvironmentRecord& env = pkg.environment;
+  report["environment"] = {{"color", env.color},
+                           {"intensity", env.intensity},
+                           {"image", env.image},
+                           {"ambient", env.ambient}};
 
   json arrays = json::array();
   for (const formats::TextureArrayRecord& a : pkg.textureArrays)
@@ -273,7 +318,7 @@ nlohmann::json buildReport(const Scene& scene, const formats::Package& pkg,
 
 BakeResult bakeScene(const BakeOptions& options) {
   const auto tTotal = Clock::now();
-  constexpr int kStages = 8;
+  constexpr int kStages = 9;
   auto stage = [&](int i, std::string_view name) {
     if (options.progress) options.progress(i, kStages, name);
   };
@@ -294,6 +339,9 @@ BakeResult bakeScene(const BakeOptions& options) {
   timed(2, "cleanup", [&] { cleanup = cleanMeshes(scene, options.cleanup); });
   timed(3, "classify", [&] { classifyMaterials(scene, options.classify); });
   timed(4, "morton", [&] { mortonSortTriangles(scene); });
+  // After cleanup (which may drop geometries and instances) and Morton order: the emitter
+  // indices are the package's.
+  timed(5, "area_lights", [&] { addAreaLights(scene); });
 
   std::vector<std::string> warnings = scene.warnings;
   if (scene.lights.empty())
@@ -302,12 +350,12 @@ BakeResult bakeScene(const BakeOptions& options) {
                        "--rig)");
 
   VisibilityResult visibility;
-  timed(5, "visibility", [&] { visibility = computeVisibility(scene, options.visibility); });
+  timed(6, "visibility", [&] { visibility = computeVisibility(scene, options.visibility); });
   LayoutResult layouts;
-  timed(6, "layout", [&] { layouts = fitLayouts(scene, visibility, options.layout); });
+  timed(7, "layout", [&] { layouts = fitLayouts(scene, visibility, options.layout); });
 
   BakeResult result;
-  timed(7, "package", [&] {
+  timed(8, "package", [&] {
     result.package = buildPackage(scene, visibility, layouts);
     result.package.source = sourceIdentity(scene, kBakerVersion);
   });

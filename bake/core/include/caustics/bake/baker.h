@@ -49,6 +49,9 @@ formats::Package buildPackage(const Scene& scene, const VisibilityResult& visibi
 
 // Source identity of the scene's files, relative to the glTF's folder.
 formats::SourceIdentity sourceIdentity(const Scene& scene, const std::string& bakerVersion);
+// `file` relative to the glTF's folder, '/' separated (may start with ".."): how the package names
+// source files and the environment image.
+std::string relativeToGltf(const Scene& scene, const std::filesystem::path& file);
 
 // Make-style dependency file: "OUT: DEP DEP ..." with spaces and '#'/'$' escaped as make needs.
 std::string depfileText(const std::filesystem::path& output,
