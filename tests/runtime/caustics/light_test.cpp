@@ -345,3 +345,137 @@ TEST_F(LightTest, AnEmissiveDiscCastsTheCausticOfItsPointLight) {
 
 }  // namespace
 }  // namespace caustics::test
+
+namespace caustics::test {
+namespace {
+
+// ---- Directional sources with an angular size ----------------------------------------------
+
+// Geometric optics of a ball lens under a sun straight above (light travelling -y): rays
+// uniform over the sphere's cross-section, their directions uniform in the source's cone of
+// half-angle alpha, refracted in and out of an exact sphere (Snell, exact Fresnel weights), landing
+// on the floor y = 0. Returns {flux within radius w of the axis, its second moment E[r^2]} for a
+// unit irradiance (pure transmission paths: what reaches the floor through two interfaces).
+std::pair<double, double> ballLensSpot(glm::dvec3 centre, double radius, double ior, double alpha,
+                                       double w, int rays) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double flux = 0.0, m2 = 0.0;
+  const double cell = kPiD * radius * radius / rays;  // each ray's share of the cross-section
+  auto fresnel = [](double cosI, double eta) {
+    const double sin2T = eta * eta * (1.0 - cosI * cosI);
+    if (sin2T >= 1.0) return 1.0;
+    const double cosT = std::sqrt(1.0 - sin2T);
+    const double rs = (eta * cosI - cosT) / (eta * cosI + cosT);
+    const double rp = (cosI - eta * cosT) / (cosI + eta * cosT);
+    return 0.5 * (rs * rs + rp * rp);
+  };
+  auto refract = [](glm::dvec3 d, glm::dvec3 n, double eta, bool& tir) {
+    const double cosI = -glm::dot(d, n);
+    const double k = 1.0 - eta * eta * (1.0 - cosI * cosI);
+    tir = k < 0.0;
+    return tir ? d : eta * d + (eta * cosI - std::sqrt(k)) * n;
+  };
+  for (int i = 0; i < rays; ++i) {
+    // Direction in the cone around -y (uniform in solid angle), origin above the sphere on a
+    // plane normal to it: uniform over the sphere's cross-section seen along the direction.
+    const double c = 1.0 - u(rng) * (1.0 - std::cos(alpha)), s = std::sqrt(1.0 - c * c);
+    const double phi = 2.0 * kPiD * u(rng);
+    const glm::dvec3 d(s * std::cos(phi), -c, s * std::sin(phi));
+    const glm::dvec3 t1 = glm::normalize(
+        glm::cross(d, std::abs(d.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 0, 1)));
+    const glm::dvec3 t2 = glm::cross(d, t1);
+    const double rr = radius * std::sqrt(u(rng)), pp = 2.0 * kPiD * u(rng);
+    const glm::dvec3 o = centre - 2.0 * radius * d + rr * (std::cos(pp) * t1 + std::sin(pp) * t2);
+    // Entry.
+    const glm::dvec3 oc = o - centre;
+    const double b = glm::dot(oc, d), disc = b * b - (glm::dot(oc, oc) - radius * radius);
+    if (disc <= 0.0) continue;
+    const glm::dvec3 p1 = o + (-b - std::sqrt(disc)) * d;
+    const glm::dvec3 n1 = glm::normalize(p1 - centre);
+    bool tir = false;
+    const glm::dvec3 d1 = glm::normalize(refract(d, n1, 1.0 / ior, tir));
+    double weight = 1.0 - fresnel(-glm::dot(d, n1), 1.0 / ior);
+    // Exit: the chord's far end.
+    const glm::dvec3 p2 = p1 + (-2.0 * glm::dot(p1 - centre, d1)) * d1;
+    const glm::dvec3 n2 = glm::normalize(centre - p2);  // facing the ray (inside)
+    const glm::dvec3 d2 = refract(d1, n2, ior, tir);
+    if (tir) continue;
+    weight *= 1.0 - fresnel(-glm::dot(d1, n2), ior);
+    if (d2.y >= 0.0) continue;
+    const glm::dvec3 q = p2 + (-p2.y / d2.y) * d2;
+    const double r2 = q.x * q.x + q.z * q.z;
+    if (r2 > w * w) continue;
+    // Irradiance 1 normal to d over the cross-section: flux per ray = cell (times cos(tilt) of
+    // the plane vs the floor: the source's irradiance is given normal to its direction).
+    flux += weight * cell;
+    m2 += weight * cell * r2;
+  }
+  return {flux, m2 / flux};
+}
+
+// A ball lens (R = 0.5, IOR 1.5, centre 0.75 above the floor: the floor in its paraxial focal
+// plane, f = n R / (2 (n - 1)) = 0.75 from the centre) under a directional light straight down,
+// once a delta direction and once a source of 12 degrees (exaggerated, the sun's is 0.53): the
+// focus spreads. The caustic's flux and second moment E[r^2] within 0.35 of the axis, measured
+// from the caustic layer (irradiance E = pi L / rho over each floor pixel's footprint), match the
+// geometric optics of an exact sphere (ballLensSpot) for both sources, and the spread the disc
+// adds, E[r^2](disc) - E[r^2](delta) (about (f alpha)^2 / 2 for the image of the source), within
+// 10 %.
+TEST_F(LightTest, ASourceWithAnAngularSizeSpreadsTheBallLensFocusAsGeometricOpticsPredicts) {
+  const auto dir = tempDir("sun_disc");
+  constexpr float kR = 0.5f, kCentreY = 0.75f, kWindow = 0.35f, kE = 4.0f;
+  constexpr double kEd = kE;
+  constexpr double kDiameter = 12.0 * kPiD / 180.0;
+  const TestMesh sphere = makeSphere({0, kCentreY, 0}, kR, 64, 128, 1);
+  // A camera low (20 degrees) sees the floor under the sphere within the window.
+  const shader::GpuCamera cam = lookAt({0.0f, 0.855f, 2.35f}, {0, 0, 0}, 12.0f, 192, 96);
+  struct Spot {
+    double flux = 0.0, m2 = 0.0;
+  };
+  auto measure = [&](double diameter, const std::string& name) {
+    const auto gltf = writeGltf(dir, name, {floorMesh(0), sphere}, {diffuse(kRho), glass()}, {},
+                                {TestDirectionalLight{{0, -1, 0}, kE, float(diameter)}});
+    const Layers l = render(gltf, bake(gltf), cam, 16, true);
+    Spot s;
+    double m2 = 0.0;
+    for (uint32_t y = 0; y + 1 < l.height; ++y) {
+      for (uint32_t x = 0; x + 1 < l.width; ++x) {
+        const size_t i = l.at(x, y);
+        const size_t ix = l.at(x + 1, y), iy = l.at(x, y + 1);
+        if (!l.surface(i) || !l.surface(ix) || !l.surface(iy)) continue;
+        const glm::vec3 p = l.pos(i);
+        if (p.y > 1e-3f || l.pos(ix).y > 1e-3f || l.pos(iy).y > 1e-3f) continue;
+        const double r2 = double(p.x * p.x + p.z * p.z);
+        if (r2 > double(kWindow * kWindow)) continue;
+        const double area = double(glm::length(glm::cross(l.pos(ix) - p, l.pos(iy) - p)));
+        const double e = kPiD * double(l.illumination[3 * i]) / double(kRho);
+        s.flux += e * area;
+        m2 += e * area * r2;
+      }
+    }
+    s.m2 = m2 / s.flux;
+    return s;
+  };
+  const Spot delta = measure(0.0, "delta"), disc = measure(kDiameter, "disc");
+  const auto [cpuFluxDelta, cpuM2Delta] =
+      ballLensSpot({0, kCentreY, 0}, double(kR), 1.5, 0.0, double(kWindow), 400000);
+  const auto [cpuFluxDisc, cpuM2Disc] =
+      ballLensSpot({0, kCentreY, 0}, double(kR), 1.5, 0.5 * kDiameter, double(kWindow), 400000);
+  const double f = 1.5 * double(kR) / (2.0 * 0.5);
+  std::cout << "[ sun disc ] flux delta " << delta.flux << " (optics " << kEd * cpuFluxDelta
+            << "), disc " << disc.flux << " (" << kEd * cpuFluxDisc << "); E[r^2] delta "
+            << delta.m2 << " (" << cpuM2Delta << "), disc " << disc.m2 << " (" << cpuM2Disc
+            << "); spread added " << disc.m2 - delta.m2 << " (optics " << cpuM2Disc - cpuM2Delta
+            << ", paraxial (f alpha)^2 / 2 = " << 0.5 * std::pow(f * 0.5 * kDiameter, 2) << ")\n";
+  // Measured (lavapipe, 16 frames): flux 2.367 / 2.380 and 2.360 / 2.365, E[r^2] 0.01411 /
+  // 0.01410, spread added 0.002496 / 0.002494.
+  EXPECT_NEAR(delta.flux / (kEd * cpuFluxDelta), 1.0, 0.03);
+  EXPECT_NEAR(disc.flux / (kEd * cpuFluxDisc), 1.0, 0.03);
+  EXPECT_NEAR(delta.m2 / cpuM2Delta, 1.0, 0.05);
+  EXPECT_NEAR((disc.m2 - delta.m2) / (cpuM2Disc - cpuM2Delta), 1.0, 0.1);
+  EXPECT_GT(cpuM2Disc - cpuM2Delta, 0.5 * 0.5 * std::pow(f * 0.5 * kDiameter, 2));
+}
+
+}  // namespace
+}  // namespace caustics::test
