@@ -6,7 +6,7 @@ add_library(caustics_bake_export src/pbrt_export.cpp src/pbrt_files.cpp)
 target_include_directories(caustics_bake_export PUBLIC include PRIVATE src)
 target_link_libraries(caustics_bake_export
   PUBLIC caustics_bake_scene
-  PRIVATE nlohmann_json::nlohmann_json caustics_warnings)
+  PRIVATE caustics_bake_mesh nlohmann_json::nlohmann_json caustics_warnings)
 
 add_executable(caustics-export-pbrt cli/main.cpp)
 target_link_libraries(caustics-export-pbrt

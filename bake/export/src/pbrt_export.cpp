@@ -9,6 +9,7 @@
 
 #include <glm/glm.hpp>
 
+#include "caustics/bake/emitters.h"
 #include "caustics/bake/error.h"
 #include "caustics/bake/pbrt_export.h"
 
@@ -99,6 +100,7 @@ class Exporter {
     camera();
     m_out += "WorldBegin\n\n";
     lights();
+    environment();
     materials();
     shapes();
     return {std::move(m_out), std::move(m_warnings)};
@@ -230,13 +232,94 @@ class Exporter {
         case formats::LightType::Directional:
           // "from" -> "to" is the direction light travels; L of a distant light is the
           // irradiance on a surface facing it.
+          if (l.angularDiameter > 0.0f) {
+            // pbrt-v4's distant light is a delta direction: the disc is not exported.
+            m_out += comment("  angularDiameter " + num(l.angularDiameter) +
+                             " rad not exported: pbrt-v4's distant light is a delta light");
+            m_warnings.push_back(object + ": angularDiameter " + num(l.angularDiameter) +
+                                 " rad is exported as a delta direction (pbrt-v4's distant "
+                                 "light has no disc)");
+          }
           m_out += "  LightSource \"distant\" \"rgb L\" [ " + vec(radiometric) +
                    " ] \"point3 from\" [ 0 0 0 ] \"point3 to\" [ " + vec(dir) + " ]\n";
+          break;
+        case formats::LightType::Area:
+          // The baker makes area lights from emissive materials after this export's input
+          // (docs/pbrt-export.md): here they are the emissive shapes' AreaLightSource.
           break;
       }
       m_out += "AttributeEnd\n";
     }
     m_out += "\n";
+  }
+
+  // The environment as pbrt-v4's "infinite" light; the ambient fill is not light (a comment).
+  void environment() {
+    const Environment& env = m_scene.environment;
+    if (env.ambient > 0.0f)
+      m_out += comment("ambient " + num(env.ambient) +
+                       " is not exported: a non-physical fill (ambient * albedo, no visibility) "
+                       "that no physically based renderer has");
+    const glm::vec3 radiance = env.color * env.intensity;
+    if (!finite(radiance)) fail("environment", "non-finite colour or intensity");
+    if (std::max({radiance.x, radiance.y, radiance.z}) <= 0.0f) return;
+    m_out += comment("environment: radiance color * intensity" +
+                     std::string(env.image.empty() ? "" : " * image") + " [W/(sr m^2)]");
+    if (env.image.empty()) {
+      m_out += "LightSource \"infinite\" \"rgb L\" [ " + vec(radiance) + " ]\n\n";
+      return;
+    }
+    // pbrt-v4 reads an image infinite light as an equal-area octahedral square, not an
+    // equirectangular map: the file named here is the user's conversion of ours with pbrt's
+    // imgtool, which reads equirect images in pbrt's convention (z up, u = atan2(y, x) / 2 pi,
+    // v = acos(z) / pi).
+    const std::optional<std::string> source = relativeToOutput(env.image);
+    if (!source) {
+      m_warnings.push_back("environment: image path '" + env.image.generic_string() +
+                           "' contains a quote or newline; not exported");
+      return;
+    }
+    fs::path converted(*source);
+    converted.replace_extension(".equiarea.exr");
+    const std::string target = converted.generic_string();
+    m_out += comment(
+        "pbrt-v4 needs an equal-area octahedral image; make it from the "
+        "equirectangular one with:");
+    m_out += comment("  imgtool makeequiarea " + *source + " --outfile " + target);
+    m_warnings.push_back(
+        "environment: convert the equirectangular image for pbrt-v4 with "
+        "'imgtool makeequiarea " +
+        *source + " --outfile " + target + "' (the scene names the result)");
+    float scale = env.intensity * env.color.x;
+    if (env.color.x != env.color.y || env.color.x != env.color.z) {
+      scale = env.intensity * (env.color.x + env.color.y + env.color.z) / 3.0f;
+      m_warnings.push_back("environment: color " + vec(env.color) +
+                           " with an image is approximated by its mean (pbrt's scale is one "
+                           "float)");
+    }
+    // Light space -> world: our map's direction (+y up, u = 0.5 + atan2(x, -z) / 2 pi,
+    // docs/runtime.md "Environment") is pbrt's light-space (x', y', z') = (z, -x, y), so the
+    // columns map x' -> +z, y' -> -x, z' -> +y (a reflection: the two azimuths turn opposite
+    // ways; pbrt only applies it to directions).
+    m_out += "AttributeBegin\n";
+    m_out += "  ConcatTransform [ 0 0 1 0  -1 0 0 0  0 1 0 0  0 0 0 1 ]\n";
+    m_out += "  LightSource \"infinite\" \"string filename\" [ \"" + target +
+             "\" ] \"float scale\" [ " + num(scale) + " ]\n";
+    m_out += "AttributeEnd\n\n";
+  }
+
+  // `file` relative to the output's folder (absolute when no relative path exists), as pbrt
+  // resolves it; nullopt when a quote or newline would break the scene file.
+  std::optional<std::string> relativeToOutput(const fs::path& file) const {
+    fs::path rel = file;
+    const fs::path outDir = fs::absolute(m_output).parent_path();
+    std::error_code ec;
+    const fs::path r = fs::relative(file, outDir, ec);
+    if (!ec && !r.empty()) rel = r;
+    const std::string name = rel.generic_string();
+    if (name.find('"') != std::string::npos || name.find('\n') != std::string::npos)
+      return std::nullopt;
+    return name;
   }
 
   // The base-colour reflectance parameter: a texture when the glTF's image is an external file,
@@ -259,18 +342,13 @@ class Exporter {
                            " is not an external file; the base colour factor is used");
       return "\"rgb reflectance\" [ " + vec(factor) + " ]";
     }
-    const fs::path& file = *m_images[image];
-    fs::path rel = file;
-    const fs::path outDir = fs::absolute(m_output).parent_path();
-    std::error_code ec;
-    const fs::path r = fs::relative(file, outDir, ec);
-    if (!ec && !r.empty()) rel = r;
-    const std::string name = rel.generic_string();
-    if (name.find('"') != std::string::npos || name.find('\n') != std::string::npos) {
-      m_warnings.push_back(object + ": image path '" + name +
+    const std::optional<std::string> path = relativeToOutput(*m_images[image]);
+    if (!path) {
+      m_warnings.push_back(object + ": image path '" + m_images[image]->generic_string() +
                            "' contains a quote or newline; the base colour factor is used");
       return "\"rgb reflectance\" [ " + vec(factor) + " ]";
     }
+    const std::string& name = *path;
     // pbrt's imagemap scale is one float: a tinted factor is approximated by its mean.
     float scale = factor.x;
     if (factor.x != factor.y || factor.x != factor.z) {
@@ -314,8 +392,7 @@ class Exporter {
       m_warnings.push_back(object +
                            ": metallicRoughness, transmission and normal textures are not "
                            "exported; their factors are used");
-    if (p.emissive[0] > 0.0f || p.emissive[1] > 0.0f || p.emissive[2] > 0.0f)
-      names.emissive = p.emissiveStrength > 0.0f;
+    names.emissive = isEmissive(p);
 
     const float wMetal = p.metallic;
     const float wTrans = (1.0f - p.metallic) * p.transmission;
@@ -409,9 +486,11 @@ class Exporter {
         // Inside the glass: its medium; outside: the scene's (vacuum, as the camera's).
         if (!names.medium.empty()) m_out += "  MediumInterface \"" + names.medium + "\" \"\"\n";
         if (names.emissive) {
-          const glm::vec3 le(mat.params.emissive[0] * mat.params.emissiveStrength,
-                             mat.params.emissive[1] * mat.params.emissiveStrength,
-                             mat.params.emissive[2] * mat.params.emissiveStrength);
+          // Lambertian radiance emissive * emissiveStrength from the front face, both when
+          // double-sided. pbrt-v4 orients a triangle by its winding and the transform's
+          // handedness, as the baker does, then toward the exported vertex normals: the same
+          // face wherever the glTF's normals agree with its winding.
+          const glm::vec3 le = emittedRadiance(mat.params);
           m_out += "  AreaLightSource \"diffuse\" \"rgb L\" [ " + vec(le) +
                    " ] \"bool twosided\" [ " + (mat.params.doubleSided ? "true" : "false") + " ]\n";
         }

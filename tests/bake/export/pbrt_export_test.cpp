@@ -2,6 +2,7 @@
 // parses; counts, units and the camera round-trip to the glTF's numbers; errors write nothing.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -505,6 +506,143 @@ int runCli(const std::string& args) {
   const std::string cmd = std::string(CAUSTICS_EXPORT_PBRT_EXE) + " " + args + " >/dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// --- environment, ambient, area lights, the sun's disc (docs/pbrt-export.md) -------------------
+
+Scene glassSphere() {
+  return importGltf(fs::path(CAUSTICS_SOURCE_DIR) / "scenes/glass_sphere/glass_sphere.gltf");
+}
+
+std::vector<const Directive*> infiniteLights(const Parsed& p) {
+  std::vector<const Directive*> v;
+  for (const Directive* d : p.all("LightSource"))
+    if (d->args.at(0) == "infinite") v.push_back(d);
+  return v;
+}
+
+TEST(PbrtExport, ConstantEnvironmentIsAnInfiniteLightAndAmbientOnlyAComment) {
+  Scene scene = glassSphere();
+  EXPECT_TRUE(infiniteLights(parsePbrt(exportPbrt(scene, {}, "o.pbrt", {}).text)).empty())
+      << "no environment by default";
+  scene.environment.color = {0.5f, 0.25f, 1.0f};
+  scene.environment.intensity = 2.0f;
+  scene.environment.ambient = 0.03f;
+  const PbrtExport e = exportPbrt(scene, {}, "o.pbrt", {});
+  const Parsed p = parsePbrt(e.text);
+  ASSERT_EQ(p.error, "");
+  const auto inf = infiniteLights(p);
+  ASSERT_EQ(inf.size(), 1u);
+  const auto& L = inf[0]->get("L").numbers;
+  ASSERT_EQ(L.size(), 3u);
+  EXPECT_DOUBLE_EQ(L[0], 1.0);
+  EXPECT_DOUBLE_EQ(L[1], 0.5);
+  EXPECT_DOUBLE_EQ(L[2], 2.0);
+  EXPECT_EQ(inf[0]->find("filename"), nullptr);
+  EXPECT_NE(e.text.find("# ambient 0.03 is not exported: a non-physical fill"), std::string::npos);
+  // A black environment is none.
+  scene.environment.color = {0, 0, 0};
+  EXPECT_TRUE(infiniteLights(parsePbrt(exportPbrt(scene, {}, "o.pbrt", {}).text)).empty());
+}
+
+TEST(PbrtExport, EnvironmentImageNamesItsEqualAreaConversionInOurOrientation) {
+  const fs::path dir = tempDir();
+  Scene scene = glassSphere();
+  scene.environment.color = {1, 1, 1};
+  scene.environment.intensity = 3.0f;
+  scene.environment.image = dir / "sky" / "noon.hdr";
+  const PbrtExport e = exportPbrt(scene, {}, dir / "o.pbrt", {});
+  const Parsed p = parsePbrt(e.text);
+  ASSERT_EQ(p.error, "");
+  const auto inf = infiniteLights(p);
+  ASSERT_EQ(inf.size(), 1u);
+  EXPECT_EQ(inf[0]->get("filename").strings.at(0), "sky/noon.equiarea.exr");
+  EXPECT_DOUBLE_EQ(inf[0]->get("scale").numbers.at(0), 3.0);
+  EXPECT_NE(e.text.find("imgtool makeequiarea sky/noon.hdr --outfile sky/noon.equiarea.exr"),
+            std::string::npos);
+  bool warned = false;
+  for (const std::string& w : e.warnings)
+    warned = warned || w.find("imgtool makeequiarea") != std::string::npos;
+  EXPECT_TRUE(warned);
+  // The light's transform: the last ConcatTransform before the infinite light.
+  const Directive* transform = nullptr;
+  for (const Directive& d : p.directives) {
+    if (&d == inf[0]) break;
+    if (d.name == "ConcatTransform") transform = &d;
+  }
+  ASSERT_NE(transform, nullptr);
+  ASSERT_EQ(transform->numbers.size(), 16u);
+  const glm::dmat3 m(transform->numbers[0], transform->numbers[1], transform->numbers[2],
+                     transform->numbers[4], transform->numbers[5], transform->numbers[6],
+                     transform->numbers[8], transform->numbers[9], transform->numbers[10]);
+  // A world direction's texel in our convention (docs/runtime.md "Environment": +y up,
+  // u = 0.5 + atan2(x, -z) / 2 pi, v = acos(y) / pi) is the texel pbrt's equirect convention
+  // (z up, u = atan2(y, x) / 2 pi in [0, 1), v = acos(z) / pi) gives its light-space direction.
+  for (const glm::dvec3& raw :
+       {glm::dvec3(0, 0, -1), glm::dvec3(1, 0, 0), glm::dvec3(0.3, 0.8, 0.2),
+        glm::dvec3(-0.5, -0.4, 0.7), glm::dvec3(0.1, 0.2, -0.9)}) {
+    const glm::dvec3 d = glm::normalize(raw);
+    double u = 0.5 + std::atan2(d.x, -d.z) / (2 * kPi);
+    u -= std::floor(u);
+    const double v = std::acos(d.y) / kPi;
+    const glm::dvec3 l = glm::inverse(m) * d;
+    double u2 = std::atan2(l.y, l.x) / (2 * kPi);
+    u2 -= std::floor(u2);
+    const double v2 = std::acos(std::clamp(l.z, -1.0, 1.0)) / kPi;
+    EXPECT_NEAR(std::remainder(u - u2, 1.0), 0.0, 1e-9) << raw.x << " " << raw.y << " " << raw.z;
+    EXPECT_NEAR(v, v2, 1e-9);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(PbrtExport, EmissiveMaterialsBecomeDiffuseAreaLightsOnTheirShapes) {
+  Scene scene = glassSphere();
+  ASSERT_FALSE(scene.materials.empty());
+  EXPECT_TRUE(parsePbrt(exportPbrt(scene, {}, "o.pbrt", {}).text).all("AreaLightSource").empty());
+  // The first material glows; a second with factor 0 and strength 10 does not.
+  scene.materials[0].params.emissive = {0.5f, 0.25f, 1.0f};
+  scene.materials[0].params.emissiveStrength = 4.0f;
+  scene.materials[0].params.doubleSided = true;
+  if (scene.materials.size() > 1) {
+    scene.materials[1].params.emissive = {0, 0, 0};
+    scene.materials[1].params.emissiveStrength = 10.0f;
+  }
+  size_t uses = 0;
+  for (const Instance& inst : scene.instances)
+    for (const Geometry& g : scene.meshes[inst.mesh].geometries)
+      uses += g.material == 0 ? 1 : 0;
+  ASSERT_GT(uses, 0u);
+  const Parsed p = parsePbrt(exportPbrt(scene, {}, "o.pbrt", {}).text);
+  ASSERT_EQ(p.error, "");
+  const auto areas = p.all("AreaLightSource");
+  ASSERT_EQ(areas.size(), uses);
+  EXPECT_EQ(areas[0]->args.at(0), "diffuse");
+  const auto& L = areas[0]->get("L").numbers;
+  EXPECT_DOUBLE_EQ(L.at(0), 2.0);
+  EXPECT_DOUBLE_EQ(L.at(1), 1.0);
+  EXPECT_DOUBLE_EQ(L.at(2), 4.0);
+  EXPECT_EQ(areas[0]->get("twosided").strings.at(0), "true");
+  scene.materials[0].params.doubleSided = false;
+  const Parsed one = parsePbrt(exportPbrt(scene, {}, "o.pbrt", {}).text);
+  EXPECT_EQ(one.all("AreaLightSource").at(0)->get("twosided").strings.at(0), "false");
+}
+
+TEST(PbrtExport, SunsDiscIsExportedAsADeltaLightWithAComment) {
+  Scene scene = importGltf(fs::path(CAUSTICS_SOURCE_DIR) / "scenes/pool/pool.gltf");
+  size_t sun = scene.lights.size();
+  for (size_t i = 0; i < scene.lights.size(); ++i)
+    if (scene.lights[i].type == formats::LightType::Directional) sun = i;
+  ASSERT_LT(sun, scene.lights.size());
+  scene.lights[sun].angularDiameter = 0.0093f;
+  const PbrtExport e = exportPbrt(scene, {}, "o.pbrt", {});
+  ASSERT_EQ(parsePbrt(e.text).error, "");
+  EXPECT_NE(e.text.find("angularDiameter 0.0093 rad not exported: pbrt-v4's distant light is a "
+                        "delta light"),
+            std::string::npos);
+  bool warned = false;
+  for (const std::string& w : e.warnings)
+    warned = warned || w.find("angularDiameter 0.0093") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 TEST(PbrtExportCli, WritesTheFileAtomically) {
