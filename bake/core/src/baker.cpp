@@ -397,17 +397,34 @@ std::string reportSummary(const nlohmann::json& report) {
   }
   os << "  materials  " << counts[1] << " specular, " << counts[2] << " mixed, " << counts[0]
      << " diffuse\n";
-  int culled = 0;
+  int culled = 0, area = 0;
   std::string culledNames;
   for (const auto& l : report.at("lights")) {
+    area += l.at("type").get<std::string>() == "area" ? 1 : 0;
     if (!l.at("culled").get<bool>()) continue;
     ++culled;
     culledNames +=
         (culledNames.empty() ? "" : ", ") +
         ("'" + l.at("name").get<std::string>() + "' (" + l.at("reason").get<std::string>() + ")");
   }
-  os << "  lights     " << report.at("lights").size() << " (" << culled << " culled"
-     << (culled ? ": " + culledNames : std::string()) << ")\n";
+  os << "  lights     " << report.at("lights").size() << " (" << area << " area, " << culled
+     << " culled" << (culled ? ": " + culledNames : std::string()) << ")\n";
+  const auto& env = report.at("environment");
+  std::ostringstream radiance;  // color x intensity, as the runtime multiplies them
+  radiance << "(" << env.at("color").at(0).get<double>() << ", "
+           << env.at("color").at(1).get<double>() << ", " << env.at("color").at(2).get<double>()
+           << ") x " << env.at("intensity").get<double>();
+  bool black = !(env.at("intensity").get<double>() > 0.0);
+  if (!black) {
+    black = true;
+    for (const auto& c : env.at("color"))
+      black = black && !(c.get<double>() > 0.0);
+  }
+  const std::string image = env.at("image").get<std::string>();
+  const double ambient = env.at("ambient").get<double>();
+  os << "  environment "
+     << (black ? std::string("none") : (image.empty() ? "constant" : image) + " " + radiance.str())
+     << ", ambient " << ambient << (ambient > 0.0 ? " (non-physical fill)" : "") << "\n";
   const auto& layouts = report.at("layouts");
   uint64_t rays = 0;
   for (const auto& v : layouts.at("views"))

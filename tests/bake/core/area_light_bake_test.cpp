@@ -129,6 +129,10 @@ TEST(BakerAreaLights, EmitterIndicesAreThePackagesAndTheReportListsThem) {
   const json& env = r.report.at("environment");
   EXPECT_EQ(env.at("image"), "../sky/noon.hdr");
   EXPECT_NEAR(env.at("ambient").get<double>(), 0.03, 1e-7);
+  const std::string summary = reportSummary(r.report);
+  EXPECT_NE(summary.find("lights     1 (1 area, 0 culled)"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("environment ../sky/noon.hdr (0.2"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("(non-physical fill)"), std::string::npos) << summary;
   // Editing the sky makes the package stale.
   test::writeFile(dir / "sky" / "noon.hdr", std::string("#?RADIANCE\nchanged\n"));
   EXPECT_NE(formats::checkSourceCurrent(p.source, dir / "scene"), "");
@@ -141,6 +145,7 @@ TEST(BakerAreaLights, ShippedScenesHaveNoEnvironmentOrAmbientByDefault) {
   const BakeResult r = bakeScene(o);
   EXPECT_EQ(r.package.environment, formats::EnvironmentRecord{});
   EXPECT_EQ(r.report.at("environment").at("ambient").get<double>(), 0.0);
+  EXPECT_NE(reportSummary(r.report).find("environment none, ambient 0\n"), std::string::npos);
 }
 
 }  // namespace
