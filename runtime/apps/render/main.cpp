@@ -451,7 +451,8 @@ int run(const Options& o) {
     for (uint32_t i = 0; i < poses.size(); ++i) {
       // One pose: --frames frames averaged. Along a path the frame index runs on (pose i, frame f:
       // i * frames + f), so the noise changes from pose to pose as in a game.
-      std::vector<float> hdr, direct, observation, illum, mixed, illumDenoised, mixedDenoised;
+      std::vector<float> hdr, direct, sampled, observation, illum, mixed, illumDenoised,
+          mixedDenoised;
       const shader::GpuCamera camera = gpuCamera(poses[i], o, gpuScene);
       for (uint32_t f = 0; f < o.frames; ++f) {
         shader::GpuCamera c = camera;
@@ -462,6 +463,7 @@ int run(const Options& o) {
         }
         accumulate(hdr, renderer.readImage(passes::res::kHdr));
         accumulate(direct, renderer.readImage(passes::res::kDirect));
+        accumulate(sampled, renderer.readImage(passes::res::kDirectSampled));
         accumulate(observation, renderer.readImage(passes::res::kObservation));
         accumulate(illum, renderer.readCaustics(passes::res::kCausticsIllumination));
         accumulate(mixed, renderer.readCaustics(passes::res::kCausticsMixed));
@@ -485,6 +487,10 @@ int run(const Options& o) {
       img.height = h;
       img.layers.push_back(toLayer("", {"R", "G", "B"}, hdr, 4, o.frames, w, h));
       img.layers.push_back(toLayer("direct", {"R", "G", "B"}, direct, 4, o.frames, w, h));
+      // Shading's Monte Carlo part (area lights, environment light, angular sources): the
+      // composite adds it to direct.
+      img.layers.push_back(
+          toLayer("direct_sampled", {"R", "G", "B"}, sampled, 4, o.frames, w, h));
       // With --denoise the caustic layers are the denoiser's (what the composite summed) and the
       // raw accumulation buffers are kept beside them.
       if (o.denoise) {

@@ -286,13 +286,20 @@ void GltfBuilder::addSpotLight(const std::string& name, const glm::dvec3& positi
 }
 
 void GltfBuilder::addDirectionalLight(const std::string& name, const glm::dvec3& direction,
-                                      const glm::dvec3& color, double intensity) {
+                                      const glm::dvec3& color, double intensity,
+                                      double angularDiameter) {
   checkLight(name, color, intensity, 0.0);
+  if (!(angularDiameter >= 0.0 && angularDiameter < std::numbers::pi / 2)) {
+    throw std::logic_error("light '" + name + "': angular diameter outside [0, pi/2)");
+  }
   tinygltf::Light light;
   light.name = name;
   light.type = "directional";
   light.color = toVector(color);
   light.intensity = intensity;
+  if (angularDiameter > 0.0) {
+    light.extras = Value(Value::Object{{"angularDiameter", Value(angularDiameter)}});
+  }
   m_model.lights.push_back(light);
 
   tinygltf::Node node;
@@ -331,10 +338,23 @@ void GltfBuilder::addCamera(const std::string& name, const glm::dvec3& position,
   addNode(std::move(node));
 }
 
+void GltfBuilder::setEnvironment(const glm::dvec3& color, double intensity) {
+  checkFinite("environment colour", color);
+  if (!(intensity >= 0.0) || color.x < 0.0 || color.y < 0.0 || color.z < 0.0) {
+    throw std::logic_error("environment: negative colour or intensity");
+  }
+  const Value::Array rgb = {Value(color.x), Value(color.y), Value(color.z)};
+  m_sceneExtras = Value(Value::Object{
+      {"caustics", Value(Value::Object{
+                       {"environment", Value(Value::Object{{"color", Value(rgb)},
+                                                           {"intensity", Value(intensity)}})}})}});
+}
+
 tinygltf::Model GltfBuilder::finish() && {
   m_model.buffers[0].uri = m_sceneName + ".bin";
   tinygltf::Scene scene;
   scene.name = m_sceneName;
+  scene.extras = m_sceneExtras;
   for (size_t i = 0; i < m_model.nodes.size(); ++i)
     scene.nodes.push_back(static_cast<int>(i));
   m_model.scenes = {scene};

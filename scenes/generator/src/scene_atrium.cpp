@@ -371,7 +371,10 @@ GeneratedScene buildAtrium(const GeneratorOptions& options) {
 
   // Sun through the open roof, mostly along the court's long axis so the 8 m colonnades shade
   // only the court's north edge. 3 lux at incidence 0.88: floor radiance 0.55 * 3 * 0.88 / pi.
-  b.addDirectionalLight("sun", {0.45, -0.88, 0.12}, {1.0, 0.96, 0.88}, 3.0);
+  b.addDirectionalLight("sun", {0.45, -0.88, 0.12}, {1.0, 0.96, 0.88}, 3.0, kSunAngularDiameter);
+  // Open to the sky: the sky's light is the scene's own, stated here (no constant in the
+  // shaders): a clear blue sky of radiance 0.2 (about a sixth of the 3 lux sun on the ground).
+  b.setEnvironment(kSkyColor, kSkyRadiance);
   // Sees the three glass spheres from 1.5..2 m: 10 cd, E ~ 2.5..4 lux around them.
   b.addPointLight("glass_key", {-2.4, 2.0, 0.3}, {1.0, 1.0, 1.0}, 10.0);
   // From under the south arcade onto the chrome sphere and the brass ring (3.5..4 m away).

@@ -83,7 +83,10 @@ GeneratedScene buildPool() {
   b.addMeshNode("water", b.addMesh("water", makeWaterVolume(poolWaterParams()), waterMaterial));
 
   // 3 lux at incidence cos = 0.94: deck radiance 0.75 * 3 * 0.94 / pi = 0.67.
-  b.addDirectionalLight("sun", {0.3, -1.0, 0.2}, {1.0, 0.98, 0.95}, 3.0);
+  b.addDirectionalLight("sun", {0.3, -1.0, 0.2}, {1.0, 0.98, 0.95}, 3.0, kSunAngularDiameter);
+  // Open to the sky: the sky's light is the scene's own, stated here (no constant in the
+  // shaders): a clear blue sky of radiance 0.2 (about a sixth of the 3 lux sun on the ground).
+  b.setEnvironment(kSkyColor, kSkyRadiance);
   b.addCamera("main", {3.4, 2.6, 3.0}, {0.0, -0.7, 0.0}, 0.75, 0.05, 50.0);
   b.addCamera("top", {0.0, 4.0, 0.0}, {0.0, -1.0, 0.0}, 0.6, 0.05, 50.0, {0.0, 0.0, -1.0});
   return finishScene("pool", std::move(b));

@@ -52,6 +52,11 @@ struct SceneStats {
   size_t cameras = 0;
 };
 
+// The sun's angular diameter (0.53 degrees) and a clear sky for the outdoor scenes.
+inline constexpr double kSunAngularDiameter = 0.0093;
+inline const glm::dvec3 kSkyColor{0.55, 0.7, 1.0};
+inline constexpr double kSkyRadiance = 0.2;
+
 class GltfBuilder {
  public:
   // `sceneName` names the scene and the buffer file: the buffer's uri is "<sceneName>.bin".
@@ -70,8 +75,12 @@ class GltfBuilder {
   void addSpotLight(const std::string& name, const glm::dvec3& position,
                     const glm::dvec3& direction, const glm::dvec3& color, double intensity,
                     double innerConeAngle, double outerConeAngle, double range = 0.0);
+  // angularDiameter (radians, 0: a delta direction) goes to the light's extras (the sun: 0.0093).
   void addDirectionalLight(const std::string& name, const glm::dvec3& direction,
-                           const glm::dvec3& color, double intensity);
+                           const glm::dvec3& color, double intensity, double angularDiameter = 0.0);
+  // The scene's environment (scenes[0].extras.caustics.environment, docs/gltf-import.md): a
+  // constant radiance color * intensity (W/(sr m^2)) seen by every ray that leaves the scene.
+  void setEnvironment(const glm::dvec3& color, double intensity);
   // A perspective camera at `position` looking at `target` (glTF cameras look down -Z, +Y up).
   void addCamera(const std::string& name, const glm::dvec3& position, const glm::dvec3& target,
                  double yfov, double znear, double zfar, const glm::dvec3& up = {0.0, 1.0, 0.0});
@@ -88,6 +97,7 @@ class GltfBuilder {
 
   std::string m_sceneName;
   tinygltf::Model m_model;
+  tinygltf::Value m_sceneExtras;
   std::set<std::string> m_extensionsUsed;
   std::vector<size_t> m_meshTriangles;
   std::vector<size_t> m_meshVertices;
