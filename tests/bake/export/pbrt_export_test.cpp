@@ -233,6 +233,13 @@ PbrtExport exportScene(const fs::path& gltf, const PbrtExportOptions& o = {},
   return exportPbrt(scene, o, out, gltfImageFiles(gltf));
 }
 
+std::vector<const Directive*> infiniteLights(const Parsed& p) {
+  std::vector<const Directive*> v;
+  for (const Directive* d : p.all("LightSource"))
+    if (d->args.at(0) == "infinite") v.push_back(d);
+  return v;
+}
+
 // The tokenizer the export tests rely on must itself reject malformed files.
 TEST(PbrtTokenizer, RejectsMalformedFiles) {
   EXPECT_EQ(parsePbrt("WorldBegin\nAttributeBegin\nAttributeEnd\n").error, "");
@@ -261,7 +268,11 @@ TEST(PbrtExport, EveryShippedSceneParsesWithTheIrCounts) {
     for (const Instance& inst : scene.instances)
       shapes += scene.meshes[inst.mesh].geometries.size();
     EXPECT_EQ(p.all("Shape").size(), shapes);
-    EXPECT_EQ(p.all("LightSource").size(), scene.lights.size());
+    // One per light, and the environment's "infinite" light when it is not black.
+    const glm::vec3 sky = scene.environment.color * scene.environment.intensity;
+    const size_t environments = std::max({sky.x, sky.y, sky.z}) > 0.0f ? 1 : 0;
+    EXPECT_EQ(p.all("LightSource").size(), scene.lights.size() + environments);
+    EXPECT_EQ(infiniteLights(p).size(), environments);
     EXPECT_EQ(p.all("WorldBegin").size(), 1u);
     EXPECT_EQ(p.all("Camera").size(), 1u);
     // One top-level named material per IR material (mix parts carry "::").
@@ -512,13 +523,6 @@ int runCli(const std::string& args) {
 
 Scene glassSphere() {
   return importGltf(fs::path(CAUSTICS_SOURCE_DIR) / "scenes/glass_sphere/glass_sphere.gltf");
-}
-
-std::vector<const Directive*> infiniteLights(const Parsed& p) {
-  std::vector<const Directive*> v;
-  for (const Directive* d : p.all("LightSource"))
-    if (d->args.at(0) == "infinite") v.push_back(d);
-  return v;
 }
 
 TEST(PbrtExport, ConstantEnvironmentIsAnInfiniteLightAndAmbientOnlyAComment) {
