@@ -363,15 +363,23 @@ VisibilityResult computeVisibility(const Scene& scene, const VisibilityOptions& 
     result.specularInstances[k].area = static_cast<float>(areas.back());
   }
 
-  // Culling that needs no rays.
+  // Culling that needs no rays. Area lights get their emitter points here: an emitter without
+  // area (its light's `area` notwithstanding) emits nothing.
   result.lights.resize(scene.lights.size());
   std::vector<LightModel> models;
+  std::vector<std::vector<EmitterSample>> emitterPoints(scene.lights.size());
   std::vector<uint32_t> traced;  // lights that need shadow rays
   for (uint32_t l = 0; l < scene.lights.size(); ++l) {
     LightVisibility& lv = result.lights[l];
     lv.light = l;
-    models.push_back(detail::makeLightModel(scene.lights[l]));
-    if (!models.back().emits) {
+    const Light& light = scene.lights[l];
+    models.push_back(detail::makeLightModel(light));
+    if (light.type == formats::LightType::Area && models.back().emits) {
+      emitterPoints[l] = sampleEmitter(scene, light.emitterInstance, light.emitterGeometry,
+                                       options.emitterSamples);
+    }
+    if (!models.back().emits ||
+        (light.type == formats::LightType::Area && emitterPoints[l].empty())) {
       lv.cull = formats::CullReason::ZeroIntensity;
     } else if (result.specularInstances.empty()) {
       lv.cull = formats::CullReason::NoSpecularInScene;
@@ -386,15 +394,10 @@ VisibilityResult computeVisibility(const Scene& scene, const VisibilityOptions& 
   const std::vector<SurfaceSample> samples =
       sampleSurfaces(world, tables, counts, scene, options.seed);
 
-  // Area lights: points over each emitter, and how many of them each sample's rays go to.
-  std::vector<std::vector<EmitterSample>> emitterPoints(traced.size());
+  // How many rays each sample sends: one per punctual light, raysPerAreaSample per area light.
   std::vector<uint32_t> raysPerSample(traced.size(), 1);
   for (size_t t = 0; t < traced.size(); ++t) {
-    const Light& l = scene.lights[traced[t]];
-    if (l.type != formats::LightType::Area) continue;
-    emitterPoints[t] =
-        sampleEmitter(scene, l.emitterInstance, l.emitterGeometry, options.emitterSamples);
-    raysPerSample[t] = options.raysPerAreaSample;
+    if (!emitterPoints[traced[t]].empty()) raysPerSample[t] = options.raysPerAreaSample;
   }
 
   // lit[t * samples.size() + s]: bit k is set when traced light t reaches sample s by its k-th
@@ -408,7 +411,7 @@ VisibilityResult computeVisibility(const Scene& scene, const VisibilityOptions& 
     detail::parallelForChunks(threads, traced.size() * chunksPerLight, [&](size_t chunk) {
       const size_t t = chunk / chunksPerLight;
       const LightModel& light = models[traced[t]];
-      const std::vector<EmitterSample>& emitter = emitterPoints[t];
+      const std::vector<EmitterSample>& emitter = emitterPoints[traced[t]];
       const uint32_t raysEach = raysPerSample[t];
       const size_t begin = (chunk % chunksPerLight) * kChunkSamples;
       const size_t end = std::min(samples.size(), begin + kChunkSamples);
@@ -464,7 +467,7 @@ VisibilityResult computeVisibility(const Scene& scene, const VisibilityOptions& 
   detail::parallelForChunks(threads, traced.size(), [&](size_t t) {
     LightVisibility& lv = result.lights[traced[t]];
     const LightModel& light = models[traced[t]];
-    const std::vector<EmitterSample>& emitter = emitterPoints[t];
+    const std::vector<EmitterSample>& emitter = emitterPoints[traced[t]];
     const uint32_t raysEach = raysPerSample[t];
     const uint8_t* isLit = lit.data() + t * samples.size();
     double sum = 0.0;

@@ -407,6 +407,11 @@ TEST(Visibility, EmissiveFactorZeroMakesNoLight) {
   addAreaLights(s);
   s.lights[0].intensity = 0.0f;
   EXPECT_EQ(computeVisibility(s).lights[0].cull, CullReason::ZeroIntensity);
+  // An emitter whose triangles have no area emits nothing, whatever its light says.
+  s.lights[0].intensity = 1.0f;
+  for (glm::vec3& p : s.meshes[s.instances[1].mesh].geometries[0].positions)
+    p.y = 0.0f;
+  EXPECT_EQ(computeVisibility(s).lights[0].cull, CullReason::ZeroIntensity);
 }
 
 TEST(Visibility, MalformedAreaLightsAreRejected) {
