@@ -63,7 +63,14 @@ fs::path writeScene(const test::TempDir& dir) {
   const int n0 = b.addNode({{"name", "junk"}, {"mesh", junk}});
   const int n1 = b.addNode({{"name", "ball"}, {"mesh", ball}});
   const int n2 = b.addNode({{"name", "fixture"}, {"mesh", fixture}, {"translation", {0, 0, 3}}});
-  b.setScene({n0, n1, n2});
+  // A sun with the disc of extras.angularDiameter, pointing down -y (rotated from -z).
+  b.json()["extensionsUsed"].push_back("KHR_lights_punctual");
+  b.json()["extensions"]["KHR_lights_punctual"]["lights"] = json::array(
+      {{{"name", "sun"}, {"type", "directional"}, {"extras", {{"angularDiameter", 0.02}}}}});
+  json sunNode = {{"name", "sun"}, {"rotation", {-0.70710678, 0, 0, 0.70710678}}};
+  sunNode["extensions"]["KHR_lights_punctual"]["light"] = 0;
+  const int n3 = b.addNode(sunNode);
+  b.setScene({n0, n1, n2, n3});
   b.json()["scenes"][0]["extras"]["caustics"] = {
       {"environment",
        {{"color", {0.2, 0.3, 0.4}}, {"intensity", 2.0}, {"image", "../sky/noon.hdr"}}},
@@ -83,8 +90,12 @@ TEST(BakerAreaLights, EmitterIndicesAreThePackagesAndTheReportListsThem) {
   // The junk instance is gone: ball is instance 0, fixture instance 1.
   ASSERT_EQ(p.instances.size(), 2u);
   EXPECT_EQ(p.instances[1].name, "fixture");
-  ASSERT_EQ(p.lights.size(), 1u);
-  const formats::LightRecord& l = p.lights[0];
+  // The glTF's sun first, with its disc; then the area light the baker made.
+  ASSERT_EQ(p.lights.size(), 2u);
+  EXPECT_EQ(p.lights[0].type, formats::LightType::Directional);
+  EXPECT_NEAR(p.lights[0].angularDiameter, 0.02f, 1e-9f);
+  EXPECT_NEAR(r.report.at("lights").at(0).at("angular_diameter").get<double>(), 0.02, 1e-7);
+  const formats::LightRecord& l = p.lights[1];
   EXPECT_EQ(l.type, formats::LightType::Area);
   EXPECT_EQ(l.name, "fixture emitter 1");
   EXPECT_EQ(l.emitterInstance, 1u);
@@ -103,12 +114,12 @@ TEST(BakerAreaLights, EmitterIndicesAreThePackagesAndTheReportListsThem) {
   EXPECT_FALSE(l.culled) << formats::toString(l.cullReason);
   uint32_t views = 0;
   for (const formats::LightViewRecord& v : p.lightViews) {
-    views += v.light == 0 ? 1u : 0u;
+    views += v.light == 1 ? 1u : 0u;
     EXPECT_GT(v.rayBudget, 0u);
   }
   EXPECT_GE(views, 1u);
 
-  const json& entry = r.report.at("lights").at(0);
+  const json& entry = r.report.at("lights").at(1);
   EXPECT_EQ(entry.at("type"), "area");
   EXPECT_NEAR(entry.at("area").get<double>(), 0.25, 1e-6);
   EXPECT_EQ(entry.at("views").get<uint32_t>(), views);
@@ -130,7 +141,7 @@ TEST(BakerAreaLights, EmitterIndicesAreThePackagesAndTheReportListsThem) {
   EXPECT_EQ(env.at("image"), "../sky/noon.hdr");
   EXPECT_NEAR(env.at("ambient").get<double>(), 0.03, 1e-7);
   const std::string summary = reportSummary(r.report);
-  EXPECT_NE(summary.find("lights     1 (1 area, 0 culled)"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("lights     2 (1 area, 0 culled)"), std::string::npos) << summary;
   EXPECT_NE(summary.find("environment ../sky/noon.hdr (0.2"), std::string::npos) << summary;
   EXPECT_NE(summary.find("(non-physical fill)"), std::string::npos) << summary;
   // Editing the sky makes the package stale.

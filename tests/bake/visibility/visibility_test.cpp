@@ -414,6 +414,12 @@ TEST(Visibility, EmissiveFactorZeroMakesNoLight) {
   EXPECT_EQ(computeVisibility(s).lights[0].cull, CullReason::ZeroIntensity);
 }
 
+TEST(Visibility, AreaLightWithoutSpecularSurfacesIsCulledNoSpecularInScene) {
+  Scene s = test::panelAndGlassSphere({0, 0, -1}, false);
+  s.materials[0].cls = MaterialClass::Diffuse;  // the ball is paint now
+  EXPECT_EQ(computeVisibility(s).lights[0].cull, CullReason::NoSpecularInScene);
+}
+
 TEST(Visibility, MalformedAreaLightsAreRejected) {
   Scene s = test::panelAndGlassSphere({0, 0, -1}, false);
   s.lights[0].emitterGeometry = 1;
