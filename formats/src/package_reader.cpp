@@ -460,8 +460,8 @@ class PackageDecoder {
 
   void decodeMaterials() {
     Cursor c = section(SectionType::Materials);
-    // name length, class, reasons, 21 floats, doubleSided, 4 image indices
-    constexpr uint64_t kMinBytes = 4 + 1 + 4 + 21 * 4 + 1 + 4 * 4;
+    // name length, class, reasons, 21 floats, doubleSided, 5 image indices
+    constexpr uint64_t kMinBytes = 4 + 1 + 4 + 21 * 4 + 1 + 5 * 4;
     const uint32_t n = c.count("material", kMinBytes);
     m_pkg.materials.reserve(n);
     for (uint32_t i = 0; i < n; ++i) {
@@ -492,6 +492,7 @@ class PackageDecoder {
       p.metallicRoughnessImage = imageIndex(c, "metallicRoughnessImage");
       p.normalImage = imageIndex(c, "normalImage");
       p.transmissionImage = imageIndex(c, "transmissionImage");
+      p.emissiveImage = imageIndex(c, "emissiveImage");
       m_pkg.materials.push_back(std::move(m));
       c.endRecord();
     }

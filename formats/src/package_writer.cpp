@@ -109,6 +109,7 @@ void encodeMaterials(ByteWriter& w, const std::vector<MaterialRecord>& materials
     w.i32(p.metallicRoughnessImage);
     w.i32(p.normalImage);
     w.i32(p.transmissionImage);
+    w.i32(p.emissiveImage);
   }
 }
 

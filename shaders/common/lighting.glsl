@@ -89,6 +89,7 @@ vec3 areaLightSample(vec3 p, vec3 n, vec3 rho, vec3 origin, inout uint rng) {
   GpuEmitter e = emitters[lo];
   float pTriangle = e.cdf - (lo > 0u ? emitters[lo - 1u].cdf : 0.0);
   if (pTriangle <= 0.0 || e.area <= 0.0) return vec3(0.0);
+  // The triangle's radiance: the light's, times its emissive texture's mean over the triangle.
   vec2 b = sampleTriangleBarycentric(lightRandom(rng), lightRandom(rng));
   vec3 y = e.p0 + b.x * e.e1 + b.y * e.e2;
   GpuLight l = lights[e.light];
@@ -101,7 +102,8 @@ vec3 areaLightSample(vec3 p, vec3 n, vec3 rho, vec3 origin, inout uint rng) {
   float cosY = -dot(e.normal, toLight);
   if (l.twoSided != 0u) cosY = abs(cosY);
   if (cosX <= 0.0 || cosY <= 0.0) return vec3(0.0);
-  vec3 f = rho * CAUSTICS_INV_PI * l.intensity * (cosX * cosY / dist2) * (e.area / pTriangle);
+  vec3 f =
+      rho * CAUSTICS_INV_PI * l.intensity * e.scale * (cosX * cosY / dist2) * (e.area / pTriangle);
   // Stop short of the emitter itself (its surface is the segment's end).
   return f * traceShadow(origin, toLight, dist * (1.0 - 1e-4));
 }

@@ -74,6 +74,16 @@ MaterialSample evalMaterial(uint materialIndex, vec2 uv) {
   return s;
 }
 
+// Emitted radiance at a surface point: emissiveFactor * emissiveStrength, times the emissive
+// texture's texel where there is one (glTF 2.0 §3.9.5; sRGB, decoded by the sampler).
+vec3 surfaceEmission(uint materialIndex, vec2 uv) {
+  GpuMaterial m = materials[materialIndex];
+  vec3 e = m.emissive;
+  if (m.emissiveTexture >= 0 && any(greaterThan(e, vec3(0.0))))
+    e *= sampleTexture(m.emissiveTexture, uv).rgb;
+  return e;
+}
+
 // Albedo of the Lambertian part: baseColor * (1 - metallic) * (1 - transmission).
 vec3 diffuseAlbedo(MaterialSample s) {
   return s.baseColor * (1.0 - s.metallic) * (1.0 - s.transmission);

@@ -19,8 +19,9 @@ struct TexelRays {
   vec2 ndcSize;  // the texel's NDC extent
   vec2 size;     // the texel's rectangle on the view's plane z = -1 (texelFlux)
   // The ray's source factor: 1 for point, spot and directional lights; for an area light
-  // A cos(theta_y), the emitter's area times the cosine at the ray's start (texelFlux).
-  float source;
+  // A cos(theta_y), the emitter's area times the cosine at the ray's start, times the emissive
+  // texture's colour there (texelFlux).
+  vec3 source;
 };
 
 // Area lights (docs/runtime.md, "Area lights"): a ray of an area light's view starts at a point
@@ -28,9 +29,11 @@ struct TexelRays {
 // w: it carries the flux of a point light of intensity L A cos(theta_y) at y through the texel's
 // solid angle (the emitter's radiant intensity, sampled by area: E[L A cos] = integral of
 // L cos dA). The baker fits the view so that every direction from the whole emitter toward its
-// specular surfaces is inside it. Returns A cos(theta_y), 0 where w leaves the back of a
-// one-sided emitter.
-float areaLightOrigin(GpuLight light, vec3 dir, out vec3 origin) {
+// specular surfaces is inside it. With an emissive texture the triangle is chosen by area times
+// its mean texel luminance (GpuEmitter::lightCdf, GpuLight::area = the sum of those) and the ray
+// carries scale / scaleLuminance of it. Returns A cos(theta_y) (times that colour), 0 where w
+// leaves the back of a one-sided emitter.
+vec3 areaLightOrigin(GpuLight light, vec3 dir, out vec3 origin) {
   float u = rnd();
   uint lo = light.firstEmitter, hi = light.firstEmitter + light.emitterCount - 1u;
   while (lo < hi) {
@@ -46,7 +49,8 @@ float areaLightOrigin(GpuLight light, vec3 dir, out vec3 origin) {
   float c = dot(e.normal, dir);
   if (light.twoSided != 0u) c = abs(c);
   origin = offsetOrigin(y, e.normal, dir, 0.0);
-  return c > 0.0 ? light.area * c : 0.0;
+  if (c <= 0.0 || e.scaleLuminance <= 0.0) return vec3(0.0);
+  return e.scale * (light.area * c / e.scaleLuminance);
 }
 
 // The includer's ray: traces (origin, dir), the ray through NDC point ndc of the texel.
@@ -102,10 +106,10 @@ uint traceTexelRays(uvec3 id) {
     vec2 ndcJ = ndc + (vec2(rnd(), rnd()) - 0.5) * t.ndcSize;
     vec3 origin, dir;
     texelRay(t.v, ndcJ, origin, dir);
-    t.source = 1.0;
+    t.source = vec3(1.0);
     if (light.type == kLightArea) {
       t.source = areaLightOrigin(light, dir, origin);
-      if (t.source <= 0.0) continue;
+      if (all(equal(t.source, vec3(0.0)))) continue;
     } else if (light.type == kLightDirectional && light.cosSourceRadius < 1.0) {
       // A source with an angular size (the sun's disc): the direction uniform in its cone.
       dir = toWorld(makeBasis(dir), sampleUniformCone(light.cosSourceRadius, rnd(), rnd()));

@@ -172,7 +172,7 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 albedo, vec3 d, vec3 ph
 // Area lights: `source` = A cos(theta_y) (passes/caustic_texel_rays.glsl) turns the radiance
 // L = light.intensity into the sample's intensity L A cos(theta_y); 1 for the other lights.
 vec3 texelFlux(GpuLightView v, GpuLight light, vec2 ndc, vec2 size, vec3 dir, float dist,
-               float source) {
+               vec3 source) {
   mat4 P = v.proj;
   if (v.projection != 0u) return light.intensity * (size.x * size.y);
   vec2 plane = (ndc + vec2(P[2][0], P[2][1])) / vec2(P[0][0], P[1][1]);

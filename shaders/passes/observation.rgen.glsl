@@ -124,7 +124,7 @@ void main() {
       vec3 rho = diffuseAlbedo(m);
       vec3 shaded = directLight(p, ns, rho, pc.lightCount, reach) +
                     sampledLight(p, ns, rho, pc.lightCount, reach, rngState) +
-                    environment.ambient * rho + materials[matIndex].emissive;
+                    environment.ambient * rho + surfaceEmission(matIndex, h.uv);
       radiance += throughput * shaded * (nRatio * nRatio);
       if (m.materialClass == kMaterialDiffuse) break;
     }

@@ -5,12 +5,17 @@
 // fill, and on background pixels the environment seen along the camera ray; `sampled` holds the
 // Monte Carlo part: area lights, directional lights with an angular size, the environment's
 // light (common/lighting.glsl, sampledLight). Specular parts are left to the observation pass.
+// The G-buffer holds no texture coordinates: where a material has an emissive texture, one
+// camera ray through the pixel finds the surface's uv (fetchSurface) for its texel.
 // Host: common/pixel_trace.glsl's bindings (output: direct) + kPassBindingSampled; miss 0 =
-// shadow.rmiss; one (empty) hit group.
+// shadow.rmiss, miss 1 = observation.rmiss; hit group 0 = observation.rchit.
 #extension GL_EXT_ray_tracing : require
 #extension GL_GOOGLE_include_directive : require
 
 #include "common/pixel_trace.glsl"
+#include "common/payload.glsl"
+
+layout(location = 0) rayPayloadEXT HitPayload payload;
 
 layout(set = 1, binding = kPassBindingSampled, rgba32f) uniform writeonly image2D sampledImage;
 
@@ -32,8 +37,18 @@ void main() {
   vec3 rho = diffuseAlbedo(g.m);
   // The offset's reach: the camera distance (the G-buffer point's error, common/ray_offset.glsl).
   float reach = distance(camera.position, g.position);
+  vec3 emission = materials[g.material].emissive;
+  if (materials[g.material].emissiveTexture >= 0 && any(greaterThan(emission, vec3(0.0)))) {
+    traceRayEXT(tlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 1, camera.position, 0.0,
+                cameraRayDirection(pixel), 1e30, 0);
+    if (payload.t >= 0.0) {
+      SurfaceHit h =
+          fetchSurface(payload.instance, payload.geometry, payload.primitive, payload.bary);
+      emission = surfaceEmission(h.material, h.uv);
+    }
+  }
   vec3 radiance = directLight(g.position, g.normal, rho, pc.lightCount, reach) +
-                  environment.ambient * rho + materials[g.material].emissive;
+                  environment.ambient * rho + emission;
   uint rng = lightStream(pc.seed, pc.frame, uvec2(pixel), gl_LaunchSizeEXT.x, 0x68E31DA4u);
   vec3 sampled = sampledLight(g.position, g.normal, rho, pc.lightCount, reach, rng);
   imageStore(outImage, pixel, vec4(radiance, 1.0));

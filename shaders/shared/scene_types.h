@@ -72,8 +72,8 @@ struct GpuMaterial {
   int transmissionTexture;
   uint materialClass;  // kMaterialDiffuse / kMaterialSpecular / kMaterialMixed
   uint doubleSided;
-  float normalScale;  // glTF normalTexture.scale (not in the package: read from the glTF)
-  uint _pad1;
+  float normalScale;    // glTF normalTexture.scale (not in the package: read from the glTF)
+  int emissiveTexture;  // sRGB; the emission is emissive * its texel (-1: none)
 };
 CAUSTICS_ASSERT_SIZE(GpuMaterial, 112);
 
@@ -93,7 +93,8 @@ struct GpuLight {
   float cosSourceRadius;
   uint twoSided;  // area: both faces emit
   // Area: emitters[firstEmitter, firstEmitter + emitterCount) are its triangles, `area` their
-  // world area, `radius` the largest vertex distance from `position`.
+  // world area weighted by the emissive texture, sum of area * scaleLuminance (the plain area
+  // without a texture), `radius` the largest vertex distance from `position`.
   uint firstEmitter;
   uint emitterCount;
   float area;
@@ -115,8 +116,12 @@ struct GpuEmitter {
   float area;
   vec3 normal;  // unit geometric normal, cross(e1, e2) / |.|: the emitting side
   float lightCdf;
+  // The emissive texture's mean over the triangle (linear RGB; 1 without a texture): the
+  // triangle emits the light's radiance times this (docs/runtime.md, "Area lights").
+  vec3 scale;
+  float scaleLuminance;  // luminance709(scale)
 };
-CAUSTICS_ASSERT_SIZE(GpuEmitter, 64);
+CAUSTICS_ASSERT_SIZE(GpuEmitter, 80);
 
 // The environment: radiance seen by rays that leave the scene (docs/runtime.md, "Environment"),
 // followed in its buffer by the sampling tables of an equirectangular map (width x height texels,

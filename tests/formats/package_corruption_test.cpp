@@ -515,10 +515,10 @@ TEST(PackageValidation, BadBoolsAreRejected) {
   }
   {
     // Material 1 "glass" has doubleSided = true: name, class, reasons and 21 floats precede it;
-    // material 0 "floor" is 115 bytes (4 + 5 name, 1, 4, 84, 1, 16 image indices).
+    // material 0 "floor" is 119 bytes (4 + 5 name, 1, 4, 84, 1, 20 image indices).
     std::vector<uint8_t> bytes = good;
     const uint64_t materials = sectionOffset(bytes, SectionType::Materials);
-    const uint64_t material1 = materials + 4 + (4 + 5 + 1 + 4 + 21 * 4 + 1 + 16);
+    const uint64_t material1 = materials + 4 + (4 + 5 + 1 + 4 + 21 * 4 + 1 + 20);
     const uint64_t at = material1 + 4 + 5 + 1 + 4 + 21 * 4;
     ASSERT_EQ(bytes[at], 1) << "the test's offset of material 1's doubleSided is wrong";
     putU8(bytes, at, 0xFF);

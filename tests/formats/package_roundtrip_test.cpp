@@ -27,8 +27,8 @@ using testing::makeRichPackage;
 #if defined(__GLIBCXX__) && defined(__x86_64__)
 #define CAUSTICS_RECORD_SIZE(T, n) \
   static_assert(sizeof(T) == (n), #T " changed: update the package codec (see above)")
-CAUSTICS_RECORD_SIZE(MaterialParams, 104);
-CAUSTICS_RECORD_SIZE(MaterialRecord, 144);
+CAUSTICS_RECORD_SIZE(MaterialParams, 108);
+CAUSTICS_RECORD_SIZE(MaterialRecord, 152);
 CAUSTICS_RECORD_SIZE(LightRecord, 120);
 CAUSTICS_RECORD_SIZE(TextureArrayRecord, 8);
 CAUSTICS_RECORD_SIZE(LightViewRecord, 184);

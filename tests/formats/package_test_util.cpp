@@ -128,6 +128,7 @@ Package makeRichPackage() {
   glass.params.attenuationColor = {0.9f, 1.0f, 0.95f};
   glass.params.doubleSided = true;
   glass.params.transmissionImage = 2;
+  glass.params.emissiveImage = 3;
   MaterialRecord lacquer;
   lacquer.name = "lacquered gold";  // a space, and a metal + diffuse mix
   lacquer.cls = MaterialClass::Mixed;

@@ -407,6 +407,8 @@ class Importer {
                        name, "metallicRoughnessTexture");
       p.normalImage =
           textureImage(gm.normalTexture.index, gm.normalTexture.texCoord, name, "normalTexture");
+      p.emissiveImage = textureImage(gm.emissiveTexture.index, gm.emissiveTexture.texCoord, name,
+                                     "emissiveTexture");
       // glTF 2.0 spec, "Metallic-Roughness Material": the texture's G channel scales roughness,
       // its B channel metalness. Sampling (filtering, mipmaps, KHR_texture_transform) only
       // interpolates texels, so the texel range bounds every sampled value.

@@ -78,17 +78,13 @@ void PixelTracePass::setScene(scene::GpuScene& scene, FrameResources& resources,
   rt::RtPipelineBuilder b;
   b.addRaygen(raygen);
   b.addMiss(shadowMiss);  // miss 0: shadow rays (common/lighting.glsl)
-  if (m_observation) {
-    const auto miss = vk::ShaderModule::fromFile(device, dir / "observation.rmiss.spv");
-    const auto chit = vk::ShaderModule::fromFile(device, dir / "observation.rchit.spv");
-    b.addMiss(miss);  // miss 1: the path leaves the scene
-    b.addTriangleHitGroup(&chit);
-    m_pipeline = b.build(device, m_layout, m_name);
-  } else {
-    // Shadow rays skip closest-hit shaders; the group only gives hits an SBT record.
-    b.addTriangleHitGroup(nullptr);
-    m_pipeline = b.build(device, m_layout, m_name);
-  }
+  // Observation paths and shading's camera rays (emissive textures) find surfaces: miss 1 and
+  // the closest hit report them (common/payload.glsl); shadow rays skip the closest hit.
+  const auto miss = vk::ShaderModule::fromFile(device, dir / "observation.rmiss.spv");
+  const auto chit = vk::ShaderModule::fromFile(device, dir / "observation.rchit.spv");
+  b.addMiss(miss);  // miss 1: the path leaves the scene
+  b.addTriangleHitGroup(&chit);
+  m_pipeline = b.build(device, m_layout, m_name);
   m_sbt =
       rt::ShaderBindingTable(device, m_pipeline, rt::SbtRecords::onePerGroup(m_pipeline), m_name);
 }

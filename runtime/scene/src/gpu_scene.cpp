@@ -101,6 +101,7 @@ shader::GpuMaterial toGpuMaterial(const formats::MaterialRecord& m,
   g.metallicRoughnessTexture = texture(p.metallicRoughnessImage);
   g.normalTexture = texture(p.normalImage);
   g.transmissionTexture = texture(p.transmissionImage);
+  g.emissiveTexture = -1;  // sRGB: set by the caller from its sRGB map
   g.materialClass = static_cast<uint32_t>(m.cls);
   g.doubleSided = p.doubleSided ? 1u : 0u;
   g.normalScale = 1.0f;  // the glTF's factor is applied by the caller (not in the package)
@@ -207,7 +208,8 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
     const std::pair<int32_t, bool> uses[] = {{m.params.baseColorImage, true},
                                              {m.params.metallicRoughnessImage, false},
                                              {m.params.normalImage, false},
-                                             {m.params.transmissionImage, false}};
+                                             {m.params.transmissionImage, false},
+                                             {m.params.emissiveImage, true}};
     for (const auto& u : uses) {
       if (u.first >= 0 && !textureOf.count(u)) {
         textureOf[u] = static_cast<int32_t>(wanted.size());
@@ -257,6 +259,8 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
     shader::GpuMaterial g = toGpuMaterial(m, linearMap);
     g.baseColorTexture =
         m.params.baseColorImage >= 0 ? srgbMap[static_cast<size_t>(m.params.baseColorImage)] : -1;
+    g.emissiveTexture =
+        m.params.emissiveImage >= 0 ? srgbMap[static_cast<size_t>(m.params.emissiveImage)] : -1;
     if (images && m.params.normalImage >= 0) {
       g.normalScale = images->normalScale(materials.size(), m.name);
     }
@@ -268,12 +272,35 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
   for (const auto& v : p.vertices) {
     vertices.push_back({toVec3(v.position), v.uv[0], toVec3(v.normal), v.uv[1]});
   }
-  const EmitterTable emitterTable = buildEmitters(p);
+  // Emitters: a textured emissive material's triangles get their texture's mean (the decoded
+  // sRGB texels, nearest, repeating: glTF's default wrap).
+  std::map<int32_t, size_t> decodedOf;
+  for (size_t i = 0; i < wanted.size(); ++i)
+    if (wanted[i].second) decodedOf[wanted[i].first] = i;
+  const EmissionTexel texel = [&](uint32_t material, glm::vec2 uv) {
+    const int32_t image = p.materials[material].params.emissiveImage;
+    const auto it = decodedOf.find(image);
+    if (it == decodedOf.end()) return glm::vec3(1.0f);
+    const vk::ImageDesc& d = m_textures[it->second]->desc();
+    const std::vector<uint8_t>& rgba = texels[it->second];
+    const auto wrap = [](float x, uint32_t n) {
+      const float f = x - std::floor(x);
+      return std::min(uint32_t(f * float(n)), n - 1);
+    };
+    const size_t o = (size_t(wrap(uv.y, d.height)) * d.width + wrap(uv.x, d.width)) * 4;
+    const auto srgb = [](uint8_t v) {  // sRGB -> linear (IEC 61966-2-1)
+      const float c = float(v) / 255.0f;
+      return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+    };
+    return glm::vec3(srgb(rgba[o]), srgb(rgba[o + 1]), srgb(rgba[o + 2]));
+  };
+  const EmitterTable emitterTable = buildEmitters(p, texel);
   std::vector<shader::GpuLight> lights;
   for (size_t i = 0; i < p.lights.size(); ++i) {
     shader::GpuLight g = toGpuLight(p.lights[i]);
     g.firstEmitter = emitterTable.firstEmitter[i];
     g.emitterCount = emitterTable.emitterCount[i];
+    if (p.lights[i].type == formats::LightType::Area) g.area = emitterTable.weightedArea[i];
     lights.push_back(g);
   }
 

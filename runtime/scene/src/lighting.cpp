@@ -13,10 +13,11 @@
 
 namespace caustics::scene {
 
-EmitterTable buildEmitters(const formats::Package& p) {
+EmitterTable buildEmitters(const formats::Package& p, const EmissionTexel& texel) {
   EmitterTable t;
   t.firstEmitter.assign(p.lights.size(), 0);
   t.emitterCount.assign(p.lights.size(), 0);
+  t.weightedArea.assign(p.lights.size(), 0.0f);
   std::vector<double> power;  // per emitter, luminance W
   for (size_t li = 0; li < p.lights.size(); ++li) {
     const formats::LightRecord& l = p.lights[li];
@@ -42,8 +43,11 @@ EmitterTable buildEmitters(const formats::Package& p) {
     double lightArea = 0.0;
     const size_t first = t.emitters.size();
     std::vector<double> areaRun;
+    const bool textured = texel && g.material < p.materials.size() &&
+                          p.materials[g.material].params.emissiveImage >= 0;
     for (uint32_t k = 0; k + 2 < g.indexCount; k += 3) {
       glm::vec3 v[3];
+      glm::vec2 uv[3];
       for (int c = 0; c < 3; ++c) {
         const uint32_t vi = g.firstVertex + p.indices[g.firstIndex + k + uint32_t(c)];
         if (vi >= p.vertices.size())
@@ -51,6 +55,7 @@ EmitterTable buildEmitters(const formats::Package& p) {
                                    " out of range");
         const auto& pos = p.vertices[vi].position;
         v[c] = glm::vec3(m * glm::vec4(pos[0], pos[1], pos[2], 1.0f));
+        uv[c] = {p.vertices[vi].uv[0], p.vertices[vi].uv[1]};
       }
       shader::GpuEmitter e{};
       e.p0 = v[0];
@@ -62,17 +67,33 @@ EmitterTable buildEmitters(const formats::Package& p) {
       e.normal = side * c / len;
       e.area = 0.5f * len;
       e.light = static_cast<uint32_t>(li);
-      lightArea += double(e.area);
+      // The emissive texture's mean over the triangle: 16 stratified barycentric points.
+      e.scale = glm::vec3(1.0f);
+      if (textured) {
+        glm::vec3 sum(0.0f);
+        for (int a = 0; a < 4; ++a) {
+          for (int b = 0; b < 4; ++b) {
+            const glm::vec2 bary =
+                shader::sampleTriangleBarycentric((a + 0.5f) / 4.0f, (b + 0.5f) / 4.0f);
+            const glm::vec2 at = uv[0] + bary.x * (uv[1] - uv[0]) + bary.y * (uv[2] - uv[0]);
+            sum += texel(g.material, at);
+          }
+        }
+        e.scale = sum / 16.0f;
+      }
+      e.scaleLuminance = shader::luminance709(e.scale);
+      lightArea += double(e.area) * double(e.scaleLuminance);
       areaRun.push_back(lightArea);
       t.emitters.push_back(e);
       // Emitted power of a Lambertian emitter: pi L A per side (pbrt-v4 §12.2).
-      power.push_back(double(CAUSTICS_PI) * double(shader::luminance709(radiance)) *
+      power.push_back(double(CAUSTICS_PI) * double(shader::luminance709(radiance * e.scale)) *
                       double(e.area) * sides);
     }
     for (size_t i = first; i < t.emitters.size(); ++i)
       t.emitters[i].lightCdf = lightArea > 0.0 ? float(areaRun[i - first] / lightArea) : 1.0f;
     if (t.emitters.size() > first) t.emitters.back().lightCdf = 1.0f;
     t.emitterCount[li] = static_cast<uint32_t>(t.emitters.size() - first);
+    t.weightedArea[li] = float(lightArea);
   }
   double total = 0.0;
   for (double w : power)

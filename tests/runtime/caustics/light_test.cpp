@@ -479,3 +479,51 @@ TEST_F(LightTest, ASourceWithAnAngularSizeSpreadsTheBallLensFocusAsGeometricOpti
 
 }  // namespace
 }  // namespace caustics::test
+
+namespace caustics::test {
+namespace {
+
+// An emissive texture scales the emission where the camera sees it and where it lights: a disc
+// with a uniform grey texture (sRGB 188 = linear 0.5029) reads factor * strength * 0.5029 seen
+// from below and lights the floor like an untextured disc of that radiance.
+TEST_F(LightTest, AnEmissiveTextureScalesTheVisibleEmissionAndTheLightItCasts) {
+  const auto dir = tempDir("emissive_texture");
+  const std::vector<uint8_t> grey(16 * 16 * 3, 188);
+  image::writePngRgb8(dir / "grey.png", 16, 16, grey);
+  const float grey188 = std::pow((188.0f / 255.0f + 0.055f) / 1.055f, 2.4f);
+  const float r = 0.05f, h = 1.0f, L = 400.0f;
+  TestMaterial textured = emitter(L);
+  textured.baseColorTexture = "grey.png";              // the document's only texture (index 0) ...
+  textured.extra["emissiveTexture"] = {{"index", 0}};  // ... also its emissive texture
+  const TestMesh disc = makeDisc({0, h, 0}, r, {0, -1, 0}, 32, 1);
+  const auto texGltf =
+      writeGltf(dir, "textured", {floorMesh(0), disc}, {diffuse(kRho), textured}, {});
+  const auto plainGltf =
+      writeGltf(dir, "plain", {floorMesh(0), disc}, {diffuse(kRho), emitter(L * grey188)}, {});
+  // Seen from below: the visible emission.
+  const shader::GpuCamera up = lookAt({0.0f, 0.3f, 0.3f}, {0, h, 0}, 20.0f, 32, 32);
+  const Layers seen = render(texGltf, bake(texGltf), up, 1);
+  int discPixels = 0;
+  for (size_t i = 0; i < size_t(seen.width) * seen.height; ++i) {
+    if (!seen.surface(i) || seen.pos(i).y < h - 1e-3f) continue;
+    EXPECT_NEAR(seen.direct[4 * i], L * grey188, 0.01f * L * grey188) << "pixel " << i;
+    ++discPixels;
+  }
+  EXPECT_GT(discPixels, 20);
+  // The light it casts on the floor.
+  const shader::GpuCamera cam = lookAt({0.0f, 0.6f, 0.9f}, {0, 0, 0}, 40.0f, 48, 32);
+  const Layers a = render(texGltf, bake(texGltf), cam, 8);
+  const Layers b = render(plainGltf, bake(plainGltf), cam, 8);
+  double sa = 0.0, sb = 0.0;
+  for (size_t i = 0; i < size_t(a.width) * a.height; ++i) {
+    if (!a.surface(i) || a.pos(i).y > 1e-3f || glm::length(a.pos(i)) > 0.25f) continue;
+    sa += double(a.sampled[4 * i]);
+    sb += double(b.sampled[4 * i]);
+  }
+  ASSERT_GT(sb, 0.0);
+  std::cout << "[ emissive texture ] floor " << sa << " vs untextured at the mean " << sb << "\n";
+  EXPECT_NEAR(sa / sb, 1.0, 0.02);
+}
+
+}  // namespace
+}  // namespace caustics::test

@@ -89,6 +89,8 @@ struct MaterialParams {
   int32_t metallicRoughnessImage = -1;
   int32_t normalImage = -1;
   int32_t transmissionImage = -1;
+  // emissiveTexture (sRGB): the emitted radiance is emissive * emissiveStrength * its texel.
+  int32_t emissiveImage = -1;
 
   friend bool operator==(const MaterialParams&, const MaterialParams&) = default;
 };

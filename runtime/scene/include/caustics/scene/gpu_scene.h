@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,9 +44,14 @@ std::vector<shader::GpuGeometry> toGpuGeometries(const formats::Package& p);
 struct EmitterTable {
   std::vector<shader::GpuEmitter> emitters;
   std::vector<uint32_t> firstEmitter, emitterCount;  // per light (0 for non-area lights)
-  float totalPower = 0.0f;                           // W, luminance
+  std::vector<float> weightedArea;  // per light: sum of area * scaleLuminance (GpuLight::area)
+  float totalPower = 0.0f;          // W, luminance
 };
-EmitterTable buildEmitters(const formats::Package& p);
+// The emissive texture's linear RGB texel of `material` at `uv` (the material has one).
+using EmissionTexel = std::function<glm::vec3(uint32_t material, glm::vec2 uv)>;
+// `texel` (may be empty: no texture is read) gives each emitter triangle of a textured material
+// its mean texel over 16 stratified points (GpuEmitter::scale).
+EmitterTable buildEmitters(const formats::Package& p, const EmissionTexel& texel = {});
 
 // The sampling tables of an equirectangular map (GpuEnvironment's layout: marginal CDF over rows,
 // then a CDF per row, of luminance * sin(theta)) and the integral of that function over [0,1]^2.
