@@ -12,13 +12,16 @@
 #   atrium_nocaustics       atrium without the caustic passes
 #   pool_d3                 pool, depth 3, with the trace-only baseline
 #   glass_sphere_d1, _d3    glass_sphere, depth 1 / 3, with the trace-only baseline (issue 15 §1)
+#   glass_sphere_env        glass_sphere_d3 + a constant environment (issue 12 §4)
+#   glass_sphere_area       glass_sphere_d3 with the point light as a 5 cm emissive disc
 #   denoise_atrium(_half)   atrium, depth 3, --denoise at 1 / 0.5 rays per texel (issue 6 §6)
 # Each run: WARMUP frames (neither timed nor averaged), then FRAMES timed frames; pass ms in the
 # JSON are the mean per timed frame, every frame's value in passes_per_frame.
 #
 # Writes to $OUT (the device tool returns at most 8 files): summary.md (scripts/bench_report.py's
 # table), results.json (every run's timings and command, the card, the date), runs.tar.gz (the
-# per-run JSONs and logs), images*.tar (the PNGs), gpu.txt (nvidia-smi), log.txt.
+# per-run JSONs and logs), images*.tar (the PNGs), gpu.txt (nvidia-smi), clocks.csv (SM clock,
+# load and power every 250 ms through the whole script), log.txt.
 #
 # Locally (lavapipe; falls back to the system's Vulkan driver when NVIDIA's ICD is absent):
 #   FRAMES=1 WARMUP=0 BENCH_SIZE=160x90 BENCH_MAP=32 OUT=/tmp/bench bash scripts/bench_gpu.sh
@@ -73,9 +76,11 @@ run() {  # name scene-dir gltf-stem extra-args...
     return 0
   fi
   [ "$left" -gt "$RUN_LIMIT" ] && left=$RUN_LIMIT
+  # --last-frame-only: no per-frame readback of the 1080p layers, so the GPU is not left idle
+  # between frames (the first run, docs/bench/h200-2026-12-22, lost its clock that way).
   local cmd=("$B" "$S/$dir/$stem.gltf" --package "$S/$dir/$stem.cbk" --out "$work/$name.png"
     --timings "$work/$name.json" --width "$W" --height "$H" --frames "$FRAMES" --warmup "$WARMUP"
-    "$@")
+    --last-frame-only "$@")
   say "== $name: ${cmd[*]}"
   echo "$name" >>"$work/order.txt"
   local t0=$SECONDS
@@ -105,6 +110,9 @@ run atrium_nocaustics atrium atrium --no-caustics
 run pool_d3 pool pool "${C[@]}" --max-depth 3 --trace-only-baseline
 run glass_sphere_d1 glass_sphere glass_sphere "${C[@]}" --max-depth 1 --trace-only-baseline
 run glass_sphere_d3 glass_sphere glass_sphere "${C[@]}" --max-depth 3 --trace-only-baseline
+# Issue 12 §4: what the environment and an area light cost (ratios to glass_sphere_d3).
+run glass_sphere_env glass_sphere glass_sphere "${C[@]}" --max-depth 3 --environment 0.3
+run glass_sphere_area glass_sphere_area glass_sphere "${C[@]}" --max-depth 3
 
 # ---- Issue 4 §7: mixed caustics (photon_map + photon spheres; docs/runtime.md, "Mixed caustics").
 # BENCH_ONLY=mixed runs only these. mixed_*_nomixed repeat a run with --no-mixed: the difference
@@ -157,7 +165,8 @@ with open(os.path.join(out, "results.json"), "w") as fh:
 with tarfile.open(os.path.join(out, "runs.tar.gz"), "w:gz") as t:
     for f in sorted(glob.glob(os.path.join(work, "*.json")) + glob.glob(os.path.join(work, "*.log"))):
         t.add(f, arcname=os.path.basename(f))
-# PNGs into at most 3 tars of <= 15 MiB each; what does not fit stays out (named in log.txt).
+# PNGs into at most 2 tars of <= 15 MiB each (clocks.csv is the 8th file the tool returns); what
+# does not fit stays out (named in log.txt).
 limit, tars, cur, size = 15 << 20, [], [], 0
 for f in sorted(glob.glob(os.path.join(work, "*.png")), key=os.path.getsize):
     s = os.path.getsize(f)
@@ -167,11 +176,11 @@ for f in sorted(glob.glob(os.path.join(work, "*.png")), key=os.path.getsize):
         cur.append(f); size += s
 if cur:
     tars.append(cur)
-for i, group in enumerate(tars[:3]):
+for i, group in enumerate(tars[:2]):
     with tarfile.open(os.path.join(out, f"images{i}.tar"), "w") as t:
         for f in group:
             t.add(f, arcname=os.path.basename(f))
-left = [os.path.basename(f) for g in tars[3:] for f in g]
+left = [os.path.basename(f) for g in tars[2:] for f in g]
 if left:
     print("bench_gpu: images left out (size):", " ".join(left))
 PY

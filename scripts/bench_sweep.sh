@@ -47,11 +47,12 @@ rc=${PIPESTATUS[0]}
 say "bench_sweep: caustics-bench exit $rc after $((SECONDS - t0)) s"
 
 # Collect: the headline files one by one, all of it in one archive. The device tool returns at
-# most 8 files: these 5 + bench.tar.gz, gpu.txt, log.txt (pareto, lights and culled CSVs, the SVGs
-# and images are in the archive).
+# most 8 files: these 4 + bench.tar.gz, gpu.txt, clocks.csv, log.txt (pareto, lights, culled,
+# light_cost and denoise_summary CSVs, the SVGs and PNGs are in the archive; the EXRs are not).
 if [ -d "$work/bench" ]; then
-  tar -C "$work/bench" --exclude=scenes -czf "$out/bench.tar.gz" . 2>>"$log"
-  for f in "$work"/bench/{settings,denoise,denoise_summary,flicker}.csv "$work"/bench/summary.json; do
+  # The reference EXRs (1080p, several MB each) stay out: the tool returns files of <= 16 MiB.
+  tar -C "$work/bench" --exclude=scenes --exclude='*.exr' -czf "$out/bench.tar.gz" . 2>>"$log"
+  for f in "$work"/bench/{settings,denoise,flicker}.csv "$work"/bench/summary.json; do
     [ -f "$f" ] && cp "$f" "$out/"
   done
 fi

@@ -2,8 +2,10 @@
 # Stages what the GPU benchmark needs on the device machine (which has no Debian packages and no
 # network) into .devicebin/ (git-ignored via .git/info/exclude): caustics-render (stripped), its
 # SPIR-V, the non-libc shared libraries it links, and baked packages of the benchmark scenes
-# (atrium, pool, glass_sphere, the atrium light sweep atrium_k{4,8,12,16}, and atrium_c12: 12 extra
-# culled lights); caustics-bench (scripts/bench_sweep.sh) too. Then checks that the working
+# (atrium, pool, glass_sphere, the atrium light sweep atrium_k{4,8,12,16}, atrium_c12: 12 extra
+# culled lights, and glass_sphere_area: its point light as an emissive disc) packed as
+# .devicebin/scenes.tar.xz (43 MB of near-identical atrium variants pack to ~3 MB; the device
+# scripts unpack it with python3's tarfile); caustics-bench (scripts/bench_sweep.sh) too. Then checks that the working
 # tree plus the carried .gl/ and .devicebin/ fit the device tool's 64 MiB.
 # On the device: scripts/bench_gpu.sh (see docs/bench/README.md).
 #
@@ -66,11 +68,18 @@ for k in "${lightSweep[@]}"; do
   mv "$gen/atrium" "$stage/scenes/atrium_k$k"
   bake "$stage/scenes/atrium_k$k/atrium.gltf"
 done
+# The cost of an area light (issue 12): glass_sphere with its point light as a 5 cm emissive disc.
+"$build/bin/caustics-scenegen" --out "$gen" --scene glass_sphere --glass-sphere-area-light 0.05 \
+  >/dev/null
+mv "$gen/glass_sphere" "$stage/scenes/glass_sphere_area"
+bake "$stage/scenes/glass_sphere_area/glass_sphere.gltf"
 # caustics-bench's culled-light savings: the atrium plus 12 lights in the closed side room.
 "$build/bin/caustics-scenegen" --out "$gen" --scene atrium --atrium-culled-lights 12 >/dev/null
 mv "$gen/atrium" "$stage/scenes/atrium_c12"
 bake "$stage/scenes/atrium_c12/atrium.gltf"
 rm -rf "$gen"
+tar -C "$stage" -cJf "$stage/scenes.tar.xz" scenes
+rm -rf "$stage/scenes"
 rm -rf "$out"
 mv "$stage" "$out"
 

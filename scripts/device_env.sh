@@ -22,3 +22,18 @@ else
   echo "no nvidia-smi" >"$out/gpu.txt"
 fi
 tee -a "$log" <"$out/gpu.txt"
+
+# The bundle's scenes travel packed (scripts/device_bundle.sh): unpack them once per machine.
+if [ -f .devicebin/scenes.tar.xz ] && [ ! -d .devicebin/scenes ]; then
+  python3 -c 'import sys, tarfile; tarfile.open(sys.argv[1]).extractall(sys.argv[2])' \
+    .devicebin/scenes.tar.xz .devicebin
+  say "$(basename "$0"): unpacked .devicebin/scenes.tar.xz"
+fi
+# The GPU's clocks and load while the benchmark runs (read-only queries, every 250 ms): an idle
+# GPU drops its SM clock, which a timing must show (docs/bench/README.md). Stopped on exit.
+if command -v nvidia-smi >/dev/null; then
+  nvidia-smi --query-gpu=timestamp,clocks.sm,clocks.mem,utilization.gpu,power.draw,temperature.gpu \
+    --format=csv -lms 250 >"$out/clocks.csv" 2>&1 &
+  clockLogger=$!
+  trap 'kill "$clockLogger" 2>/dev/null' EXIT
+fi

@@ -38,6 +38,7 @@
 #include "caustics/vk/device.h"
 #include "caustics/vk/instance.h"
 #include "plot.h"
+#include "shared/optics.h"
 
 namespace fs = std::filesystem;
 using namespace caustics;
@@ -147,6 +148,29 @@ constexpr float kOutOfView[7] = {-5.0f, 1.7f, 0.0f, -5.0f, 50.0f, 0.0f, 20.0f};
 struct SceneFiles {
   fs::path gltf, package;
 };
+
+// An equirectangular sky for the light-cost rows (docs/runtime.md, "Environment"): a horizon-to-
+// zenith blue gradient, a dim ground, and a small bright sun (about 1 % of the texels, most of
+// the power): what importance sampling is for.
+void writeProceduralSky(const fs::path& path, uint32_t w, uint32_t h) {
+  image::Image img;
+  img.width = w;
+  img.height = h;
+  image::Layer l = image::makeLayer("", {"R", "G", "B"}, w, h);
+  for (uint32_t y = 0; y < h; ++y) {
+    for (uint32_t x = 0; x < w; ++x) {
+      const glm::vec3 d = shader::equirectDirection({(x + 0.5f) / w, (y + 0.5f) / h});
+      glm::vec3 c = d.y > 0.0f
+                        ? glm::mix(glm::vec3(0.9f, 0.95f, 1.0f), glm::vec3(0.3f, 0.5f, 1.0f), d.y)
+                        : glm::vec3(0.25f, 0.22f, 0.2f);
+      if (glm::dot(d, glm::normalize(glm::vec3(0.4f, 0.8f, 0.3f))) > 0.995f) c = glm::vec3(400.0f);
+      for (int k = 0; k < 3; ++k)
+        l.pixels[(size_t(y) * w + x) * 3 + size_t(k)] = c[k];
+    }
+  }
+  img.layers.push_back(std::move(l));
+  image::writeExr(path, img);
+}
 
 // A scene's package with the command line's environment and ambient overrides applied.
 formats::Package loadWithLight(const SceneFiles& files, const scene::LightOverrides& light) {
@@ -259,7 +283,8 @@ bool isCausticPass(const std::string& n) {
 // caustic layers) and the caustic layer's running mean at frames 1, 2, 4, ... (for time-to-error).
 struct RunResult {
   double causticMs = 0.0, totalMs = 0.0;
-  std::map<std::string, double> stats;  // per frame
+  std::map<std::string, double> passMs;  // mean GPU ms per frame of each pass
+  std::map<std::string, double> stats;   // per frame
   std::vector<std::string> passes;
   image::Image image;
   std::vector<std::pair<uint32_t, image::Layer>> prefix;  // (frames, caustic layer mean)
@@ -378,6 +403,7 @@ struct Bench {
       c.frame = f;
       for (const vk::ScopeTime& t : renderer.renderFrame(c, f)) {
         r.totalMs += t.ms / frames;
+        r.passMs[t.name] += t.ms / frames;
         if (isCausticPass(t.name)) r.causticMs += t.ms / frames;
       }
       for (const auto& [k, v] : renderer.stats())
@@ -1107,6 +1133,56 @@ int runBench(Options& o) {
     bench::writeText(o.out / "culled.csv", culledCsv.text());
     bench::writeText(o.out / "culled_ms.svg", bench::svgText(cp));
   }
+  // What light costs (issue 12 §4): glass_sphere with its point light alone, plus a constant
+  // environment, plus an environment map (a procedural sky written here), and the variant whose
+  // point light is an emissive disc (caustics-scenegen --glass-sphere-area-light). Ratios to the
+  // first row, all in this run.
+  if (want("light")) {
+    bench::Csv lightCostCsv({"scene", "light", "shading_ms", "observation_ms", "caustic_ms",
+                             "total_ms", "total_over_point_light", "shading_over_point_light",
+                             "rays_per_frame", "device"});
+    const fs::path sky = o.out / "bench_sky.exr";
+    writeProceduralSky(sky, 256, 128);
+    struct LightCase {
+      std::string name, variant;
+      std::vector<std::string> genArgs;
+      scene::LightOverrides light;
+    };
+    scene::LightOverrides constant, map;
+    constant.environment = "0.3";
+    map.environment = sky.string();
+    const std::vector<LightCase> cases = {
+        {"point_light", "glass_sphere", {}, {}},
+        {"point_light+constant_environment", "glass_sphere", {}, constant},
+        {"point_light+environment_map", "glass_sphere", {}, map},
+        {"area_light_r0.05", "glass_sphere_area", {"--glass-sphere-area-light 0.05"}, {}}};
+    double baseTotal = 0.0, baseShading = 0.0;
+    for (const LightCase& c : cases) {
+      if (pastDeadline()) {
+        skipped.push_back("light " + c.name);
+        continue;
+      }
+      const SceneFiles files = store.get(c.variant, "glass_sphere", c.genArgs);
+      formats::Package pkg = loadWithLight(files, o.light);
+      scene::applyLightOverrides(pkg.environment, c.light);
+      scene::GpuScene scene(device, std::move(pkg), files.gltf);
+      const shader::GpuCamera cam = packageCamera(scene, b.s.width, b.s.height, nullptr);
+      const RunResult r = b.run(scene, b.base(), cam, b.s.timingFrames, b.s.warmup);
+      const auto ms = [&](const char* pass) {
+        const auto it = r.passMs.find(pass);
+        return it == r.passMs.end() ? 0.0 : it->second;
+      };
+      if (baseTotal == 0.0) {
+        baseTotal = r.totalMs;
+        baseShading = ms("shading");
+      }
+      lightCostCsv.add({c.variant, c.name, num(ms("shading")), num(ms("observation")),
+                        num(r.causticMs), num(r.totalMs), num(r.totalMs / baseTotal),
+                        num(ms("shading") / baseShading), num(stat(r, "rays_traced")), deviceName});
+    }
+    bench::writeText(o.out / "light_cost.csv", lightCostCsv.text());
+  }
+
   summary["skipped_past_deadline"] = skipped;
   summary["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bench::writeText(o.out / "summary.json", summary.dump(2) + "\n");

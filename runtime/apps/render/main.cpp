@@ -61,6 +61,10 @@ struct Options {
   uint32_t orbit = 0;   // --orbit N: N poses on a full circle (0: off)
   bool denoise = false;
   passes::DenoiseSettings denoiser;
+  // Benchmarks: read back and write only the last frame of each pose (not the mean of --frames),
+  // so the GPU is not left idle while the host copies every frame's layers (docs/bench/README.md:
+  // an idle GPU drops its clock and the timings with it).
+  bool lastFrameOnly = false;
   scene::LightOverrides light;  // --environment, --environment-intensity, --ambient
 };
 
@@ -461,6 +465,13 @@ int run(const Options& o) {
           passMs[t.name] += t.ms / totalFrames;
           passMsPerFrame[t.name].push_back(t.ms);
         }
+        if (o.lastFrameOnly && f + 1 < o.frames) {
+          for (const auto& [k, v] : renderer.stats()) {
+            stats[k] += v;
+            statsPerFrame[k].push_back(v);
+          }
+          continue;
+        }
         accumulate(hdr, renderer.readImage(passes::res::kHdr));
         accumulate(direct, renderer.readImage(passes::res::kDirect));
         accumulate(sampled, renderer.readImage(passes::res::kDirectSampled));
@@ -478,6 +489,8 @@ int run(const Options& o) {
       }
       for (float v : illum)
         illumSum += double(v);
+      // How many frames the layers hold: all of them, or the last one (--last-frame-only).
+      const uint32_t held = o.lastFrameOnly ? 1u : o.frames;
       // Geometry layers do not change between the frames of a pose.
       const std::vector<float> position = renderer.readImage(passes::res::kPosition);
       const std::vector<float> normal = renderer.readImage(passes::res::kNormal);
@@ -485,29 +498,27 @@ int run(const Options& o) {
       image::Image img;
       img.width = w;
       img.height = h;
-      img.layers.push_back(toLayer("", {"R", "G", "B"}, hdr, 4, o.frames, w, h));
-      img.layers.push_back(toLayer("direct", {"R", "G", "B"}, direct, 4, o.frames, w, h));
+      img.layers.push_back(toLayer("", {"R", "G", "B"}, hdr, 4, held, w, h));
+      img.layers.push_back(toLayer("direct", {"R", "G", "B"}, direct, 4, held, w, h));
       // Shading's Monte Carlo part (area lights, environment light, angular sources): the
       // composite adds it to direct.
-      img.layers.push_back(
-          toLayer("direct_sampled", {"R", "G", "B"}, sampled, 4, o.frames, w, h));
+      img.layers.push_back(toLayer("direct_sampled", {"R", "G", "B"}, sampled, 4, held, w, h));
       // With --denoise the caustic layers are the denoiser's (what the composite summed) and the
       // raw accumulation buffers are kept beside them.
       if (o.denoise) {
         img.layers.push_back(
-            toLayer("caustics_illumination", {"R", "G", "B"}, illumDenoised, 4, o.frames, w, h));
+            toLayer("caustics_illumination", {"R", "G", "B"}, illumDenoised, 4, held, w, h));
         img.layers.push_back(
-            toLayer("caustics_mixed", {"R", "G", "B"}, mixedDenoised, 4, o.frames, w, h));
+            toLayer("caustics_mixed", {"R", "G", "B"}, mixedDenoised, 4, held, w, h));
         img.layers.push_back(
-            toLayer("caustics_illumination_raw", {"R", "G", "B"}, illum, 3, o.frames, w, h));
-        img.layers.push_back(
-            toLayer("caustics_mixed_raw", {"R", "G", "B"}, mixed, 3, o.frames, w, h));
+            toLayer("caustics_illumination_raw", {"R", "G", "B"}, illum, 3, held, w, h));
+        img.layers.push_back(toLayer("caustics_mixed_raw", {"R", "G", "B"}, mixed, 3, held, w, h));
       } else {
         img.layers.push_back(
-            toLayer("caustics_illumination", {"R", "G", "B"}, illum, 3, o.frames, w, h));
-        img.layers.push_back(toLayer("caustics_mixed", {"R", "G", "B"}, mixed, 3, o.frames, w, h));
+            toLayer("caustics_illumination", {"R", "G", "B"}, illum, 3, held, w, h));
+        img.layers.push_back(toLayer("caustics_mixed", {"R", "G", "B"}, mixed, 3, held, w, h));
       }
-      img.layers.push_back(toLayer("observation", {"R", "G", "B"}, observation, 4, o.frames, w, h));
+      img.layers.push_back(toLayer("observation", {"R", "G", "B"}, observation, 4, held, w, h));
       // Depth: linear view depth (0 = background), from the G-buffer position's w.
       img.layers.push_back(toLayer("depth", {"Z"}, position, 4, 1, w, h, 3));
       img.layers.push_back(toLayer("normal", {"X", "Y", "Z"}, normal, 4, 1, w, h));
@@ -550,7 +561,10 @@ int run(const Options& o) {
       }
       // The raw caustic layer's mean radiance (all pixels, RGB, all frames of all poses): ~0
       // where the camera sees none of the caustics.
-      j["caustics_illumination_mean"] = illumSum / (double(w) * h * 3.0) / totalFrames;
+      j["caustics_illumination_mean"] =
+          illumSum / (double(w) * h * 3.0) /
+          (o.lastFrameOnly ? double(poses.size()) : double(totalFrames));
+      j["last_frame_only"] = o.lastFrameOnly;
       // Mixed caustics: inverse-photon-map records per frame (mean over the measured frames).
       j["photon_records"] =
           stats.count("photon_records") ? stats["photon_records"] / totalFrames : 0.0;
@@ -698,6 +712,8 @@ int main(int argc, char** argv) {
   app.add_option("--denoise-history", o.denoiser.maxHistory, "frames of history, 1..1024");
   app.add_option("--denoise-clamp", o.denoiser.clampSigma,
                  "history clamp: neighbourhood mean +- this many std, [0, 64]");
+  app.add_flag("--last-frame-only", o.lastFrameOnly,
+               "write the last of --frames (no per-frame readback: benchmarks keep the GPU busy)");
   app.add_option("--environment", o.light.environment,
                  "environment light, overriding the package's: none, a grey radiance G, R,G,B, "
                  "or an equirectangular .exr/.hdr map (W/(sr m^2); docs/runtime.md)");

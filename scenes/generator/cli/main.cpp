@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
   app.add_option("--atrium-culled-lights", options.atriumCulledLights,
                  "Extra atrium point lights inside the closed side room (the baker culls them)")
       ->capture_default_str();
+  app.add_option("--glass-sphere-area-light", options.glassSphereAreaLight,
+                 "glass_sphere's point light as an emissive disc of this radius (m; 0: the point "
+                 "light): a benchmark variant")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {

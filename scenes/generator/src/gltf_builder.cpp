@@ -65,7 +65,11 @@ int GltfBuilder::addMaterial(const Material& m) {
                                               m.baseColor.a};
   mat.pbrMetallicRoughness.metallicFactor = m.metallic;
   mat.pbrMetallicRoughness.roughnessFactor = m.roughness;
-  mat.emissiveFactor = {0.0, 0.0, 0.0};
+  mat.emissiveFactor = {m.emissive.x, m.emissive.y, m.emissive.z};
+  if (m.emissiveStrength != 1.0) {
+    mat.extensions["KHR_materials_emissive_strength"] =
+        Value(Value::Object{{"emissiveStrength", number(m.emissiveStrength)}});
+  }
   mat.doubleSided = m.doubleSided;
   if (m.transmission) {
     mat.extensions["KHR_materials_transmission"] =

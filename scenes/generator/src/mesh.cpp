@@ -287,4 +287,21 @@ MeshData makeGrid(const glm::dvec3& origin, const glm::dvec3& edgeU, const glm::
   return mesh;
 }
 
+MeshData makeDisc(double radius, int segments) {
+  if (segments < 3 || !(radius > 0.0))
+    throw std::logic_error("makeDisc: segments < 3 or radius <= 0");
+  MeshData mesh;
+  const glm::dvec3 normal(0.0, 0.0, -1.0);
+  mesh.addVertex(glm::dvec3(0.0), normal, glm::dvec2(0.5));
+  for (int i = 0; i < segments; ++i) {
+    const double phi = 2.0 * std::numbers::pi * i / segments;
+    // Clockwise seen from +z, so counter-clockwise seen from the -z side it faces.
+    const glm::dvec3 p(radius * std::cos(phi), -radius * std::sin(phi), 0.0);
+    mesh.addVertex(p, normal, glm::dvec2(0.5 + 0.5 * p.x / radius, 0.5 + 0.5 * p.y / radius));
+  }
+  for (int i = 0; i < segments; ++i)
+    mesh.addTriangle(0, uint32_t(1 + i), uint32_t(1 + (i + 1) % segments));
+  return mesh;
+}
+
 }  // namespace caustics::scenes

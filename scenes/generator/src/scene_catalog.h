@@ -6,7 +6,7 @@
 
 namespace caustics::scenes::detail {
 
-GeneratedScene buildGlassSphere();
+GeneratedScene buildGlassSphere(const GeneratorOptions& options);
 GeneratedScene buildGlassSphereMirror();
 GeneratedScene buildMetalRing();
 GeneratedScene buildCornellBox();

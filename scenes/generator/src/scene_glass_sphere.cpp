@@ -2,6 +2,9 @@
 // where the focused caustic lands (paraxial ball-lens imaging).
 #include "scene_catalog.h"
 
+#include <cmath>
+#include <numbers>
+
 namespace caustics::scenes::detail {
 
 namespace {
@@ -13,7 +16,7 @@ constexpr double kFloorHalf = 2.0;
 
 }  // namespace
 
-GeneratedScene buildGlassSphere() {
+GeneratedScene buildGlassSphere(const GeneratorOptions& options) {
   GltfBuilder b("glass_sphere");
   const int floorMaterial = b.addMaterial(diffuse("floor", {0.8, 0.8, 0.8}));
   const int glassMaterial = b.addMaterial(clearGlass("glass", 2.0 * kRadius));
@@ -27,7 +30,22 @@ GeneratedScene buildGlassSphere() {
                 {kCentre});
 
   // 10 cd at 2 m: E = 2.5 lux on the floor below, a white floor's radiance 0.8 * 2.5 / pi = 0.64.
-  b.addPointLight("key", kLight, {1.0, 1.0, 1.0}, 10.0);
+  constexpr double kIntensity = 10.0;
+  if (options.glassSphereAreaLight > 0.0) {
+    // The variant: an emissive disc at the light's place facing the sphere, radiance
+    // I / A (A the 48-gon's area) so that its on-axis intensity L A equals the point light's.
+    const double r = options.glassSphereAreaLight;
+    Material lamp = diffuse("lamp", {0.0, 0.0, 0.0});
+    lamp.emissive = {1.0, 1.0, 1.0};
+    constexpr int kSegments = 48;
+    const double area = 0.5 * kSegments * r * r * std::sin(2.0 * std::numbers::pi / kSegments);
+    lamp.emissiveStrength = kIntensity / area;
+    const int lampMaterial = b.addMaterial(lamp);
+    b.addMeshNode("lamp", b.addMesh("lamp", makeDisc(r, kSegments), lampMaterial),
+                  {kLight, lookRotation(kCentre - kLight, {1.0, 0.0, 0.0})});
+  } else {
+    b.addPointLight("key", kLight, {1.0, 1.0, 1.0}, kIntensity);
+  }
   b.addCamera("main", {1.5, 1.1, 1.5}, {0.0, 0.3, 0.0}, 0.7, 0.05, 50.0);
   return finishScene("glass_sphere", std::move(b));
 }

@@ -70,6 +70,10 @@ void validateOptions(const GeneratorOptions& options) {
                      " is out of range [" + std::to_string(kAtriumBaseLights) + ", " +
                      std::to_string(kMaxAtriumLights) + "]");
   }
+  if (!(options.glassSphereAreaLight >= 0.0 && options.glassSphereAreaLight <= 1.0)) {
+    throw SceneError("--glass-sphere-area-light " + std::to_string(options.glassSphereAreaLight) +
+                     " is out of range [0, 1] m");
+  }
   if (options.atriumCulledLights < 0 || options.atriumCulledLights > kMaxAtriumLights) {
     throw SceneError("--atrium-culled-lights " + std::to_string(options.atriumCulledLights) +
                      " is out of range [0, " + std::to_string(kMaxAtriumLights) + "]");
@@ -82,7 +86,7 @@ std::span<const std::string_view> sceneNames() {
 
 GeneratedScene generateScene(std::string_view name, const GeneratorOptions& options) {
   validateOptions(options);
-  if (name == "glass_sphere") return detail::buildGlassSphere();
+  if (name == "glass_sphere") return detail::buildGlassSphere(options);
   if (name == "metal_ring") return detail::buildMetalRing();
   if (name == "cornell_box") return detail::buildCornellBox();
   if (name == "atrium") return detail::buildAtrium(options);

@@ -36,6 +36,10 @@ struct Material {
     glm::dvec3 color{1.0, 1.0, 1.0};
   };
   std::optional<Specular> specular;
+  // Emission: emissiveFactor, and KHR_materials_emissive_strength where the strength is not 1
+  // (radiance = factor * strength, W/(sr m^2): the baker makes the surface an area light).
+  glm::dvec3 emissive{0.0, 0.0, 0.0};
+  double emissiveStrength = 1.0;
 };
 
 // A rigid placement: translate * rotate * scale.

@@ -78,4 +78,8 @@ MeshData makeTube(double innerRadius, double outerRadius, double height, int seg
 MeshData makeGrid(const glm::dvec3& origin, const glm::dvec3& edgeU, const glm::dvec3& edgeV,
                   int divisionsU, int divisionsV, const glm::dvec2& uvScale = glm::dvec2(1.0));
 
+// Flat disc of `radius` around the origin in the plane z = 0, facing -z (a glTF node's forward:
+// lookRotation turns it onto a direction), a fan of `segments` triangles. Open.
+MeshData makeDisc(double radius, int segments);
+
 }  // namespace caustics::scenes

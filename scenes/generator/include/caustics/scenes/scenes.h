@@ -34,6 +34,10 @@ struct GeneratorOptions {
   // Extra point lights in the closed side room, beside side_room_light: they see no specular
   // surface, so the baker culls them (caustics-bench's culled-light savings).
   int atriumCulledLights = 0;
+  // > 0: glass_sphere's point light becomes an emissive disc of this radius (m) facing the
+  // sphere, with the point light's on-axis intensity (a variant for caustics-bench and
+  // scripts/bench_gpu.sh: the cost of an area light; not a checked-in scene).
+  double glassSphereAreaLight = 0.0;
 };
 
 struct GeneratedScene {
