@@ -388,10 +388,11 @@ class Exporter {
                            num(kMaxEta));
       eta = kMaxEta;
     }
-    if (p.metallicRoughnessImage >= 0 || p.transmissionImage >= 0 || p.normalImage >= 0)
+    if (p.metallicRoughnessImage >= 0 || p.transmissionImage >= 0 || p.normalImage >= 0 ||
+        p.emissiveImage >= 0)
       m_warnings.push_back(object +
-                           ": metallicRoughness, transmission and normal textures are not "
-                           "exported; their factors are used");
+                           ": metallicRoughness, transmission, normal and emissive textures are "
+                           "not exported; their factors are used");
     names.emissive = isEmissive(p);
 
     const float wMetal = p.metallic;

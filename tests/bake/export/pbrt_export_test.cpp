@@ -629,6 +629,13 @@ TEST(PbrtExport, EmissiveMaterialsBecomeDiffuseAreaLightsOnTheirShapes) {
   scene.materials[0].params.doubleSided = false;
   const Parsed one = parsePbrt(exportPbrt(scene, {}, "o.pbrt", {}).text);
   EXPECT_EQ(one.all("AreaLightSource").at(0)->get("twosided").strings.at(0), "false");
+  // An emissive texture is not exported: the factor's radiance, and a warning saying so.
+  scene.materials[0].params.emissiveImage = 0;
+  const PbrtExport textured = exportPbrt(scene, {}, "o.pbrt", {});
+  bool warned = false;
+  for (const std::string& w : textured.warnings)
+    warned = warned || w.find("normal and emissive textures are not exported") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 TEST(PbrtExport, SunsDiscIsExportedAsADeltaLightWithAComment) {
