@@ -412,21 +412,28 @@ std::vector<ViewDraft> fitLight(const LightModel& light, const LightVisibility& 
 // ball lies in the box grown by the radius), as the box's 12 triangles. A flat one-sided emitter
 // sends nothing behind its plane: the boxes are clipped to the half-space dot(q - c, n) >= 0
 // (directions at or behind the plane carry cos <= 0).
-std::vector<SpecularMesh> areaLightTargets(const LightModel& light, bool frontOnly,
-                                           const VisibilityResult& vis, const LightVisibility& lv) {
+struct AreaTargets {
+  std::vector<SpecularMesh> meshes;
+  bool around = false;  // the centroid is inside a grown box: targets come arbitrarily close
+};
+AreaTargets areaLightTargets(const LightModel& light, bool frontOnly, const VisibilityResult& vis,
+                             const LightVisibility& lv) {
   static constexpr int kBoxTriangles[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6},
                                                {0, 1, 5}, {0, 5, 4}, {2, 6, 7}, {2, 7, 3},
                                                {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
-  std::vector<SpecularMesh> targets(vis.specularInstances.size());
+  AreaTargets targets;
+  targets.meshes.resize(vis.specularInstances.size());
   std::vector<glm::dvec3> polygon, scratch;
   for (uint32_t k : lv.visibleInstances) {
     const SpecularInstance& si = vis.specularInstances[k];
     const glm::dvec3 lo = glm::dvec3(si.boundsMin) - light.radius;
     const glm::dvec3 hi = glm::dvec3(si.boundsMax) + light.radius;
+    targets.around = targets.around || (glm::all(glm::greaterThan(light.position, lo)) &&
+                                        glm::all(glm::lessThan(light.position, hi)));
     glm::dvec3 corners[8];
     for (int c = 0; c < 8; ++c)
       corners[c] = glm::dvec3(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z);
-    SpecularMesh& mesh = targets[k];
+    SpecularMesh& mesh = targets.meshes[k];
     for (const auto& tri : kBoxTriangles) {
       polygon.assign({corners[tri[0]] - light.position, corners[tri[1]] - light.position,
                       corners[tri[2]] - light.position});
@@ -492,19 +499,10 @@ LayoutResult fitLayouts(const Scene& scene, const VisibilityResult& visibility,
     if (light.type == formats::LightType::Area) {
       const bool frontOnly =
           !light.twoSided && emitterShape(scene, light.emitterInstance, light.emitterGeometry).flat;
-      const std::vector<SpecularMesh> targets =
+      const AreaTargets targets =
           areaLightTargets(model, frontOnly, visibility, visibility.lights[l]);
-      // Inside a grown box, targets can be arbitrarily close to the emitter.
-      bool inside = false;
-      for (uint32_t k : visibility.lights[l].visibleInstances) {
-        const SpecularInstance& si = visibility.specularInstances[k];
-        inside =
-            inside ||
-            (glm::all(glm::greaterThan(model.position, glm::dvec3(si.boundsMin) - model.radius)) &&
-             glm::all(glm::lessThan(model.position, glm::dvec3(si.boundsMax) + model.radius)));
-      }
-      perLight[i] =
-          fitLight(model, visibility.lights[l], targets, options, inside, scratch[worker]);
+      perLight[i] = fitLight(model, visibility.lights[l], targets.meshes, options, targets.around,
+                             scratch[worker]);
     } else {
       perLight[i] = fitLight(model, visibility.lights[l], meshes, options, false, scratch[worker]);
     }
