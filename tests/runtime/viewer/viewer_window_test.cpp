@@ -160,7 +160,9 @@ TEST_F(ViewerWindowTest, ScreenshotPanelCausticBakeAndLightDrag) {
     float maxDiff = 0.0f;
     for (size_t i = 0; i < r.luma.size(); ++i)
       maxDiff = std::max(maxDiff, std::abs(r.luma[i] - on.luma[i]));
-    EXPECT_LE(maxDiff, 1.0f) << "viewer screenshot vs caustics-render: max luminance difference";
+    // One level in each of R, G, B is a luma difference of 1 up to float rounding (the weights
+    // sum to 1.00003 in float).
+    EXPECT_LE(maxDiff, 1.001f) << "viewer screenshot vs caustics-render: max luminance difference";
   }
 #endif
 
