@@ -10,6 +10,7 @@
 #include "shared/optics.h"
 #include "common/ray_offset.glsl"
 #include "common/environment.glsl"
+#include "common/emitters.glsl"
 
 layout(location = 1) rayPayloadEXT uint shadowVisible;
 
@@ -77,15 +78,7 @@ vec3 directLight(vec3 p, vec3 n, vec3 rho, uint lightCount, float reach) {
 vec3 areaLightSample(vec3 p, vec3 n, vec3 rho, vec3 origin, inout uint rng) {
   uint count = environment.emitterCount;
   if (count == 0u) return vec3(0.0);
-  float u = lightRandom(rng);
-  uint lo = 0u, hi = count - 1u;  // first emitter with cdf > u
-  while (lo < hi) {
-    uint mid = (lo + hi) / 2u;
-    if (emitters[mid].cdf > u)
-      hi = mid;
-    else
-      lo = mid + 1u;
-  }
+  uint lo = findEmitter(0u, count - 1u, lightRandom(rng), false);
   GpuEmitter e = emitters[lo];
   float pTriangle = e.cdf - (lo > 0u ? emitters[lo - 1u].cdf : 0.0);
   if (pTriangle <= 0.0 || e.area <= 0.0) return vec3(0.0);

@@ -10,6 +10,7 @@
 
 #include "shared/optics.h"
 #include "common/ray_offset.glsl"
+#include "common/emitters.glsl"
 
 // One texel's ray set.
 struct TexelRays {
@@ -34,16 +35,8 @@ struct TexelRays {
 // carries scale / scaleLuminance of it. Returns A cos(theta_y) (times that colour), 0 where w
 // leaves the back of a one-sided emitter.
 vec3 areaLightOrigin(GpuLight light, vec3 dir, out vec3 origin) {
-  float u = rnd();
-  uint lo = light.firstEmitter, hi = light.firstEmitter + light.emitterCount - 1u;
-  while (lo < hi) {
-    uint mid = (lo + hi) / 2u;
-    if (emitters[mid].lightCdf > u)
-      hi = mid;
-    else
-      lo = mid + 1u;
-  }
-  GpuEmitter e = emitters[lo];
+  GpuEmitter e = emitters[findEmitter(light.firstEmitter,
+                                      light.firstEmitter + light.emitterCount - 1u, rnd(), true)];
   vec2 b = sampleTriangleBarycentric(rnd(), rnd());
   vec3 y = e.p0 + b.x * e.e1 + b.y * e.e2;
   float c = dot(e.normal, dir);
