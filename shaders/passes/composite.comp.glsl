@@ -19,6 +19,8 @@ layout(push_constant, scalar) uniform Push {
 };
 layout(set = 0, binding = kCompositeBindingDirect, rgba32f) uniform readonly image2D direct;
 layout(set = 0, binding = kCompositeBindingSampled, rgba32f) uniform readonly image2D sampled;
+layout(set = 0, binding = kCompositeBindingSampledDenoised,
+       rgba32f) uniform readonly image2D sampledDenoised;
 layout(set = 0, binding = kCompositeBindingObservation,
        rgba32f) uniform readonly image2D observation;
 layout(set = 0, binding = kCompositeBindingIllumination, scalar) readonly buffer Illumination {
@@ -43,7 +45,9 @@ void main() {
   if (any(greaterThanEqual(pixel, pc.size))) return;
   // All layers on: direct + observation + ..., the same float operations as before the mask.
   vec3 sum = ((pc.layers & 1u) != 0u
-                  ? imageLoad(direct, ivec2(pixel)).rgb + imageLoad(sampled, ivec2(pixel)).rgb
+                  ? imageLoad(direct, ivec2(pixel)).rgb +
+                        (pc.hasSampledDenoised != 0u ? imageLoad(sampledDenoised, ivec2(pixel)).rgb
+                                                     : imageLoad(sampled, ivec2(pixel)).rgb)
                   : vec3(0.0)) +
              ((pc.layers & 2u) != 0u ? imageLoad(observation, ivec2(pixel)).rgb : vec3(0.0));
   uint i = 3u * (pixel.y * pc.size.x + pixel.x);

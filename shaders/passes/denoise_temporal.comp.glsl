@@ -1,5 +1,6 @@
 #version 460
-// Denoiser stage 1 (docs/runtime.md, "Denoising"): temporal accumulation of one caustic layer.
+// Denoiser stage 1 (docs/runtime.md, "Denoising"): temporal accumulation of one stochastic layer
+// (a caustic layer or shading's Monte Carlo part, direct_sampled).
 // Reprojects last frame's history with gbuffer.motion (bilinear, each tap kept only where last
 // frame's surface lies on this pixel's tangent plane and has a similar normal: disocclusions get
 // no history), clamps it per channel to [min(mean, c) - k std, max(mean, c) + k std] of the
@@ -49,7 +50,7 @@ layout(set = 0, binding = kDenoiseTemporalBindingOutput,
 layout(constant_id = kCausticsFixedPointConstantId) const uint kFixedPoint = 0u;
 
 float decodeWord(uint w) {
-  return decodeCausticWord(w, kFixedPoint != 0u);
+  return pc.floatWords != 0u ? uintBitsToFloat(w) : decodeCausticWord(w, kFixedPoint != 0u);
 }
 
 // This frame's caustic radiance at q; non-finite or negative words read as 0 (never propagate).

@@ -18,6 +18,19 @@
 layout(location = 0) rayPayloadEXT HitPayload payload;
 
 layout(set = 1, binding = kPassBindingSampled, rgba32f) uniform writeonly image2D sampledImage;
+layout(set = 1, binding = kPassBindingSampledWords, scalar) writeonly buffer SampledWords {
+  uint sampledWords[];
+};
+
+// The Monte Carlo part twice: the image (composite, readback) and float-bit words, the
+// denoiser's input format (shared/caustics.h's layout, 3 words per pixel).
+void storeSampled(ivec2 pixel, vec3 c) {
+  imageStore(sampledImage, pixel, vec4(c, 1.0));
+  uint i = 3u * (uint(pixel.y) * gl_LaunchSizeEXT.x + uint(pixel.x));
+  sampledWords[i] = floatBitsToUint(c.r);
+  sampledWords[i + 1u] = floatBitsToUint(c.g);
+  sampledWords[i + 2u] = floatBitsToUint(c.b);
+}
 
 // The camera ray through the centre of `pixel` (unit, world space).
 vec3 cameraRayDirection(ivec2 pixel) {
@@ -31,7 +44,7 @@ void main() {
   GbufferTexel g = loadGbuffer(pixel);
   if (g.background) {
     imageStore(outImage, pixel, vec4(environmentRadiance(cameraRayDirection(pixel)), 1.0));
-    imageStore(sampledImage, pixel, vec4(0.0, 0.0, 0.0, 1.0));
+    storeSampled(pixel, vec3(0.0));
     return;
   }
   vec3 rho = diffuseAlbedo(g.m);
@@ -52,5 +65,5 @@ void main() {
   uint rng = lightStream(pc.seed, pc.frame, uvec2(pixel), gl_LaunchSizeEXT.x, 0x68E31DA4u);
   vec3 sampled = sampledLight(g.position, g.normal, rho, pc.lightCount, reach, rng);
   imageStore(outImage, pixel, vec4(radiance, 1.0));
-  imageStore(sampledImage, pixel, vec4(sampled, 1.0));
+  storeSampled(pixel, sampled);
 }

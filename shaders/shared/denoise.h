@@ -42,7 +42,9 @@ struct DenoiseTemporalPush {
   float clampSigma;
   uint resetHistory;   // 1: ignore the history (first frame, resetHistory(), teleport)
   uint writeGeometry;  // 1: this dispatch copies position/normal for the next frame
-  uint _pad0;
+  // 1: the layer's words are float bits (shading's direct_sampled.words), whatever the caustic
+  // buffers' encoding (kCausticsFixedPointConstantId)
+  uint floatWords;
   uint _pad1;
 };
 CAUSTICS_ASSERT_SIZE(DenoiseTemporalPush, 32);

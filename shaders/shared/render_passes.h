@@ -32,6 +32,8 @@ CAUSTICS_CONST(uint, kPassBindingOutput, 4u);  // rgba32f
 // shading only: its Monte Carlo part (environment, area lights, sources with an angular size),
 // rgba32f; `output` holds the deterministic part (delta lights, emission, ambient, background).
 CAUSTICS_CONST(uint, kPassBindingSampled, 5u);
+// shading only: the same as 3 float-bit words per pixel (the denoiser's input format).
+CAUSTICS_CONST(uint, kPassBindingSampledWords, 6u);
 
 // Composite (compute): set 0.
 CAUSTICS_CONST(uint, kCompositeBindingDirect, 0u);
@@ -46,7 +48,8 @@ CAUSTICS_CONST(uint, kCompositeSourceNone, 0u);
 CAUSTICS_CONST(uint, kCompositeSourceBuffer, 1u);    // the raw accumulation buffer
 CAUSTICS_CONST(uint, kCompositeSourceDenoised, 2u);  // the denoiser's image
 
-CAUSTICS_CONST(uint, kCompositeBindingSampled, 7u);  // shading's Monte Carlo part (rgba32f)
+CAUSTICS_CONST(uint, kCompositeBindingSampled, 7u);          // shading's Monte Carlo part (rgba32f)
+CAUSTICS_CONST(uint, kCompositeBindingSampledDenoised, 8u);  // its denoised image (or a dummy)
 
 struct GbufferPush {
   uint instance;
@@ -67,7 +70,7 @@ struct CompositePush {
   uint hasIllumination;  // kCompositeSource*: none (0), raw buffer, denoised image
   uint hasMixed;
   uint layers;  // bits of passes::CompositeLayer (direct 1, observation 2, illumination 4, mixed 8)
-  uint _pad0;
+  uint hasSampledDenoised;  // 1: direct_sampled comes from the denoiser's image
 };
 CAUSTICS_ASSERT_SIZE(CompositePush, 24);
 

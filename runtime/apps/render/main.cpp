@@ -416,7 +416,8 @@ int run(const Options& o) {
   passes::Renderer renderer(device, gpuScene, settings);
   if (o.denoise) {
     for (const char* name :
-         {passes::res::kCausticsIlluminationDenoised, passes::res::kCausticsMixedDenoised}) {
+         {passes::res::kCausticsIlluminationDenoised, passes::res::kCausticsMixedDenoised,
+          passes::res::kDirectSampledDenoised}) {
       if (!renderer.resources().has(name)) {
         throw std::runtime_error("--denoise: the renderer registered no image '" +
                                  std::string(name) + "' (no denoise pass in this build?)");
@@ -456,7 +457,7 @@ int run(const Options& o) {
       // One pose: --frames frames averaged. Along a path the frame index runs on (pose i, frame f:
       // i * frames + f), so the noise changes from pose to pose as in a game.
       std::vector<float> hdr, direct, sampled, observation, illum, mixed, illumDenoised,
-          mixedDenoised;
+          mixedDenoised, sampledDenoised;
       const shader::GpuCamera camera = gpuCamera(poses[i], o, gpuScene);
       for (uint32_t f = 0; f < o.frames; ++f) {
         shader::GpuCamera c = camera;
@@ -481,6 +482,7 @@ int run(const Options& o) {
         if (o.denoise) {
           accumulate(illumDenoised, renderer.readImage(passes::res::kCausticsIlluminationDenoised));
           accumulate(mixedDenoised, renderer.readImage(passes::res::kCausticsMixedDenoised));
+          accumulate(sampledDenoised, renderer.readImage(passes::res::kDirectSampledDenoised));
         }
         for (const auto& [k, v] : renderer.stats()) {
           stats[k] += v;
@@ -501,8 +503,13 @@ int run(const Options& o) {
       img.layers.push_back(toLayer("", {"R", "G", "B"}, hdr, 4, held, w, h));
       img.layers.push_back(toLayer("direct", {"R", "G", "B"}, direct, 4, held, w, h));
       // Shading's Monte Carlo part (area lights, environment light, angular sources): the
-      // composite adds it to direct.
-      img.layers.push_back(toLayer("direct_sampled", {"R", "G", "B"}, sampled, 4, held, w, h));
+      // composite adds it to direct (with --denoise the denoiser's image, the raw one beside it).
+      img.layers.push_back(toLayer("direct_sampled", {"R", "G", "B"},
+                                   o.denoise ? sampledDenoised : sampled, 4, held, w, h));
+      if (o.denoise) {
+        img.layers.push_back(
+            toLayer("direct_sampled_raw", {"R", "G", "B"}, sampled, 4, held, w, h));
+      }
       // With --denoise the caustic layers are the denoiser's (what the composite summed) and the
       // raw accumulation buffers are kept beside them.
       if (o.denoise) {

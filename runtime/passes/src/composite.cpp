@@ -16,7 +16,8 @@ PassIo CompositePass::io() const {
   io.inputs.push_back(
       {res::kCausticsIllumination, ResourceKind::Buffer, vk::state::kComputeRead, true});
   io.inputs.push_back({res::kCausticsMixed, ResourceKind::Buffer, vk::state::kComputeRead, true});
-  for (const char* d : {res::kCausticsIlluminationDenoised, res::kCausticsMixedDenoised})
+  for (const char* d : {res::kCausticsIlluminationDenoised, res::kCausticsMixedDenoised,
+                        res::kDirectSampledDenoised})
     io.inputs.push_back({d, ResourceKind::Image, vk::state::kComputeRead, true});
   io.outputs.push_back({res::kHdr, ResourceKind::Image, vk::state::kComputeReadWrite, false});
   return io;
@@ -42,6 +43,7 @@ void CompositePass::setScene(scene::GpuScene& scene, FrameResources& resources,
       device,
       {{kCompositeBindingDirect, img, 1, cs, false, false, "direct"},
        {kCompositeBindingSampled, img, 1, cs, false, false, "direct_sampled"},
+       {kCompositeBindingSampledDenoised, img, 1, cs, false, false, "direct_sampled.denoised"},
        {kCompositeBindingObservation, img, 1, cs, false, false, "observation"},
        {kCompositeBindingIllumination, buf, 1, cs, false, false, "caustics_illumination"},
        {kCompositeBindingMixed, buf, 1, cs, false, false, "caustics_mixed"},
@@ -57,6 +59,7 @@ void CompositePass::setScene(scene::GpuScene& scene, FrameResources& resources,
   m_hasMixed = resources.has(res::kCausticsMixed);
   m_hasIlluminationDenoised = resources.has(res::kCausticsIlluminationDenoised);
   m_hasMixedDenoised = resources.has(res::kCausticsMixedDenoised);
+  m_hasSampledDenoised = resources.has(res::kDirectSampledDenoised);
   auto denoised = [&](bool has, const char* name) -> vk::Image& {
     return has ? resources.image(name) : m_dummyImage;
   };
@@ -64,6 +67,8 @@ void CompositePass::setScene(scene::GpuScene& scene, FrameResources& resources,
       .image(kCompositeBindingDirect, resources.image(res::kDirect), VK_IMAGE_LAYOUT_GENERAL)
       .image(kCompositeBindingSampled, resources.image(res::kDirectSampled),
              VK_IMAGE_LAYOUT_GENERAL)
+      .image(kCompositeBindingSampledDenoised,
+             denoised(m_hasSampledDenoised, res::kDirectSampledDenoised), VK_IMAGE_LAYOUT_GENERAL)
       .image(kCompositeBindingObservation, resources.image(res::kObservation),
              VK_IMAGE_LAYOUT_GENERAL)
       .buffer(kCompositeBindingIllumination,
@@ -98,7 +103,7 @@ void CompositePass::execute(FrameContext& ctx) {
                            source(m_hasIllumination, m_hasIlluminationDenoised),
                            source(m_hasMixed, m_hasMixedDenoised),
                            ctx.settings.compositeLayers,
-                           0u};
+                           m_hasSampledDenoised && m_denoiseActive ? 1u : 0u};
   // The dummy is bound where a layer has no denoised image: it must be in GENERAL too.
   ctx.cmd.transition(m_dummyImage, vk::state::kComputeRead);
   ctx.cmd.flushBarriers();

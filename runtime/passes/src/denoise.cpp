@@ -13,12 +13,14 @@
 namespace caustics::passes {
 namespace {
 
-constexpr const char* kLayerBuffers[DenoiseState::kLayers] = {res::kCausticsIllumination,
-                                                              res::kCausticsMixed};
-constexpr const char* kLayerOutputs[DenoiseState::kLayers] = {res::kCausticsIlluminationDenoised,
-                                                              res::kCausticsMixedDenoised};
-constexpr const char* kLayerHistories[DenoiseState::kLayers] = {res::kCausticsIlluminationHistory,
-                                                                res::kCausticsMixedHistory};
+constexpr const char* kLayerBuffers[DenoiseState::kLayers] = {
+    res::kCausticsIllumination, res::kCausticsMixed, res::kDirectSampledWords};
+constexpr const char* kLayerOutputs[DenoiseState::kLayers] = {
+    res::kCausticsIlluminationDenoised, res::kCausticsMixedDenoised, res::kDirectSampledDenoised};
+constexpr const char* kLayerHistories[DenoiseState::kLayers] = {
+    res::kCausticsIlluminationHistory, res::kCausticsMixedHistory, res::kDirectSampledHistory};
+// The layer whose words are float bits (shading writes them), not the caustic encoding.
+constexpr int kSampledLayer = 2;
 constexpr uint32_t kMaxAtrousIterations = 8;  // step 2^7 = 128 px
 
 void checkSettings(const DenoiseSettings& s) {
@@ -38,6 +40,12 @@ void checkSettings(const DenoiseSettings& s) {
   }
   if (!(s.skipRelativeStd >= 0.0f))
     fail("skipRelativeStd " + std::to_string(s.skipRelativeStd) + " < 0");
+}
+
+// A layer is denoised this frame when it exists and has this frame's data (the caustic buffers
+// only when the caustic passes ran).
+bool layerRuns(const DenoiseState& s, int l) {
+  return s.present[l] && (l == kSampledLayer || s.causticsActive);
 }
 
 }  // namespace
@@ -195,7 +203,8 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
 }
 
 bool DenoiseTemporalPass::enabled(const FrameContext& ctx) const {
-  return ctx.settings.denoise && m_state->active && (m_state->present[0] || m_state->present[1]);
+  return ctx.settings.denoise && m_state->active &&
+         std::any_of(m_state->present.begin(), m_state->present.end(), [](bool p) { return p; });
 }
 
 void DenoiseTemporalPass::execute(FrameContext& ctx) {
@@ -210,7 +219,7 @@ void DenoiseTemporalPass::execute(FrameContext& ctx) {
   if (s.resetPending) ++s.historyResets;
   bool first = true;
   for (int l = 0; l < DenoiseState::kLayers; ++l) {
-    if (!s.present[l]) continue;
+    if (!layerRuns(s, l)) continue;
     DenoiseState::Layer& L = s.layers[l];
     cmd.transition(L.color[prev], vk::state::kComputeRead);
     cmd.transition(L.moments[prev], vk::state::kComputeRead);
@@ -223,7 +232,7 @@ void DenoiseTemporalPass::execute(FrameContext& ctx) {
                                            d.clampSigma,
                                            s.resetPending ? 1u : 0u,
                                            first ? 1u : 0u,
-                                           0u,
+                                           l == kSampledLayer ? 1u : 0u,
                                            0u};
     first = false;
     cmd.bindPipeline(s.temporalPipeline);
@@ -250,7 +259,8 @@ PassIo DenoiseAtrousPass::io() const {
 }
 
 bool DenoiseAtrousPass::enabled(const FrameContext& ctx) const {
-  return ctx.settings.denoise && m_state->active && (m_state->present[0] || m_state->present[1]);
+  return ctx.settings.denoise && m_state->active &&
+         std::any_of(m_state->present.begin(), m_state->present.end(), [](bool p) { return p; });
 }
 
 void DenoiseAtrousPass::execute(FrameContext& ctx) {
@@ -261,7 +271,7 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
   const uint32_t dispatches = std::max(d.atrousIterations, 1u);
   cmd.bindPipeline(s.atrousPipeline);
   for (int l = 0; l < DenoiseState::kLayers; ++l) {
-    if (!s.present[l]) continue;
+    if (!layerRuns(s, l)) continue;
     DenoiseState::Layer& L = s.layers[l];
     vk::Image* chain[4] = {&L.temporal, &L.scratch[0], &L.scratch[1], &L.output};
     int src = 0;

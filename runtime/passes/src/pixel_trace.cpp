@@ -27,6 +27,8 @@ PassIo PixelTracePass::io() const {
   if (!m_sampledOutput.empty()) {
     io.outputs.push_back(
         {m_sampledOutput, ResourceKind::Image, vk::state::kRayTracingReadWrite, false});
+    io.outputs.push_back(
+        {res::kDirectSampledWords, ResourceKind::Buffer, vk::state::kRayTracingReadWrite, false});
   }
   return io;
 }
@@ -40,6 +42,12 @@ void PixelTracePass::setScene(scene::GpuScene& scene, FrameResources& resources,
   if (!m_sampledOutput.empty()) {
     m_sampledImage = makeFrameImage(device, settings.width, settings.height, m_sampledOutput);
     resources.set(m_sampledOutput, m_sampledImage);
+    vk::BufferDesc b;
+    b.size = VkDeviceSize(settings.width) * settings.height * 3 * sizeof(uint32_t);
+    b.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    b.name = res::kDirectSampledWords;
+    m_sampledWords = vk::Buffer(device, b);
+    resources.set(res::kDirectSampledWords, m_sampledWords);
   }
 
   m_sceneSet = SceneSet(device, scene, resources.buffer(res::kCamera));
@@ -51,8 +59,11 @@ void PixelTracePass::setScene(scene::GpuScene& scene, FrameResources& resources,
       {kPassBindingAlbedo, img, 1, rgen, false, false, "albedo"},
       {kPassBindingMaterial, img, 1, rgen, false, false, "material"},
       {kPassBindingOutput, img, 1, rgen, false, false, "output"}};
-  if (!m_sampledOutput.empty())
+  if (!m_sampledOutput.empty()) {
     bindings.push_back({kPassBindingSampled, img, 1, rgen, false, false, "sampled"});
+    bindings.push_back({kPassBindingSampledWords, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, rgen, false,
+                        false, "sampled words"});
+  }
   m_setLayout = vk::DescriptorSetLayout(device, bindings, m_name);
   const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {{&m_setLayout, 1}};
   m_pool = vk::DescriptorPool(device, sets, m_name);
@@ -64,8 +75,10 @@ void PixelTracePass::setScene(scene::GpuScene& scene, FrameResources& resources,
     w.image(gbufferBindings[i], resources.image(kGbufferInputs[i]), VK_IMAGE_LAYOUT_GENERAL);
   }
   w.image(kPassBindingOutput, m_image, VK_IMAGE_LAYOUT_GENERAL);
-  if (!m_sampledOutput.empty())
+  if (!m_sampledOutput.empty()) {
     w.image(kPassBindingSampled, m_sampledImage, VK_IMAGE_LAYOUT_GENERAL);
+    w.buffer(kPassBindingSampledWords, m_sampledWords);
+  }
   w.update(device, m_set);
 
   const VkDescriptorSetLayout layouts[] = {m_sceneSet.layout().handle(), m_setLayout.handle()};

@@ -167,8 +167,11 @@ std::vector<vk::ScopeTime> Renderer::renderFrame(const shader::GpuCamera& camera
         bool denoise = false;
 #if CAUSTICS_WITH_CAUSTIC_PASSES
         if (m_denoise) {
-          denoise = caustics && m_settings.denoise;
+          // The denoiser runs whenever asked: direct_sampled has data every frame; the caustic
+          // layers only when the caustic passes ran (DenoiseState::causticsActive).
+          denoise = m_settings.denoise;
           m_denoise->active = denoise;
+          m_denoise->causticsActive = caustics;
           // A frame without the denoiser breaks the history: the next one starts afresh.
           if (!denoise) m_denoise->resetPending = true;
         }
@@ -235,7 +238,7 @@ std::vector<float> Renderer::readCaustics(const std::string& name) {
 
 std::vector<float> Renderer::readCausticLayer(const std::string& name) {
   const std::string denoised = name + ".denoised";
-  if (m_denoiseRan && m_resources.has(denoised)) {
+  if (m_denoiseRan && m_causticsRan && m_resources.has(denoised)) {
     const std::vector<float> rgba = readImage(denoised);
     std::vector<float> out(rgba.size() / 4 * 3);
     for (size_t i = 0; i < out.size() / 3; ++i) {

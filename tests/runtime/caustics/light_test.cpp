@@ -527,3 +527,67 @@ TEST_F(LightTest, AnEmissiveTextureScalesTheVisibleEmissionAndTheLightItCasts) {
 
 }  // namespace
 }  // namespace caustics::test
+
+namespace caustics::test {
+namespace {
+
+// The environment's noise goes through the denoiser with the caustic layers: a floor with a box
+// on it under a constant sky (the box's contact shadow is the noisy part). After 8 frames of a
+// still camera the denoised direct_sampled is closer to the converged image (64 raw frames) than
+// one raw frame, by RMSE, and keeps its mean.
+TEST_F(LightTest, TheEnvironmentsNoiseIsDenoisedAndKeepsItsMean) {
+  const auto dir = tempDir("env_denoise");
+  const TestMesh box = makeSphere({0, 0.3f, 0}, 0.3f, 12, 24, 0);
+  const auto gltf = writeGltf(dir, "sky", {floorMesh(0), box}, {diffuse(kRho)}, {});
+  formats::Package p = bake(gltf);
+  scene::LightOverrides sky;
+  sky.environment = "0.5";
+  scene::applyLightOverrides(p.environment, sky);
+  scene::GpuScene s(device(), std::move(p), gltf);
+  const shader::GpuCamera cam = lookAt({0.0f, 1.2f, 1.8f}, {0, 0.1f, 0}, 45.0f, 64, 48);
+  const size_t n = 64 * 48;
+  auto frames = [&](bool denoise, uint32_t count, std::vector<float>* first) {
+    passes::FrameSettings f;
+    f.width = 64;
+    f.height = 48;
+    f.denoise = denoise;
+    f.mixedCaustics = false;
+    passes::Renderer r(device(), s, f);
+    std::vector<float> mean(n, 0.0f), last;
+    for (uint32_t i = 0; i < count; ++i) {
+      shader::GpuCamera c = cam;
+      c.frame = i;
+      r.renderFrame(c, i);
+      last =
+          r.readImage(denoise ? passes::res::kDirectSampledDenoised : passes::res::kDirectSampled);
+      if (i == 0 && first) *first = last;
+      for (size_t k = 0; k < n; ++k)
+        mean[k] += last[4 * k] / float(count);
+    }
+    if (denoise) {
+      for (size_t k = 0; k < n; ++k)
+        mean[k] = last[4 * k];  // the 8th frame's denoised image
+    }
+    return mean;
+  };
+  std::vector<float> raw1;
+  const std::vector<float> converged = frames(false, 64, &raw1);
+  const std::vector<float> denoised = frames(true, 8, nullptr);
+  double eRaw = 0.0, eDen = 0.0, mRaw = 0.0, mDen = 0.0, mRef = 0.0;
+  for (size_t k = 0; k < n; ++k) {
+    eRaw += std::pow(double(raw1[4 * k] - converged[k]), 2.0);
+    eDen += std::pow(double(denoised[k] - converged[k]), 2.0);
+    mRaw += double(raw1[4 * k]);
+    mDen += double(denoised[k]);
+    mRef += double(converged[k]);
+  }
+  const double rmseRaw = std::sqrt(eRaw / n), rmseDen = std::sqrt(eDen / n);
+  std::cout << "[ env denoise ] RMSE raw frame " << rmseRaw << ", denoised frame 8 " << rmseDen
+            << "; mean raw " << mRaw / n << ", denoised " << mDen / n << ", converged " << mRef / n
+            << "\n";
+  EXPECT_LT(rmseDen, 0.5 * rmseRaw);
+  EXPECT_NEAR(mDen / mRef, 1.0, 0.03);
+}
+
+}  // namespace
+}  // namespace caustics::test

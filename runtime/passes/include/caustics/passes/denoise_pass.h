@@ -21,11 +21,13 @@ namespace caustics::passes {
 
 // What the two passes share: the images, pipelines and the history bookkeeping.
 struct DenoiseState {
-  static constexpr int kLayers = 2;  // illumination, mixed
-  bool fixedPoint = false;           // encoding of the caustic words (shared/caustics.h)
-  bool active = false;               // set by the renderer: the caustic passes ran this frame
-  bool resetPending = true;          // the next frame ignores the history
-  uint32_t parity = 0;               // history images [parity] are this frame's
+  // illumination, mixed (caustic words), shading's Monte Carlo part (direct_sampled: float words)
+  static constexpr int kLayers = 3;
+  bool fixedPoint = false;      // encoding of the caustic words (shared/caustics.h)
+  bool active = false;          // set by the renderer: the denoiser runs this frame
+  bool causticsActive = false;  // the caustic passes ran: their layers are denoised too
+  bool resetPending = true;     // the next frame ignores the history
+  uint32_t parity = 0;          // history images [parity] are this frame's
   uint32_t width = 0, height = 0;
   std::array<bool, kLayers> present{};
   struct Layer {

@@ -39,6 +39,11 @@ inline constexpr const char* kMotion = "gbuffer.motion";
 inline constexpr const char* kDirect = "direct";  // RGBA32F
 // RGBA32F: shading's Monte Carlo part (area lights, environment light, angular sources).
 inline constexpr const char* kDirectSampled = "direct_sampled";
+// The same as 3 float-bit words per pixel (buffer): the denoiser's input.
+inline constexpr const char* kDirectSampledWords = "direct_sampled.words";
+// The denoiser's image of it and its history (as the caustic layers' below).
+inline constexpr const char* kDirectSampledDenoised = "direct_sampled.denoised";
+inline constexpr const char* kDirectSampledHistory = "direct_sampled.history";
 inline constexpr const char* kObservation = "observation";  // RGBA32F
 // Caustic accumulation buffers: per pixel RGB, float or fixed-point (shaders/shared/caustics.h).
 inline constexpr const char* kCausticsIllumination = "caustics_illumination";  // buffer

@@ -52,6 +52,7 @@ class PixelTracePass : public Pass {
   std::string m_name, m_output, m_sampledOutput, m_raygen;
   bool m_observation;
   vk::Image m_image, m_sampledImage;
+  vk::Buffer m_sampledWords;  // res::kDirectSampledWords (shading only)
   SceneSet m_sceneSet;
   vk::DescriptorSetLayout m_setLayout;
   vk::DescriptorPool m_pool;
@@ -90,6 +91,7 @@ class CompositePass : public Pass {
   bool m_denoiseActive = false;
   bool m_hasIllumination = false, m_hasMixed = false;
   bool m_hasIlluminationDenoised = false, m_hasMixedDenoised = false;
+  bool m_hasSampledDenoised = false;
   vk::Image m_hdr;
   vk::Buffer m_dummy;
   vk::Image m_dummyImage;
