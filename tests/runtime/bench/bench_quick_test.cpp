@@ -147,8 +147,10 @@ double BenchQuick::s_seconds = 0.0;
 std::string BenchQuick::s_log;
 
 TEST_F(BenchQuick, FinishesInTime) {
-  // Target: 2 minutes on an idle 2-core machine; the bound leaves room for a shared one.
-  EXPECT_LT(s_seconds, 240.0) << s_log;
+  // Target: 2 minutes on an idle 2-core machine. Not a timing (the bench itself reports time):
+  // a guard against a hang or an order-of-magnitude regression, loose enough for a machine that
+  // is also compiling (355 s seen while a -j2 build shared the 2 cores).
+  EXPECT_LT(s_seconds, 600.0) << s_log;
   std::printf("caustics-bench --quick: %.1f s\n", s_seconds);
 }
 
