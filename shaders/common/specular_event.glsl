@@ -9,17 +9,19 @@
 #ifndef CAUSTICS_COMMON_SPECULAR_EVENT_GLSL
 #define CAUSTICS_COMMON_SPECULAR_EVENT_GLSL
 
+#include "shared/interface.h"
+
 // What specularEvent did.
 const uint kSpecularAbsorbed = 0u;   // the path ends (no lobe, lost to the roulette)
 const uint kSpecularReflected = 1u;  // d is the reflected direction
 const uint kSpecularRefracted = 2u;  // d is the refracted direction, eta = n_i / n_t
 
 // m / mat: the surface's material and its index; albedo: its textured base colour (every
-// baseColor term of the glTF material); f0: Schlick F0 of its specular layer; nf: shading normal
+// baseColor term of the glTF material); nf: shading normal
 // on the incoming side; front: entering by the geometric normal (closed glass, outward oriented);
 // events: specular events before this one; weight0: the path's starting weight (roulette scale).
 // Updates d (unit direction), weight (flux or importance) and medium (the glass the path is in).
-uint specularEvent(GpuMaterial m, uint mat, vec3 albedo, vec3 f0, vec3 nf, bool front,
+uint specularEvent(GpuMaterial m, uint mat, vec3 albedo, vec3 nf, bool front,
                    float specularRoughness, uint events, vec3 weight0, inout vec3 d,
                    inout vec3 weight, inout uint medium, out float eta) {
   eta = 1.0;
@@ -31,32 +33,28 @@ uint specularEvent(GpuMaterial m, uint mat, vec3 albedo, vec3 f0, vec3 nf, bool 
   }
   float cosI = dot(-d, mn);
   if (cosI <= 0.0) return kSpecularAbsorbed;
+  // The interface rule (shared/interface.h): reflection and transmission weights; one lobe is
+  // chosen with probability proportional to its luminance and the weight divided by that
+  // probability (what neither lobe takes, the diffuse base, is deposited by the caller).
+  InterfaceLobes l = interfaceLobes(albedo, m.metallic, m.transmission, m.ior, m.specularFactor,
+                                    m.specularColor, m.thickness, front, cosI);
+  float lr = luminance709(l.reflect), lt = luminance709(l.transmit);
+  if (lr + lt <= 0.0) return kSpecularAbsorbed;
   uint lobe = kSpecularReflected;
-  if (m.transmission > 0.5 && m.metallic < 0.5) {
-    // Dielectric interface: reflect with probability F (exact Fresnel), refract otherwise; the
-    // Fresnel weight cancels against its probability.
-    eta = front ? 1.0 / m.ior : m.ior;
-    float fr = fresnelDielectric(cosI, eta);
-    vec3 t = refractDirection(d, mn, eta);
-    if (rnd() < fr || t == vec3(0.0)) {
-      d = reflectDirection(d, mn);
-    } else {
-      d = normalize(t);
-      weight *= albedo;  // glTF: transmitted light is tinted by the base colour
-      medium = front ? mat : kNoMedium;
-      lobe = kSpecularRefracted;
-    }
-  } else if (m.metallic >= 0.5) {
-    weight *= fresnelSchlick(albedo, cosI);  // conductor: always reflects
+  vec3 t = l.thin != 0u ? d : refractDirection(d, mn, l.eta);
+  if (t == vec3(0.0)) lt = 0.0;  // total internal reflection: F = 1 already; guard rounding
+  float pReflect = lr / (lr + lt);
+  if (rnd() < pReflect) {
+    weight *= l.reflect / pReflect;
     d = reflectDirection(d, mn);
   } else {
-    // Specular layer of a dielectric (the rest is diffuse/absorbed): reflect with probability
-    // max(F), weight F / max(F).
-    vec3 fr = fresnelSchlick(f0, cosI);
-    float p = maxComponent(fr);
-    if (rnd() >= p) return kSpecularAbsorbed;
-    weight *= fr / p;
-    d = reflectDirection(d, mn);
+    weight *= l.transmit / (1.0 - pReflect);
+    eta = l.eta;
+    lobe = kSpecularRefracted;
+    if (l.thin == 0u) {
+      d = normalize(t);
+      medium = front ? mat : kNoMedium;
+    }
   }
   if (dot(d, d) < 0.5) return kSpecularAbsorbed;
   // Russian roulette after the first bounce (an absorption event, method.md).

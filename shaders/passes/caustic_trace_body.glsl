@@ -111,16 +111,12 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 albedo, vec3 d, vec3 ph
     bool front = dot(d, ng) < 0.0;
     vec3 nf = dot(d, n) < 0.0 ? n : -n;  // shading normal on the incoming side
     float cosIn = max(dot(-d, nf), 0.0);
-    // glTF specular layer of a dielectric: F0 = 0.04 * specularColor * specularFactor (Schlick);
-    // metals: F0 = baseColor.
-    vec3 f0 = mix(vec3(0.04) * m.specularColor * m.specularFactor, albedo, m.metallic);
     // 1. diffuse receiver (diffuse class, or the diffuse part of a mixed surface), only after at
     //    least one specular event: a first diffuse hit is direct light, shaded elsewhere.
     if (m.materialClass != kMaterialSpecular && events > 0u) {
       vec3 rho = albedo;
       if (m.materialClass == kMaterialMixed)
-        rho *=
-            (1.0 - m.metallic) * (1.0 - m.transmission) * (vec3(1.0) - fresnelSchlick(f0, cosIn));
+        rho *= interfaceDiffuse(m.metallic, m.transmission, m.ior, m.thickness, front, cosIn);
       deposit(pos, nf, ng, phi, rho);
       gatherPhotonSpheres(pos, nf, d, phi);  // mixed caustics: spheres this segment ends in
     }
@@ -128,8 +124,8 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 albedo, vec3 d, vec3 ph
 
     // 2. a specular event (common/specular_event.glsl): the light path's weight is its flux phi.
     float eta;
-    uint lobe = specularEvent(m, mat, albedo, f0, nf, front, pc.specularRoughness, events, phi0, d,
-                              phi, medium, eta);
+    uint lobe = specularEvent(m, mat, albedo, nf, front, pc.specularRoughness, events, phi0, d, phi,
+                              medium, eta);
     if (lobe == kSpecularAbsorbed) break;
     events++;
 

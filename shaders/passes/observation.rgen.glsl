@@ -21,6 +21,7 @@
 
 #include "common/pixel_trace.glsl"
 #include "common/payload.glsl"
+#include "shared/interface.h"
 
 layout(location = 0) rayPayloadEXT HitPayload payload;
 
@@ -73,12 +74,14 @@ void main() {
     if (dot(n, d) > 0.0) n = -n;
     float cosI = clamp(-dot(d, n), 0.0, 1.0);
     float ior = max(gm.ior, 1.0);
-    bool thin = gm.thickness <= 0.0;  // glTF: thickness 0 = thin-walled, no refraction offset
-    float eta = (entering || thin) ? 1.0 / ior : ior;  // n_incident / n_transmitted
-    float fresnel = fresnelDielectric(cosI, eta);
-    vec3 wReflect = m.metallic * fresnelSchlick(m.baseColor, cosI) +
-                    (1.0 - m.metallic) * fresnel * gm.specularFactor * gm.specularColor;
-    vec3 wRefract = (1.0 - m.metallic) * m.transmission * (1.0 - fresnel) * m.baseColor;
+    // The interface rule (shared/interface.h), as the caustic and photon paths take it.
+    InterfaceLobes lobes =
+        interfaceLobes(m.baseColor, m.metallic, m.transmission, gm.ior, gm.specularFactor,
+                       gm.specularColor, gm.thickness, entering, cosI);
+    bool thin = lobes.thin != 0u;
+    float eta = lobes.eta;  // n_incident / n_transmitted (1: a thin wall)
+    vec3 wReflect = lobes.reflect;
+    vec3 wRefract = lobes.transmit;
     float lr = luminance(wReflect);
     float lt = luminance(wRefract);
     if (lr + lt <= 0.0) break;

@@ -119,14 +119,12 @@ void main() {
     vec3 nf = side * n;  // shading normal on the incoming side
     float kappa = side * curvature;
     float cosIn = max(dot(-d, nf), 0.0);
-    vec3 f0 = mix(vec3(0.04) * m.specularColor * m.specularFactor, albedo, m.metallic);
     // 1. a diffuse (or mixed) surface from the second on: a record. Its pixel radiance from a
     //    light segment of flux Phi ending in the sphere: T (n_r/n_s)^2 (rho/pi) Phi / (pi r^2).
     if (!first && m.materialClass != kMaterialSpecular) {
       vec3 rho = albedo;
       if (m.materialClass == kMaterialMixed)
-        rho *=
-            (1.0 - m.metallic) * (1.0 - m.transmission) * (vec3(1.0) - fresnelSchlick(f0, cosIn));
+        rho *= interfaceDiffuse(m.metallic, m.transmission, m.ior, m.thickness, front, cosIn);
       float ior = medium != kNoMedium ? max(materials[medium].ior, 1.0) : 1.0;
       float radius = photonFrame.radiusScale *
                      max(abs(width), kPhotonMinWidthFraction * alpha * pathLength) *
@@ -139,7 +137,7 @@ void main() {
     //    caustic_trace_body.glsl's tracePath); the weight is the camera path's throughput T. The
     //    ray cone (camera paths only) follows the lobe taken.
     float eta;
-    uint lobe = specularEvent(m, mat, albedo, f0, nf, front, pc.specularRoughness, events, T0, d, T,
+    uint lobe = specularEvent(m, mat, albedo, nf, front, pc.specularRoughness, events, T0, d, T,
                               medium, eta);
     if (lobe == kSpecularAbsorbed) break;
     if (lobe == kSpecularRefracted)

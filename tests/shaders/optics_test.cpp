@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "shared/interface.h"
 #include "shared/optics.h"
 #include "shared/scene_types.h"  // its CAUSTICS_ASSERT_SIZE checks run at compile time
 
@@ -163,6 +164,52 @@ TEST(Random, HashIsDeterministicAndUniform) {
     sum += static_cast<double>(u);
   }
   EXPECT_NEAR(sum / n, 0.5, 0.005);
+}
+
+// The interface rule (shared/interface.h), which the caustic trace, the photon-map camera paths
+// and observation all call: their reflectance of one surface at 0, 45 and 80 degrees is this
+// one value, the exact dielectric Fresnel at the IOR (not Schlick's 0.04 F0).
+TEST(Interface, OneRuleExactFresnelThinWallsMetalAndIorOne) {
+  const vec3 white(1.0f);
+  for (float deg : {0.0f, 45.0f, 80.0f}) {
+    const float c = std::cos(deg * 3.14159265f / 180.0f);
+    const float f = fresnelDielectric(c, 1.0f / 1.5f);
+    // Solid clear glass entering: reflect F, transmit 1 - F, eta 1/1.5, no diffuse.
+    const InterfaceLobes g = interfaceLobes(white, 0.0f, 1.0f, 1.5f, 1.0f, white, 1.0f, true, c);
+    EXPECT_FLOAT_EQ(g.reflect.x, f) << deg;
+    EXPECT_FLOAT_EQ(g.transmit.x, 1.0f - f) << deg;
+    EXPECT_FLOAT_EQ(g.eta, 1.0f / 1.5f);
+    EXPECT_EQ(g.thin, 0u);
+    EXPECT_FLOAT_EQ(interfaceDiffuse(0.0f, 1.0f, 1.5f, 1.0f, true, c), 0.0f);
+    // Leaving the volume: eta = 1.5 (total internal reflection past 41.8 degrees).
+    const InterfaceLobes out = interfaceLobes(white, 0.0f, 1.0f, 1.5f, 1.0f, white, 1.0f, false, c);
+    EXPECT_FLOAT_EQ(out.eta, 1.5f);
+    EXPECT_FLOAT_EQ(out.reflect.x, fresnelDielectric(c, 1.5f));
+    // A thin wall: the same Fresnel event from either side, no bending (eta 1), no medium.
+    const InterfaceLobes t = interfaceLobes(white, 0.0f, 1.0f, 1.5f, 1.0f, white, 0.0f, false, c);
+    EXPECT_EQ(t.thin, 1u);
+    EXPECT_FLOAT_EQ(t.eta, 1.0f);
+    EXPECT_FLOAT_EQ(t.reflect.x, f);
+    // A metal: glTF's Schlick with F0 = baseColor, nothing transmitted.
+    const vec3 gold(1.0f, 0.78f, 0.34f);
+    const InterfaceLobes m = interfaceLobes(gold, 1.0f, 0.0f, 1.5f, 1.0f, white, 0.0f, true, c);
+    EXPECT_FLOAT_EQ(m.reflect.y, fresnelSchlick(gold, c).y);
+    EXPECT_FLOAT_EQ(m.transmit.y, 0.0f);
+    // IOR 1: no interface at all.
+    const InterfaceLobes one = interfaceLobes(white, 0.0f, 1.0f, 1.0f, 1.0f, white, 1.0f, true, c);
+    EXPECT_NEAR(one.reflect.x, 0.0f, 1e-7f);
+    EXPECT_NEAR(one.transmit.x, 1.0f, 1e-7f);
+    // A diffuse dielectric with a specular layer (a plastic): reflect F, the rest diffuse, and
+    // the three shares sum to 1 for a white base.
+    const InterfaceLobes p = interfaceLobes(white, 0.0f, 0.0f, 1.5f, 1.0f, white, 0.0f, true, c);
+    EXPECT_NEAR(p.reflect.x + p.transmit.x + interfaceDiffuse(0.0f, 0.0f, 1.5f, 0.0f, true, c),
+                1.0f, 1e-6f);
+  }
+  // At 60 degrees exact Fresnel and Schlick (F0 0.04) differ by about 20 %: the rule uses exact.
+  const float c60 = 0.5f;
+  EXPECT_GT(std::abs(fresnelDielectric(c60, 1.0f / 1.5f) - fresnelSchlick(vec3(0.04f), c60).x) /
+                fresnelDielectric(c60, 1.0f / 1.5f),
+            0.1f);
 }
 
 }  // namespace

@@ -71,7 +71,7 @@ class LightTest : public VulkanTest {
   // Renders `frames` frames (frame index 0..frames-1) of the package with `overrides` applied.
   Layers render(const std::filesystem::path& gltf, formats::Package package,
                 const shader::GpuCamera& camera, uint32_t frames, bool caustics = false,
-                const scene::LightOverrides& overrides = {}) {
+                const scene::LightOverrides& overrides = {}, bool reference = false) {
     scene::applyLightOverrides(package.environment, overrides);
     scene::GpuScene s(device(), std::move(package), gltf);
     passes::FrameSettings settings;
@@ -79,6 +79,7 @@ class LightTest : public VulkanTest {
     settings.height = uint32_t(camera.resolution.y);
     settings.caustics = caustics;
     settings.mixedCaustics = false;
+    settings.reference = reference;
     passes::Renderer r(device(), s, settings);
     Layers out;
     out.width = settings.width;
@@ -587,6 +588,117 @@ TEST_F(LightTest, TheEnvironmentsNoiseIsDenoisedAndKeepsItsMean) {
             << "\n";
   EXPECT_LT(rmseDen, 0.5 * rmseRaw);
   EXPECT_NEAR(mDen / mRef, 1.0, 0.03);
+}
+
+}  // namespace
+}  // namespace caustics::test
+
+namespace caustics::test {
+namespace {
+
+// ---- The interface rule (shared/interface.h): thin walls, exact Fresnel, IOR 1 ---------------
+
+// A glass sphere (R = 0.5, centre 0.75 above the floor) under a point light 4 m above the floor,
+// seen low from the side, in the reference mode; per floor pixel the ratio of (direct +
+// illumination caustics) to the
+// unoccluded direct light of the same scene without the sphere, and whether the pixel lies in the
+// inner 90 % of the sphere's shadow (its segment to the light passes within 0.9 R of the centre).
+struct ShadowRatios {
+  std::vector<double> inner;  // ratios over the inner 90 % of the shadow
+  double maxRatio = 0.0;      // the brightest 3x3 mean over the floor
+};
+
+TestMaterial sphereGlass(float ior, bool volume) {
+  TestMaterial m(glm::vec4(1.0f), 0.0f, 0.0f);
+  m.extra = {{"extensions",
+              {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+               {"KHR_materials_ior", {{"ior", ior}}}}}};
+  if (volume) m.extra["extensions"]["KHR_materials_volume"] = {{"thicknessFactor", 1.0}};
+  return m;
+}
+
+class InterfaceTest : public LightTest {
+ protected:
+  ShadowRatios shadowRatios(const std::string& name, const TestMaterial& glassMaterial) {
+    const auto dir = tempDir("interface_" + name);
+    const glm::vec3 centre(0, 0.75f, 0), light(0, 4.0f, 0);
+    constexpr float kR = 0.5f;
+    const auto withGltf = writeGltf(dir, "with", {floorMesh(0), makeSphere(centre, kR, 48, 96, 1)},
+                                    {diffuse(kRho), glassMaterial}, {{light, 16.0f}});
+    const auto withoutGltf =
+        writeGltf(dir, "without", {floorMesh(0)}, {diffuse(kRho)}, {{light, 16.0f}});
+    const shader::GpuCamera cam = lookAt({0.0f, 0.7f, 2.2f}, {0, 0, 0}, 40.0f, 96, 64);
+    // Reference mode: exact camera visibility instead of the depth test (whose tolerance loses a
+    // few per cent of a grazing floor's splats) and every texel of the light's views.
+    const Layers a = render(withGltf, bake(withGltf), cam, 24, true, {}, true);
+    const Layers b = render(withoutGltf, bake(withoutGltf), cam, 1);
+    ShadowRatios r;
+    std::vector<double> ratios(size_t(a.width) * a.height, -1.0);
+    for (size_t i = 0; i < ratios.size(); ++i) {
+      if (!a.surface(i) || !b.surface(i) || a.pos(i).y > 1e-3f) continue;
+      const double unoccluded = double(b.direct[4 * i]);
+      if (unoccluded <= 0.0) continue;
+      ratios[i] = (double(a.direct[4 * i]) + double(a.illumination[3 * i])) / unoccluded;
+    }
+    for (uint32_t y = 1; y + 1 < a.height; ++y) {
+      for (uint32_t x = 1; x + 1 < a.width; ++x) {
+        // The brightest 3x3 mean of floor pixels: a focus, not one pixel's Monte Carlo noise.
+        double s = 0.0;
+        int n = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const double v = ratios[a.at(x + uint32_t(dx), y + uint32_t(dy))];
+            if (v >= 0.0) s += v, ++n;
+          }
+        if (n == 9) r.maxRatio = std::max(r.maxRatio, s / 9.0);
+      }
+    }
+    for (size_t i = 0; i < ratios.size(); ++i) {
+      if (ratios[i] < 0.0) continue;
+      const double ratio = ratios[i];
+      const glm::vec3 p = a.pos(i), d = light - p;
+      const float t = glm::clamp(glm::dot(centre - p, d) / glm::dot(d, d), 0.0f, 1.0f);
+      if (glm::length(p + t * d - centre) < 0.9f * kR) r.inner.push_back(ratio);
+    }
+    return r;
+  }
+};
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v)
+    s += x;
+  return v.empty() ? 0.0 : s / double(v.size());
+}
+
+// A thin-walled glass sphere (no KHR_materials_volume: glTF's thin wall) bends no light: no floor
+// pixel brighter than 1.5x the unoccluded light, and its shadow keeps about (1 - F)^2 of it (one
+// Fresnel event per wall crossing, two walls): 0.90 +- 0.06 over the inner 90 % of the shadow.
+TEST_F(InterfaceTest, AThinWalledSphereCastsNoFocus) {
+  const ShadowRatios r = shadowRatios("thin", sphereGlass(1.5f, false));
+  ASSERT_GT(r.inner.size(), 50u);
+  std::cout << "[ thin-walled sphere ] shadow mean " << mean(r.inner) << " of unoccluded, max "
+            << r.maxRatio << " (" << r.inner.size() << " px)\n";
+  EXPECT_LT(r.maxRatio, 1.5);
+  EXPECT_NEAR(mean(r.inner), 0.90, 0.06);
+}
+
+// The same sphere solid (KHR_materials_volume) is a ball lens: a focus many times the unoccluded
+// light.
+TEST_F(InterfaceTest, TheSolidSphereFocuses) {
+  const ShadowRatios r = shadowRatios("solid", sphereGlass(1.5f, true));
+  std::cout << "[ solid sphere ] max " << r.maxRatio << " of unoccluded\n";
+  EXPECT_GT(r.maxRatio, 5.0);
+}
+
+// IOR 1 with a volume is no interface at all: no Fresnel reflection, no bending; the shadow gets
+// the unoccluded light (through the caustic layer) within the Monte Carlo noise.
+TEST_F(InterfaceTest, IorOneWithAVolumeIsNoGlass) {
+  const ShadowRatios r = shadowRatios("ior1", sphereGlass(1.0f, true));
+  ASSERT_GT(r.inner.size(), 50u);
+  std::cout << "[ ior 1 sphere ] shadow mean " << mean(r.inner) << ", max " << r.maxRatio << "\n";
+  EXPECT_NEAR(mean(r.inner), 1.0, 0.03);
+  EXPECT_LT(r.maxRatio, 1.5);
 }
 
 }  // namespace
