@@ -703,3 +703,59 @@ TEST_F(InterfaceTest, IorOneWithAVolumeIsNoGlass) {
 
 }  // namespace
 }  // namespace caustics::test
+
+namespace caustics::test {
+namespace {
+
+// A thin pane (glass without a volume) at 45 degrees under a point light neither shifts nor
+// focuses the light: where the segment to the light crosses the pane the floor keeps 1 - F of
+// the unoccluded light (F the exact Fresnel at that incidence, about 0.05), and where it misses
+// the pane by a margin the caustic layer is empty (no displaced image).
+TEST_F(InterfaceTest, AThinPaneAt45DegreesNeitherShiftsNorFocuses) {
+  const auto dir = tempDir("interface_pane");
+  const glm::vec3 light(0, 4.0f, 0);
+  const float a = 0.70710678f;
+  // The pane: 1 x 1 m, centre (0, 1.5, 0), tilted 45 degrees about z.
+  const glm::vec3 u(a, a, 0), v(0, 0, 1), corner = glm::vec3(0, 1.5f, 0) - 0.5f * u - 0.5f * v;
+  const TestMesh pane = makeQuad(corner, u, v, glm::cross(u, v), 1);
+  const auto withGltf = writeGltf(dir, "with", {floorMesh(0), pane},
+                                  {diffuse(kRho), sphereGlass(1.5f, false)}, {{light, 16.0f}});
+  const auto withoutGltf =
+      writeGltf(dir, "without", {floorMesh(0)}, {diffuse(kRho)}, {{light, 16.0f}});
+  const shader::GpuCamera cam = lookAt({0.0f, 2.5f, 2.5f}, {0, 0, 0}, 50.0f, 96, 64);
+  const Layers s = render(withGltf, bake(withGltf), cam, 16, true, {}, true);
+  const Layers b = render(withoutGltf, bake(withoutGltf), cam, 1);
+  const glm::vec3 n = glm::normalize(glm::cross(u, v));
+  double sumRatio = 0.0, sumExpected = 0.0, outsideCaustic = 0.0;
+  int inside = 0, outside = 0;
+  for (size_t i = 0; i < size_t(s.width) * s.height; ++i) {
+    if (!s.surface(i) || !b.surface(i) || s.pos(i).y > 1e-3f) continue;
+    const double unoccluded = double(b.direct[4 * i]);
+    if (unoccluded <= 0.0) continue;
+    const glm::vec3 p = s.pos(i), d = glm::normalize(light - p);
+    // Where the segment to the light meets the pane's plane, in the pane's (u, v) coordinates.
+    const float t = glm::dot(corner - p, n) / glm::dot(d, n);
+    const glm::vec3 q = p + t * d - corner;
+    const float su = glm::dot(q, u), sv = glm::dot(q, v);
+    const float margin = std::min(std::min(su, 1.0f - su), std::min(sv, 1.0f - sv));
+    if (margin > 0.05f) {
+      const float cosI = std::abs(glm::dot(d, n));
+      sumExpected += 1.0 - double(shader::fresnelDielectric(cosI, 1.0f / 1.5f));
+      sumRatio += (double(s.direct[4 * i]) + double(s.illumination[3 * i])) / unoccluded;
+      ++inside;
+    } else if (margin < -0.05f) {
+      outsideCaustic += double(s.illumination[3 * i]) / unoccluded;
+      ++outside;
+    }
+  }
+  ASSERT_GT(inside, 100);
+  ASSERT_GT(outside, 100);
+  std::cout << "[ thin pane 45 deg ] under the pane " << sumRatio / inside << " of unoccluded ("
+            << sumExpected / inside << " expected, 1 - F), caustic outside its shadow "
+            << outsideCaustic / outside << "\n";
+  EXPECT_NEAR(sumRatio / inside, sumExpected / inside, 0.02);
+  EXPECT_LT(outsideCaustic / outside, 1e-3);
+}
+
+}  // namespace
+}  // namespace caustics::test
