@@ -13,6 +13,7 @@ add_subdirectory(rt)
 #   apps/    caustics-render  the offline renderer
 add_subdirectory(scene)
 add_subdirectory(passes)
+add_subdirectory(apps/options)
 add_subdirectory(apps/render)
 # caustics-bench (needs runtime/metrics in CAUSTICS_MODULES)
 if(TARGET caustics_metrics)

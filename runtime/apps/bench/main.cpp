@@ -30,6 +30,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "caustics/apps/light_options.h"
 #include "caustics/image/image.h"
 #include "caustics/metrics/flicker.h"
 #include "caustics/metrics/metrics.h"
@@ -1218,12 +1219,7 @@ int main(int argc, char** argv) {
                  "seconds; settings not started by then are skipped (listed in summary.json)");
   app.add_option("--device", o.device, "Vulkan physical device index");
   app.add_flag("--validation", o.validation, "enable the Vulkan validation layer");
-  app.add_option("--environment", o.light.environment,
-                 "environment light for every scene, overriding the packages': none, G, R,G,B or "
-                 "an .exr/.hdr map");
-  app.add_option("--environment-intensity", o.light.environmentIntensity,
-                 "scale of the environment's radiance");
-  app.add_option("--ambient", o.light.ambient, "NON-physical fill (default: the packages', 0)");
+  apps::addLightOptions(app, o.light);  // for every scene of the sweep
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -2,4 +2,4 @@
 find_package(CLI11 REQUIRED)
 add_executable(caustics-render main.cpp)
 target_link_libraries(caustics-render PRIVATE caustics_passes caustics_scene caustics_image
-                      caustics_formats CLI11::CLI11 nlohmann_json::nlohmann_json caustics_warnings)
+                      caustics_formats caustics_app_options CLI11::CLI11 nlohmann_json::nlohmann_json caustics_warnings)

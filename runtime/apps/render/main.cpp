@@ -21,6 +21,7 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "caustics/apps/light_options.h"
 #include "caustics/formats/package_io.h"
 #include "caustics/image/image.h"
 #include "caustics/passes/renderer.h"
@@ -721,14 +722,7 @@ int main(int argc, char** argv) {
                  "history clamp: neighbourhood mean +- this many std, [0, 64]");
   app.add_flag("--last-frame-only", o.lastFrameOnly,
                "write the last of --frames (no per-frame readback: benchmarks keep the GPU busy)");
-  app.add_option("--environment", o.light.environment,
-                 "environment light, overriding the package's: none, a grey radiance G, R,G,B, "
-                 "or an equirectangular .exr/.hdr map (W/(sr m^2); docs/runtime.md)");
-  app.add_option("--environment-intensity", o.light.environmentIntensity,
-                 "scale of the environment's radiance (overrides the package's)");
-  app.add_option("--ambient", o.light.ambient,
-                 "NON-physical fill: ambient * albedo on every diffuse surface (default: the "
-                 "package's, 0 unless the rig or glTF sets it)");
+  apps::addLightOptions(app, o.light);
   app.add_option("--timings", o.timings, "write pass timings and counters (JSON)");
   app.add_option("--device", o.device, "Vulkan physical device index");
   app.add_option("--exposure", o.exposure, "PNG exposure (linear scale before tone mapping)");

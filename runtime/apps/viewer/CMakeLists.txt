@@ -15,7 +15,7 @@ target_link_libraries(caustics_viewer_core PUBLIC caustics_passes caustics_bake_
 add_executable(caustics-viewer main.cpp viewer.cpp tonemap.cpp)
 add_dependencies(caustics-viewer caustics_viewer_shaders)
 target_link_libraries(caustics-viewer PRIVATE caustics_viewer_core caustics_vk_window
-                      caustics_passes caustics_scene caustics_image CLI11::CLI11
+                      caustics_passes caustics_scene caustics_image caustics_app_options CLI11::CLI11
                       caustics_warnings)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12's false null-dereference warning in CLI11's inlined code (see scenes/CMakeLists.txt).

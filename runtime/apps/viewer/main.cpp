@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "caustics/apps/light_options.h"
 #include "caustics/passes/pass.h"
 #include "viewer.h"
 
@@ -43,13 +44,7 @@ int main(int argc, char** argv) {
   app.add_flag("--validation", o.validation,
                "Vulkan validation layer on; any warning or error fails the run");
   app.add_option("--device", o.device, "Vulkan physical device index");
-  app.add_option("--environment", o.light.environment,
-                 "environment light, overriding the package's: none, a grey radiance G, R,G,B, or "
-                 "an equirectangular .exr/.hdr map");
-  app.add_option("--environment-intensity", o.light.environmentIntensity,
-                 "scale of the environment's radiance (also a slider)");
-  app.add_option("--ambient", o.light.ambient,
-                 "NON-physical fill: ambient * albedo (default: the package's, 0 unless set)");
+  caustics::apps::addLightOptions(app, o.light);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

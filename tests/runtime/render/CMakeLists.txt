@@ -10,7 +10,8 @@ if(TARGET caustics_bake_core)
   caustics_add_test(render_device_test
     SOURCES ${CMAKE_SOURCE_DIR}/tests/runtime/vk_test_env.cpp render_device_test.cpp
             render_test_scenes.cpp
-    LIBS caustics_passes caustics_scene caustics_image caustics_bake_core)
+    LIBS caustics_passes caustics_scene caustics_image caustics_bake_core
+         nlohmann_json::nlohmann_json)
   target_include_directories(render_device_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/runtime)
   target_compile_definitions(render_device_test PRIVATE CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}"
     CAUSTICS_RENDER_EXE="$<TARGET_FILE:caustics-render>")

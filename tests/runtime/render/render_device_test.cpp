@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <glm/gtc/type_ptr.hpp>
+#include <nlohmann/json.hpp>
 
 #include "caustics/image/image.h"
 #include "caustics/passes/renderer.h"
@@ -343,6 +344,43 @@ TEST_F(RenderTest, CliRefusesAStalePackageNamingTheChangedFile) {
                       &out),
             1);
   EXPECT_NE(out.find("missing.cbk"), std::string::npos) << out;
+}
+
+// The light options: a malformed --environment / --ambient is a bad command line (2), a missing
+// map is bad input (1) naming it; nothing is written. A good one is recorded in --timings and
+// lights the image (a constant sky: the background reads it).
+TEST_F(RenderTest, CliEnvironmentOptionsAreCheckedAndRecorded) {
+  const std::string base =
+      kGlassGltf.string() + " --package " + s_glassPkg.string() + " --width 16 --height 16 ";
+  const fs::path png = s_dir / "env.png", exr = s_dir / "env.exr", t = s_dir / "env.json";
+  std::string out;
+  for (const char* bad : {"--environment 1,2", "--environment -1", "--environment-intensity -2",
+                          "--ambient nan", "--ambient x"}) {
+    EXPECT_EQ(runRender(base + bad + " --out " + png.string(), &out), 2) << bad << ": " << out;
+    EXPECT_FALSE(fs::exists(png)) << bad;
+  }
+  EXPECT_EQ(
+      runRender(base + "--environment " + (s_dir / "nope.hdr").string() + " --out " + png.string(),
+                &out),
+      1)
+      << out;
+  EXPECT_NE(out.find("nope.hdr"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(png));
+  ASSERT_EQ(runRender(base + "--no-caustics --environment 0.25,0.5,1 --ambient 0.1 --out " +
+                          exr.string() + " --timings " + t.string(),
+                      &out),
+            0)
+      << out;
+  std::ifstream timings(t);
+  const nlohmann::json j = nlohmann::json::parse(timings);
+  EXPECT_EQ(j.at("environment").at("color"), nlohmann::json({0.25, 0.5, 1.0}));
+  EXPECT_NEAR(j.at("environment").at("ambient").get<double>(), 0.1, 1e-6);
+  const image::Image img = image::readExr(exr);
+  // The top-left corner sees the background: the sky's radiance, exactly.
+  const image::Layer& direct = img.layer("direct");
+  EXPECT_FLOAT_EQ(direct.pixels[0], 0.25f);
+  EXPECT_FLOAT_EQ(direct.pixels[1], 0.5f);
+  EXPECT_FLOAT_EQ(direct.pixels[2], 1.0f);
 }
 
 TEST_F(RenderTest, CliWritesTheExrLayersDeterministically) {
