@@ -493,12 +493,19 @@ void Viewer::drawPanel() {
   }
   if (ImGui::CollapsingHeader("Lights", sections)) {
     // The environment and the (non-physical, default 0) ambient fill: live, no re-bake.
+    // A scene without an environment (black, no map) shows 0: sliding it up makes a grey sky of
+    // that radiance.
     formats::EnvironmentRecord env = m_scene->package().environment;
-    float intensity = env.intensity, ambient = env.ambient;
+    const bool none = env.image.empty() && env.color == formats::Vec3{0, 0, 0};
+    float intensity = none ? 0.0f : env.intensity, ambient = env.ambient;
     bool changed = ImGui::SliderFloat("environment", &intensity, 0.0f, 16.0f, "%.3f",
                                       ImGuiSliderFlags_Logarithmic);
     changed |= ImGui::SliderFloat("ambient (non-physical)", &ambient, 0.0f, 1.0f, "%.3f");
     if (changed) {
+      if (none && intensity > 0.0f) {
+        env.color = {1, 1, 1};
+        m_o.light.environment = "1";
+      }
       m_o.light.environmentIntensity = intensity;
       m_o.light.ambient = ambient;
       m_scene->setEnvironmentLevels(env.color, intensity, ambient);
