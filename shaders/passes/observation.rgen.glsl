@@ -1,22 +1,19 @@
 #version 460
 // Observation caustics (E S+ D, method.md): for pixels whose G-buffer material has a specular part
-// (class Specular or Mixed), follow the camera path through mirrors and glass, for at most
-// pc.maxDepth specular events (FrameSettings::observationDepth; the G-buffer surface is the
-// first). Smooth specular surfaces are deterministic (docs/runtime.md, "Observation"): where both
-// lobes of the interface rule (shared/interface.h) carry light, the path splits and follows both,
-// each with its Fresnel weight, while the pixel's ray budget (kObservationRayBudget segments) and
-// branch stack (kObservationMaxBranches) allow and the branch's throughput is at least
-// kObservationSplitThroughput; past those, one lobe is chosen by importance sampling (PCG stream
-// seeded by (seed, frame, pixel)), and a branch whose throughput falls below the threshold goes
-// on by Russian roulette: unbiased either way, never dropped.
+// (class Specular or Mixed), follow the camera path by reflection or refraction, chosen by
+// importance sampling the Fresnel-weighted lobes with a per-pixel PCG stream seeded by
+// (seed, frame, pixel), for at most maxDepth specular events (the G-buffer surface is the first).
 // Inside glass, Beer-Lambert absorption (KHR_materials_volume): T = attenuationColor^(t / d).
-// A path is shaded at every diffuse or mixed hit with direct light + shadow rays (common/lighting),
-// scaled by (n_camera / n_surface)^2 (method.md, (1)): the delta lights deterministic, the Monte
-// Carlo lights (area, environment, angular sources) one sample per hit. A miss adds the
-// environment's radiance (0 without one). Specular lobes are treated as perfect (delta).
+// The path is shaded at its first diffuse hit with direct light + shadow rays (common/lighting),
+// scaled by (n_camera / n_surface)^2 (method.md, (1)); a mixed hit adds its diffuse part and
+// continues, the delta lights deterministic, the Monte Carlo lights (area, environment, angular
+// sources) one sample per hit (common/lighting.glsl). A miss adds the environment's radiance
+// (0 without one). Specular lobes are treated as perfect (delta).
 // The camera's medium: air, unless the G-buffer surface is the back side of a closed (non
 // thin-walled) transmissive mesh, i.e. the camera is inside it: then the path starts inside with
-// n_camera = ior and Beer-Lambert from the camera to the surface.
+// n_camera = ior and Beer-Lambert from the camera to the surface. eta = 1/ior entering, ior leaving
+// a volume, from the side of the geometric normal the ray meets (as caustic_trace_body.glsl);
+// thin-walled surfaces always use 1/ior.
 // Host: common/pixel_trace.glsl's bindings (output: observation); miss 0 = shadow.rmiss, miss 1 =
 // observation.rmiss; hit group 0 = observation.rchit.
 #extension GL_EXT_ray_tracing : require
@@ -34,71 +31,8 @@ float nextRandom() {
   return uintToUnitFloat(rngState);
 }
 
-// One pending ray of the camera path: where it starts and goes, what it carries, its medium.
-struct Branch {
-  vec3 origin;
-  vec3 d;
-  vec3 throughput;
-  vec3 mediumAttenuation;
-  float mediumDistance;
-  float mediumIor;
-  uint inside;
-  uint depth;  // specular events so far
-};
-
-Branch stack[kObservationMaxBranches];
-uint sp = 0u;
-uint rays = 0u;  // segments traced or pending for this pixel
-
-// The specular event at surface (p, n) of material matIndex, sample m, for the branch b arriving
-// along b.d (entering: by the geometric front): pushes the branches it continues with.
-void specularEvent(Branch b, vec3 p, vec3 n, uint matIndex, MaterialSample m, bool entering,
-                   float reach) {
-  GpuMaterial gm = materials[matIndex];
-  if (dot(n, b.d) > 0.0) n = -n;  // on the incident side
-  float cosI = clamp(-dot(b.d, n), 0.0, 1.0);
-  InterfaceLobes l =
-      interfaceLobes(m.baseColor, m.metallic, m.transmission, gm.ior, gm.specularFactor,
-                     gm.specularColor, gm.thickness, entering, cosI);
-  float lr = luminance709(l.reflect);
-  float lt = luminance709(l.transmit);
-  vec3 t = l.thin != 0u ? b.d : refractDirection(b.d, n, l.eta);
-  if (t == vec3(0.0)) lt = 0.0;
-  if (lr + lt <= 0.0) return;
-  Branch r = b, tr = b;
-  r.depth = tr.depth = b.depth + 1u;
-  r.d = reflectDirection(b.d, n);
-  r.origin = offsetOrigin(p, n, r.d, reach);
-  if (l.thin == 0u) {
-    tr.d = normalize(t);
-    tr.inside = entering ? 1u : 0u;
-    tr.mediumIor = entering ? max(gm.ior, 1.0) : 1.0;
-    tr.mediumAttenuation = gm.attenuationColor;
-    tr.mediumDistance = gm.attenuationDistance;
-  }
-  tr.origin = offsetOrigin(p, n, tr.d, reach);
-  bool split = lr > 0.0 && lt > 0.0 && sp + 2u <= uint(kObservationMaxBranches) &&
-               rays + sp + 2u <= kObservationRayBudget &&
-               luminance709(b.throughput) >= kObservationSplitThroughput;
-  if (split) {
-    r.throughput *= l.reflect;
-    tr.throughput *= l.transmit;
-    stack[sp++] = tr;
-    stack[sp++] = r;
-    return;
-  }
-  // One lobe, chosen by importance sampling (the weight divided by its probability).
-  float pReflect = lr / (lr + lt);
-  bool reflected = nextRandom() < pReflect;
-  Branch c = reflected ? r : tr;
-  c.throughput *= reflected ? l.reflect / pReflect : l.transmit / (1.0 - pReflect);
-  // Russian roulette below the split threshold: survive with q, carry 1 / q.
-  float q = min(1.0, luminance709(c.throughput) / kObservationSplitThroughput);
-  if (q < 1.0) {
-    if (nextRandom() >= q) return;
-    c.throughput /= q;
-  }
-  if (sp < uint(kObservationMaxBranches)) stack[sp++] = c;
+float luminance(vec3 c) {
+  return luminance709(c);
 }
 
 void main() {
@@ -111,56 +45,92 @@ void main() {
   rngState = pcgHash(uint(pixel.y) * gl_LaunchSizeEXT.x + uint(pixel.x) +
                      pcgHash(pc.seed ^ pcgHash(pc.frame + 0x9E3779B9u)));
 
-  GpuMaterial first = materials[g.material];
+  // The current surface: starts as the G-buffer's, seen from the camera.
+  vec3 p = g.position;
+  vec3 n = g.normal;  // faces the camera side
+  uint matIndex = g.material;
+  MaterialSample m = g.m;
+  GpuMaterial first = materials[matIndex];
   // Seeing the back of a closed transmissive mesh: the camera is inside its volume.
-  bool cameraInside = !g.frontSide && first.thickness > 0.0 && g.m.transmission > 0.0;
-  Branch b;
-  b.d = normalize(g.position - camera.position);
-  b.origin = camera.position;
-  b.throughput = vec3(1.0);
-  b.inside = cameraInside ? 1u : 0u;
-  b.mediumIor = cameraInside ? max(first.ior, 1.0) : 1.0;
-  b.mediumAttenuation = cameraInside ? first.attenuationColor : vec3(1.0);
-  b.mediumDistance = cameraInside ? first.attenuationDistance : 0.0;
-  b.depth = 0u;
-  float cameraIor = b.mediumIor;  // n_r of method.md (1)
-  if (cameraInside && b.mediumDistance > 0.0) {
-    b.throughput *= pow(max(b.mediumAttenuation, vec3(1e-6)),
-                        vec3(distance(camera.position, g.position) / b.mediumDistance));
-  }
-  // The G-buffer surface is the first event (its own diffuse part is in `direct`).
-  specularEvent(b, g.position, g.normal, g.material, g.m, !cameraInside,
-                distance(g.position, camera.position));
-
+  bool cameraInside = !g.frontSide && first.thickness > 0.0 && m.transmission > 0.0;
+  bool entering = !cameraInside;
+  vec3 d = normalize(p - camera.position);
+  float reach = distance(p, camera.position);  // the segment that ended at p (ray_offset.glsl)
+  vec3 throughput = vec3(1.0);
   vec3 radiance = vec3(0.0);
-  while (sp > 0u) {
-    Branch c = stack[--sp];
-    ++rays;
-    traceRayEXT(tlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 1, c.origin, 0.0, c.d, 1e30, 0);
-    // Radiance scales with n^2 across interfaces: (n_camera / n_surface)^2, method.md (1).
-    float nRatio = cameraIor / c.mediumIor;
-    if (payload.t < 0.0) {
-      radiance += c.throughput * environmentRadiance(c.d) * (nRatio * nRatio);
-      continue;
+  bool inside = cameraInside;  // inside a transmissive volume
+  float mediumIor = cameraInside ? max(first.ior, 1.0) : 1.0;
+  float cameraIor = mediumIor;  // n_r of method.md (1)
+  vec3 mediumAttenuation = cameraInside ? first.attenuationColor : vec3(1.0);
+  float mediumDistance = cameraInside ? first.attenuationDistance : 0.0;
+  if (inside && mediumDistance > 0.0) {
+    throughput *= pow(max(mediumAttenuation, vec3(1e-6)),
+                      vec3(distance(camera.position, p) / mediumDistance));
+  }
+
+  for (uint depth = 0u; depth < pc.maxDepth; ++depth) {
+    GpuMaterial gm = materials[matIndex];
+    // n on the incident side.
+    if (dot(n, d) > 0.0) n = -n;
+    float cosI = clamp(-dot(d, n), 0.0, 1.0);
+    float ior = max(gm.ior, 1.0);
+    // The interface rule (shared/interface.h), as the caustic and photon paths take it.
+    InterfaceLobes lobes =
+        interfaceLobes(m.baseColor, m.metallic, m.transmission, gm.ior, gm.specularFactor,
+                       gm.specularColor, gm.thickness, entering, cosI);
+    bool thin = lobes.thin != 0u;
+    float eta = lobes.eta;  // n_incident / n_transmitted (1: a thin wall)
+    vec3 wReflect = lobes.reflect;
+    vec3 wRefract = lobes.transmit;
+    float lr = luminance(wReflect);
+    float lt = luminance(wRefract);
+    if (lr + lt <= 0.0) break;
+    float pReflect = lr / (lr + lt);
+    vec3 origin;
+    if (nextRandom() < pReflect) {
+      throughput *= wReflect / pReflect;
+      d = reflectDirection(d, n);
+      origin = offsetOrigin(p, n, d, reach);
+    } else {
+      throughput *= wRefract / (1.0 - pReflect);
+      if (!thin) {
+        d = normalize(refractDirection(d, n, eta));
+        inside = entering;
+        mediumIor = inside ? ior : 1.0;
+        mediumAttenuation = gm.attenuationColor;
+        mediumDistance = gm.attenuationDistance;
+      }
+      origin = offsetOrigin(p, n, d, reach);
     }
-    if (c.inside != 0u && c.mediumDistance > 0.0) {
-      c.throughput *= pow(max(c.mediumAttenuation, vec3(1e-6)), vec3(payload.t / c.mediumDistance));
+
+    traceRayEXT(tlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 1, origin, 0.0, d, 1e30, 0);
+    // Radiance scales with n^2 across interfaces: (n_camera / n_surface)^2, method.md (1).
+    float nRatio = cameraIor / mediumIor;
+    if (payload.t < 0.0) {
+      radiance += throughput * environmentRadiance(d) * (nRatio * nRatio);
+      break;
+    }
+    if (inside && mediumDistance > 0.0) {
+      throughput *= pow(max(mediumAttenuation, vec3(1e-6)), vec3(payload.t / mediumDistance));
     }
     SurfaceHit h =
         fetchSurface(payload.instance, payload.geometry, payload.primitive, payload.bary);
-    MaterialSample m = evalMaterial(h.material, h.uv);
+    p = h.position;
+    reach = payload.t;
+    n = h.normal;
+    matIndex = h.material;
+    m = evalMaterial(matIndex, h.uv);
+    entering = payload.frontFace == 1u;
     if (m.materialClass != kMaterialSpecular) {
       // Diffuse or mixed: shade the diffuse part here.
-      vec3 ns = dot(h.normal, c.d) > 0.0 ? -h.normal : h.normal;
+      vec3 ns = dot(n, d) > 0.0 ? -n : n;
       vec3 rho = diffuseAlbedo(m);
-      vec3 shaded = directLight(h.position, ns, rho, pc.lightCount, payload.t) +
-                    sampledLight(h.position, ns, rho, pc.lightCount, payload.t, rngState) +
-                    environment.ambient * rho + surfaceEmission(h.material, h.uv);
-      radiance += c.throughput * shaded * (nRatio * nRatio);
-      if (m.materialClass == kMaterialDiffuse) continue;
+      vec3 shaded = directLight(p, ns, rho, pc.lightCount, reach) +
+                    sampledLight(p, ns, rho, pc.lightCount, reach, rngState) +
+                    environment.ambient * rho + surfaceEmission(matIndex, h.uv);
+      radiance += throughput * shaded * (nRatio * nRatio);
+      if (m.materialClass == kMaterialDiffuse) break;
     }
-    if (c.depth < pc.maxDepth)
-      specularEvent(c, h.position, h.normal, h.material, m, payload.frontFace == 1u, payload.t);
   }
   imageStore(outImage, pixel, vec4(radiance, 1.0));
 }
