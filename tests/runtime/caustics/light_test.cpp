@@ -344,12 +344,6 @@ TEST_F(LightTest, AnEmissiveDiscCastsTheCausticOfItsPointLight) {
   EXPECT_GT(peakA, 0.3 * peakB);  // still a focus
 }
 
-}  // namespace
-}  // namespace caustics::test
-
-namespace caustics::test {
-namespace {
-
 // ---- Directional sources with an angular size ----------------------------------------------
 
 // Geometric optics of a ball lens under a sun straight above (light travelling -y): rays
@@ -478,12 +472,6 @@ TEST_F(LightTest, ASourceWithAnAngularSizeSpreadsTheBallLensFocusAsGeometricOpti
   EXPECT_GT(cpuM2Disc - cpuM2Delta, 0.5 * 0.5 * std::pow(f * 0.5 * kDiameter, 2));
 }
 
-}  // namespace
-}  // namespace caustics::test
-
-namespace caustics::test {
-namespace {
-
 // An emissive texture scales the emission where the camera sees it and where it lights: a disc
 // with a uniform grey texture (sRGB 188 = linear 0.5029) reads factor * strength * 0.5029 seen
 // from below and lights the floor like an untextured disc of that radiance.
@@ -526,20 +514,14 @@ TEST_F(LightTest, AnEmissiveTextureScalesTheVisibleEmissionAndTheLightItCasts) {
   EXPECT_NEAR(sa / sb, 1.0, 0.02);
 }
 
-}  // namespace
-}  // namespace caustics::test
-
-namespace caustics::test {
-namespace {
-
-// The environment's noise goes through the denoiser with the caustic layers: a floor with a box
-// on it under a constant sky (the box's contact shadow is the noisy part). After 8 frames of a
+// The environment's noise goes through the denoiser with the caustic layers: a floor with a ball
+// on it under a constant sky (the ball's contact shadow is the noisy part). After 8 frames of a
 // still camera the denoised direct_sampled is closer to the converged image (64 raw frames) than
 // one raw frame, by RMSE, and keeps its mean.
 TEST_F(LightTest, TheEnvironmentsNoiseIsDenoisedAndKeepsItsMean) {
   const auto dir = tempDir("env_denoise");
-  const TestMesh box = makeSphere({0, 0.3f, 0}, 0.3f, 12, 24, 0);
-  const auto gltf = writeGltf(dir, "sky", {floorMesh(0), box}, {diffuse(kRho)}, {});
+  const TestMesh ball = makeSphere({0, 0.3f, 0}, 0.3f, 12, 24, 0);
+  const auto gltf = writeGltf(dir, "sky", {floorMesh(0), ball}, {diffuse(kRho)}, {});
   formats::Package p = bake(gltf);
   scene::LightOverrides sky;
   sky.environment = "0.5";
@@ -589,12 +571,6 @@ TEST_F(LightTest, TheEnvironmentsNoiseIsDenoisedAndKeepsItsMean) {
   EXPECT_LT(rmseDen, 0.5 * rmseRaw);
   EXPECT_NEAR(mDen / mRef, 1.0, 0.03);
 }
-
-}  // namespace
-}  // namespace caustics::test
-
-namespace caustics::test {
-namespace {
 
 // ---- The interface rule (shared/interface.h): thin walls, exact Fresnel, IOR 1 ---------------
 
@@ -700,12 +676,6 @@ TEST_F(InterfaceTest, IorOneWithAVolumeIsNoGlass) {
   EXPECT_NEAR(mean(r.inner), 1.0, 0.03);
   EXPECT_LT(r.maxRatio, 1.5);
 }
-
-}  // namespace
-}  // namespace caustics::test
-
-namespace caustics::test {
-namespace {
 
 // A thin pane (glass without a volume) at 45 degrees under a point light neither shifts nor
 // focuses the light: where the segment to the light crosses the pane the floor keeps 1 - F of
