@@ -382,9 +382,14 @@ struct Bench {
   vk::Device* device = nullptr;
   std::string refModeUsed;
 
+  // `frames` frames of a static camera, read back and averaged (the image, the running means
+  // when keepPrefix), after `warmup` frames; without `images` no frame is read back. The GPU ms
+  // are from s.timingFrames frames rendered back to back before the read-back ones: reading a
+  // 1080p frame back between frames idles the GPU long enough for its clock to fall (docs/bench/
+  // README.md), so timings taken between read-backs mix clock states.
   RunResult run(scene::GpuScene& scene, const passes::FrameSettings& fs_,
                 const shader::GpuCamera& camera, uint32_t frames, uint32_t warmup,
-                bool keepPrefix = false) {
+                bool keepPrefix = false, bool images = true) {
     passes::Renderer renderer(*device, scene, fs_);
     for (uint32_t f = 0; f < warmup; ++f) {
       shader::GpuCamera c = camera;
@@ -392,6 +397,21 @@ struct Bench {
       renderer.renderFrame(c, 0);
     }
     RunResult r;
+    const uint32_t timed = std::max(1u, images ? s.timingFrames : frames);
+    for (uint32_t f = 0; f < timed; ++f) {
+      shader::GpuCamera c = camera;
+      c.frame = f;
+      for (const vk::ScopeTime& t : renderer.renderFrame(c, f)) {
+        r.totalMs += t.ms / timed;
+        r.passMs[t.name] += t.ms / timed;
+        if (isCausticPass(t.name)) r.causticMs += t.ms / timed;
+      }
+      for (const auto& [k, v] : renderer.stats())
+        r.stats[k] += v / timed;
+    }
+    r.passes = renderer.lastPasses();
+    if (!images) return r;
+    r.stats.clear();
     std::vector<float> hdr, illum, mixed;
     const auto acc = [](std::vector<float>& sum, const std::vector<float>& v) {
       if (sum.empty()) sum.assign(v.size(), 0.0f);
@@ -402,11 +422,7 @@ struct Bench {
     for (uint32_t f = 0; f < frames; ++f) {
       shader::GpuCamera c = camera;
       c.frame = f;
-      for (const vk::ScopeTime& t : renderer.renderFrame(c, f)) {
-        r.totalMs += t.ms / frames;
-        r.passMs[t.name] += t.ms / frames;
-        if (isCausticPass(t.name)) r.causticMs += t.ms / frames;
-      }
+      renderer.renderFrame(c, f);
       for (const auto& [k, v] : renderer.stats())
         r.stats[k] += v / frames;
       acc(hdr, renderer.readImage(passes::res::kHdr));
@@ -1078,7 +1094,7 @@ int runBench(Options& o) {
     passes::FrameSettings f = b.base();
     f.maxDepth = 1;  // the 1.3 / 1.05 ms anchor's setting (scripts/bench_gpu.sh vis_k / oov_k)
     const shader::GpuCamera cam = packageCamera(scene, b.s.width, b.s.height, lookAt);
-    RunResult r = b.run(scene, f, cam, b.s.timingFrames, b.s.warmup);
+    RunResult r = b.run(scene, f, cam, b.s.timingFrames, b.s.warmup, false, false);
     size_t culled = 0;
     for (const formats::LightRecord& l : scene.package().lights)
       culled += l.culled ? 1 : 0;
@@ -1168,7 +1184,7 @@ int runBench(Options& o) {
       scene::applyLightOverrides(pkg.environment, c.light);
       scene::GpuScene scene(device, std::move(pkg), files.gltf);
       const shader::GpuCamera cam = packageCamera(scene, b.s.width, b.s.height, nullptr);
-      const RunResult r = b.run(scene, b.base(), cam, b.s.timingFrames, b.s.warmup);
+      const RunResult r = b.run(scene, b.base(), cam, b.s.timingFrames, b.s.warmup, false, false);
       const auto ms = [&](const char* pass) {
         const auto it = r.passMs.find(pass);
         return it == r.passMs.end() ? 0.0 : it->second;
