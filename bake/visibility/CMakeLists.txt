@@ -3,6 +3,7 @@
 find_package(embree 3 REQUIRED CONFIG)
 
 add_library(caustics_bake_visibility
+  src/alpha_test.cpp
   src/layout.cpp
   src/layout_math.cpp
   src/occluder_scene.cpp

@@ -48,6 +48,42 @@ const char* toString(MaterialClass c) {
   return "unknown";
 }
 
+const char* toString(AlphaMode m) {
+  switch (m) {
+    case AlphaMode::Opaque:
+      return "opaque";
+    case AlphaMode::Mask:
+      return "mask";
+    case AlphaMode::Blend:
+      return "blend";
+  }
+  return "unknown";
+}
+
+const char* toString(TextureSlot s) {
+  switch (s) {
+    case kSlotBaseColor:
+      return "baseColor";
+    case kSlotMetallicRoughness:
+      return "metallicRoughness";
+    case kSlotNormal:
+      return "normal";
+    case kSlotTransmission:
+      return "transmission";
+    case kSlotEmissive:
+      return "emissive";
+    case kSlotClearcoat:
+      return "clearcoat";
+    case kSlotClearcoatRoughness:
+      return "clearcoatRoughness";
+    case kSlotClearcoatNormal:
+      return "clearcoatNormal";
+    case kTextureSlotCount:
+      break;
+  }
+  return "unknown";
+}
+
 const char* toString(LightType t) {
   switch (t) {
     case LightType::Point:

@@ -460,8 +460,11 @@ class PackageDecoder {
 
   void decodeMaterials() {
     Cursor c = section(SectionType::Materials);
-    // name length, class, reasons, 21 floats, doubleSided, 5 image indices
-    constexpr uint64_t kMinBytes = 4 + 1 + 4 + 21 * 4 + 1 + 5 * 4;
+    // name length, class, reasons, 21 floats, doubleSided, 5 image indices; alphaMode,
+    // alphaCutoff, clearcoat, clearcoatRoughness, 3 clearcoat image indices, clearcoatNormalScale,
+    // dispersion, then 5 floats per texture slot
+    constexpr uint64_t kMinBytes =
+        4 + 1 + 4 + 21 * 4 + 1 + 5 * 4 + 1 + 3 * 4 + 3 * 4 + 2 * 4 + kTextureSlotCount * 5 * 4;
     const uint32_t n = c.count("material", kMinBytes);
     m_pkg.materials.reserve(n);
     for (uint32_t i = 0; i < n; ++i) {
@@ -493,6 +496,24 @@ class PackageDecoder {
       p.normalImage = imageIndex(c, "normalImage");
       p.transmissionImage = imageIndex(c, "transmissionImage");
       p.emissiveImage = imageIndex(c, "emissiveImage");
+      p.alphaMode = c.enumeration("alphaMode", AlphaMode::Blend, "0 opaque, 1 mask, 2 blend");
+      p.alphaCutoff = c.f32InRange("alphaCutoff", 0.0f, 1.0f);
+      p.clearcoat = c.f32InRange("clearcoat", 0.0f, 1.0f);
+      p.clearcoatRoughness = c.f32InRange("clearcoatRoughness", 0.0f, 1.0f);
+      p.clearcoatImage = imageIndex(c, "clearcoatImage");
+      p.clearcoatRoughnessImage = imageIndex(c, "clearcoatRoughnessImage");
+      p.clearcoatNormalImage = imageIndex(c, "clearcoatNormalImage");
+      p.clearcoatNormalScale = c.f32("clearcoatNormalScale");
+      p.dispersion = c.f32AtLeast("dispersion", 0.0f);
+      // Any finite transform is valid (KHR_texture_transform's values are unbounded).
+      for (uint32_t slot = 0; slot < kTextureSlotCount; ++slot) {
+        TextureTransform& t = p.textureTransforms[slot];
+        const std::string field =
+            std::string("textureTransforms[") + toString(static_cast<TextureSlot>(slot)) + "]";
+        c.floats(t.offset, (field + ".offset").c_str());
+        t.rotation = c.f32((field + ".rotation").c_str());
+        c.floats(t.scale, (field + ".scale").c_str());
+      }
       m_pkg.materials.push_back(std::move(m));
       c.endRecord();
     }

@@ -110,6 +110,21 @@ void encodeMaterials(ByteWriter& w, const std::vector<MaterialRecord>& materials
     w.i32(p.normalImage);
     w.i32(p.transmissionImage);
     w.i32(p.emissiveImage);
+    // Version 3: alpha, KHR_materials_clearcoat, KHR_materials_dispersion, KHR_texture_transform.
+    w.u8(static_cast<uint8_t>(p.alphaMode));
+    w.f32(p.alphaCutoff);
+    w.f32(p.clearcoat);
+    w.f32(p.clearcoatRoughness);
+    w.i32(p.clearcoatImage);
+    w.i32(p.clearcoatRoughnessImage);
+    w.i32(p.clearcoatNormalImage);
+    w.f32(p.clearcoatNormalScale);
+    w.f32(p.dispersion);
+    for (const TextureTransform& t : p.textureTransforms) {
+      w.floats(t.offset);
+      w.f32(t.rotation);
+      w.floats(t.scale);
+    }
   }
 }
 
@@ -290,7 +305,7 @@ void encodeSection(ByteWriter& w, const Package& pkg, SectionType type) {
 // An upper bound for the bulk of the file, so the big sections append without reallocating.
 size_t estimateBytes(const Package& pkg) {
   size_t n = 64 * 1024 + pkg.vertices.size() * 32 + pkg.indices.size() * 4 +
-             pkg.asInstances.size() * 64 + pkg.instances.size() * 128 + pkg.materials.size() * 192 +
+             pkg.asInstances.size() * 64 + pkg.instances.size() * 128 + pkg.materials.size() * 384 +
              pkg.lights.size() * 128 + pkg.lightViews.size() * 192;
   for (const LightViewRecord& v : pkg.lightViews)
     n += v.instances.size() * 4;

@@ -147,6 +147,15 @@ int main(int argc, char** argv) {
     p.lights[0].area = 1.0f;
     put("broken_area_emitter.cbk", encodePackage(p));
 
+    p = single;  // version 3: an alpha mode the reader does not know
+    p.materials[0].params.alphaMode = static_cast<AlphaMode>(3);
+    put("broken_alpha_mode.cbk", encodePackage(p));
+
+    p = single;  // version 3: a non-finite texture transform
+    p.materials[0].params.textureTransforms[kSlotTransmission].scale[0] =
+        std::numeric_limits<float>::infinity();
+    put("broken_texture_transform.cbk", encodePackage(p));
+
     p = single;
     p.environment.image = "/sky.hdr";
     put("broken_environment_path.cbk", encodePackage(p));

@@ -23,6 +23,10 @@ using testing::putU8;
 using testing::resealChecksums;
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+// The version-3 tail of a material record: alphaMode (1), alphaCutoff, clearcoat,
+// clearcoatRoughness (12), 3 clearcoat image indices (12), clearcoatNormalScale, dispersion (8),
+// 8 texture transforms of 5 floats (160).
+constexpr uint64_t kMaterialV3Bytes = 1 + 12 + 12 + 8 + 160;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // Decodes and returns the PackageError; fails the test when decoding succeeds or throws anything
@@ -251,6 +255,57 @@ TEST(PackageValidation, BadFieldsAreRejectedInTheirSection) {
        "unknown bits 0x1000"},
       {"image index", [](Package& p) { p.materials[0].params.normalImage = -2; }, "materials",
        "normalImage -2 is below -1"},
+      // version 3: alpha, clearcoat, dispersion, texture transforms
+      {"alpha mode 3",
+       [](Package& p) { p.materials[0].params.alphaMode = static_cast<AlphaMode>(3); }, "materials",
+       "material 0 'floor': alphaMode 3 is not one of 0 opaque, 1 mask, 2 blend"},
+      {"alpha cutoff > 1", [](Package& p) { p.materials[0].params.alphaCutoff = 1.5f; },
+       "materials", "material 0 'floor': alphaCutoff 1.5 is outside [0, 1]"},
+      {"alpha cutoff < 0", [](Package& p) { p.materials[2].params.alphaCutoff = -0.5f; },
+       "materials", "material 2 'lacquered gold': alphaCutoff -0.5 is outside [0, 1]"},
+      {"NaN alpha cutoff", [](Package& p) { p.materials[1].params.alphaCutoff = kNaN; },
+       "materials", "material 1 'glass': alphaCutoff is NaN"},
+      {"clearcoat > 1", [](Package& p) { p.materials[2].params.clearcoat = 1.25f; }, "materials",
+       "material 2 'lacquered gold': clearcoat 1.25 is outside [0, 1]"},
+      {"clearcoat < 0", [](Package& p) { p.materials[0].params.clearcoat = -0.25f; }, "materials",
+       "clearcoat -0.25 is outside [0, 1]"},
+      {"clearcoat roughness > 1",
+       [](Package& p) { p.materials[2].params.clearcoatRoughness = 2.0f; }, "materials",
+       "material 2 'lacquered gold': clearcoatRoughness 2 is outside [0, 1]"},
+      {"clearcoat image", [](Package& p) { p.materials[2].params.clearcoatImage = -2; },
+       "materials", "clearcoatImage -2 is below -1"},
+      {"clearcoat roughness image",
+       [](Package& p) { p.materials[2].params.clearcoatRoughnessImage = -7; }, "materials",
+       "clearcoatRoughnessImage -7 is below -1"},
+      {"clearcoat normal image",
+       [](Package& p) { p.materials[1].params.clearcoatNormalImage = -3; }, "materials",
+       "material 1 'glass': clearcoatNormalImage -3 is below -1"},
+      {"Inf clearcoat normal scale",
+       [](Package& p) { p.materials[2].params.clearcoatNormalScale = kInf; }, "materials",
+       "clearcoatNormalScale is +Inf"},
+      {"negative dispersion", [](Package& p) { p.materials[1].params.dispersion = -0.1f; },
+       "materials", "material 1 'glass': dispersion -0.100000001 is below 0"},
+      {"NaN dispersion", [](Package& p) { p.materials[1].params.dispersion = kNaN; }, "materials",
+       "dispersion is NaN"},
+      {"NaN transform offset",
+       [](Package& p) { p.materials[0].params.textureTransforms[kSlotBaseColor].offset[1] = kNaN; },
+       "materials", "material 0 'floor': textureTransforms[baseColor].offset is NaN"},
+      {"Inf transform rotation",
+       [](Package& p) {
+         p.materials[1].params.textureTransforms[kSlotTransmission].rotation = kInf;
+       },
+       "materials", "material 1 'glass': textureTransforms[transmission].rotation is +Inf"},
+      {"-Inf transform scale",
+       [](Package& p) {
+         p.materials[2].params.textureTransforms[kSlotClearcoatNormal].scale[0] = -kInf;
+       },
+       "materials", "textureTransforms[clearcoatNormal].scale is -Inf"},
+      {"NaN scale of an unused slot",
+       [](Package& p) { p.materials[0].params.textureTransforms[kSlotEmissive].scale[1] = kNaN; },
+       "materials", "textureTransforms[emissive].scale is NaN"},
+      {"clearcoat reason bit beyond the known ones",
+       [](Package& p) { p.materials[2].reasons |= kReasonClearcoat << 1; }, "materials",
+       "unknown bits 0x100"},
       {"negative intensity", [](Package& p) { p.lights[1].intensity = -1.0f; }, "lights",
        "intensity -1 is below 0"},
       {"flux share > 1", [](Package& p) { p.lights[2].specularFluxShare = 1.5f; }, "lights",
@@ -446,7 +501,7 @@ TEST(PackageValidation, ErrorOffsetIsTheFieldsByte) {
   ASSERT_TRUE(std::isnan(std::bit_cast<float>(getU32(bytes, lights + kBulbIntensity))));
   const PackageError e = expectRejected(bytes, "scene.cbk");
   EXPECT_EQ(e.offset(), lights + kBulbIntensity);
-  char expected[128];
+  char expected[192];
   std::snprintf(expected, sizeof expected,
                 "scene.cbk: section 'lights' at offset 0x%llx: light 0 'bulb': intensity is NaN",
                 static_cast<unsigned long long>(lights + kBulbIntensity));
@@ -466,6 +521,22 @@ TEST(PackageValidation, ErrorOffsetIsTheFieldsByte) {
   const PackageError ie = expectRejected(indexBytes);
   EXPECT_EQ(ie.section(), "indices");
   EXPECT_EQ(ie.offset(), sectionOffset(indexBytes, SectionType::Indices) + 4 + 7 * 4);
+
+  // Version 3: material 0's baseColor transform offset[1], after the 33 bytes of alphaMode ...
+  // dispersion and offset[0].
+  Package slot = makeRichPackage();
+  slot.materials[0].params.textureTransforms[kSlotBaseColor].offset[1] = kNaN;
+  const std::vector<uint8_t> slotBytes = encodePackage(slot);
+  const uint64_t slotAt = sectionOffset(slotBytes, SectionType::Materials) + 4 + 4 + 5 + 1 + 4 +
+                          21 * 4 + 1 + 20 + 1 + 12 + 12 + 8 + 4;
+  ASSERT_TRUE(std::isnan(std::bit_cast<float>(getU32(slotBytes, slotAt))));
+  const PackageError te = expectRejected(slotBytes, "scene.cbk");
+  EXPECT_EQ(te.offset(), slotAt);
+  std::snprintf(expected, sizeof expected,
+                "scene.cbk: section 'materials' at offset 0x%llx: material 0 'floor': "
+                "textureTransforms[baseColor].offset is NaN",
+                static_cast<unsigned long long>(slotAt));
+  EXPECT_EQ(std::string(te.what()), expected);
 
   // Version 2: a stale area field of a point light, and the environment's last field.
   Package stale = makeRichPackage();
@@ -515,10 +586,11 @@ TEST(PackageValidation, BadBoolsAreRejected) {
   }
   {
     // Material 1 "glass" has doubleSided = true: name, class, reasons and 21 floats precede it;
-    // material 0 "floor" is 119 bytes (4 + 5 name, 1, 4, 84, 1, 20 image indices).
+    // material 0 "floor" is 312 bytes (4 + 5 name, 1, 4, 84, 1, 20 image indices, and the 193
+    // bytes of version 3: alphaMode, 3 floats, 3 image indices, 2 floats, 8 x 5 floats).
     std::vector<uint8_t> bytes = good;
     const uint64_t materials = sectionOffset(bytes, SectionType::Materials);
-    const uint64_t material1 = materials + 4 + (4 + 5 + 1 + 4 + 21 * 4 + 1 + 20);
+    const uint64_t material1 = materials + 4 + (4 + 5 + 1 + 4 + 21 * 4 + 1 + 20 + kMaterialV3Bytes);
     const uint64_t at = material1 + 4 + 5 + 1 + 4 + 21 * 4;
     ASSERT_EQ(bytes[at], 1) << "the test's offset of material 1's doubleSided is wrong";
     putU8(bytes, at, 0xFF);
@@ -526,6 +598,20 @@ TEST(PackageValidation, BadBoolsAreRejected) {
     const PackageError e = expectRejected(bytes);
     EXPECT_EQ(e.section(), "materials");
     EXPECT_TRUE(contains(e.what(), "material 1 'glass': doubleSided is 255")) << e.what();
+  }
+  {
+    // The alphaMode byte follows doubleSided and the 5 image indices; 0xFF is no AlphaMode.
+    std::vector<uint8_t> bytes = good;
+    const uint64_t materials = sectionOffset(bytes, SectionType::Materials);
+    const uint64_t at = materials + 4 + 4 + 5 + 1 + 4 + 21 * 4 + 1 + 20;
+    ASSERT_EQ(bytes[at], 1) << "the test's offset of material 0's alphaMode (mask) is wrong";
+    putU8(bytes, at, 0xFF);
+    ASSERT_TRUE(resealChecksums(bytes));
+    const PackageError e = expectRejected(bytes, "leaf.cbk");
+    EXPECT_EQ(e.section(), "materials");
+    EXPECT_EQ(e.offset(), at);
+    EXPECT_TRUE(contains(e.what(), "leaf.cbk: section 'materials' at offset")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "material 0 'floor': alphaMode 255 is not one of")) << e.what();
   }
 }
 

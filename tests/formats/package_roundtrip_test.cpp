@@ -27,8 +27,8 @@ using testing::makeRichPackage;
 #if defined(__GLIBCXX__) && defined(__x86_64__)
 #define CAUSTICS_RECORD_SIZE(T, n) \
   static_assert(sizeof(T) == (n), #T " changed: update the package codec (see above)")
-CAUSTICS_RECORD_SIZE(MaterialParams, 108);
-CAUSTICS_RECORD_SIZE(MaterialRecord, 152);
+CAUSTICS_RECORD_SIZE(MaterialParams, 304);
+CAUSTICS_RECORD_SIZE(MaterialRecord, 344);
 CAUSTICS_RECORD_SIZE(LightRecord, 120);
 CAUSTICS_RECORD_SIZE(TextureArrayRecord, 8);
 CAUSTICS_RECORD_SIZE(LightViewRecord, 184);
@@ -106,9 +106,11 @@ TEST(PackageRoundTrip, RichPackageSurvivesFieldByField) {
   EXPECT_FALSE(pkg.cameras.empty());
   EXPECT_FALSE(pkg.environment.image.empty());
   EXPECT_GT(pkg.environment.ambient, 0.0f);
-  std::set<int> classes, lightTypes, cullReasons, projections;
+  std::set<int> classes, lightTypes, cullReasons, projections, alphaModes;
   for (const MaterialRecord& m : pkg.materials)
     classes.insert(int(m.cls));
+  for (const MaterialRecord& m : pkg.materials)
+    alphaModes.insert(int(m.params.alphaMode));
   for (const SpecularInstanceRecord& s : pkg.specularInstances)
     classes.insert(int(s.cls));
   for (const LightRecord& l : pkg.lights)
@@ -121,6 +123,7 @@ TEST(PackageRoundTrip, RichPackageSurvivesFieldByField) {
   EXPECT_EQ(lightTypes.size(), 4u);
   EXPECT_EQ(cullReasons.size(), 4u);
   EXPECT_EQ(projections.size(), 2u);
+  EXPECT_EQ(alphaModes.size(), 3u);
   uint32_t allReasons = 0;
   for (const MaterialRecord& m : pkg.materials)
     allReasons |= m.reasons;
@@ -178,6 +181,76 @@ TEST(PackageRoundTrip, AreaLightsAngularDiameterAndEnvironmentSurvive) {
   EXPECT_EQ(empty.environment, EnvironmentRecord{});
   EXPECT_EQ(empty.environment.color, (Vec3{0, 0, 0}));
   EXPECT_EQ(empty.environment.ambient, 0.0f);
+}
+
+TEST(PackageRoundTrip, AlphaClearcoatDispersionAndTextureTransformsSurvive) {
+  // The version-3 material fields, each set to a value no default and no other field has, on a
+  // material whose other fields keep their defaults: a field read into the wrong member, or two
+  // fields swapped, cannot round-trip.
+  Package pkg = makeRichPackage();
+  MaterialParams& p = pkg.materials[0].params;
+  p = MaterialParams{};
+  p.alphaMode = AlphaMode::Mask;
+  p.alphaCutoff = 0.125f;
+  p.clearcoat = 0.875f;
+  p.clearcoatRoughness = 0.0625f;
+  p.clearcoatImage = 7;
+  p.clearcoatRoughnessImage = 8;
+  p.clearcoatNormalImage = 9;
+  p.clearcoatNormalScale = 2.5f;
+  p.dispersion = 0.4375f;
+  for (uint32_t slot = 0; slot < kTextureSlotCount; ++slot) {
+    const float k = static_cast<float>(slot + 1);
+    p.textureTransforms[slot] = {{k, -k}, 0.1f * k, {10.0f + k, -20.0f - k}};
+  }
+  const Package back = decodePackage(encodePackage(pkg));
+  const MaterialParams& q = back.materials[0].params;
+  EXPECT_EQ(q, p);
+  EXPECT_EQ(q.alphaMode, AlphaMode::Mask);
+  EXPECT_EQ(q.alphaCutoff, 0.125f);
+  EXPECT_EQ(q.clearcoat, 0.875f);
+  EXPECT_EQ(q.clearcoatRoughness, 0.0625f);
+  EXPECT_EQ(q.clearcoatImage, 7);
+  EXPECT_EQ(q.clearcoatRoughnessImage, 8);
+  EXPECT_EQ(q.clearcoatNormalImage, 9);
+  EXPECT_EQ(q.clearcoatNormalScale, 2.5f);
+  EXPECT_EQ(q.dispersion, 0.4375f);
+  for (uint32_t slot = 0; slot < kTextureSlotCount; ++slot) {
+    SCOPED_TRACE(toString(static_cast<TextureSlot>(slot)));
+    const float k = static_cast<float>(slot + 1);
+    EXPECT_EQ(q.textureTransforms[slot].offset, (std::array<float, 2>{k, -k}));
+    EXPECT_EQ(q.textureTransforms[slot].rotation, 0.1f * k);
+    EXPECT_EQ(q.textureTransforms[slot].scale, (std::array<float, 2>{10.0f + k, -20.0f - k}));
+  }
+  // The defaults read back as the defaults: identity transforms, opaque, no coat.
+  pkg.materials[0].params = MaterialParams{};
+  const MaterialParams d = decodePackage(encodePackage(pkg)).materials[0].params;
+  EXPECT_EQ(d.alphaMode, AlphaMode::Opaque);
+  EXPECT_EQ(d.alphaCutoff, 0.5f);
+  EXPECT_EQ(d.clearcoat, 0.0f);
+  EXPECT_EQ(d.clearcoatNormalScale, 1.0f);
+  EXPECT_EQ(d.textureTransforms[kSlotClearcoatNormal], TextureTransform{});
+  EXPECT_EQ(d.textureTransforms[kSlotBaseColor].scale, (std::array<float, 2>{1.0f, 1.0f}));
+}
+
+TEST(PackageEncode, MaterialRecordIsDocumentedSize) {
+  // docs/package-format.md: 307 bytes per material plus its name; the version-3 fields follow
+  // emissiveImage in the documented order (alphaMode is the byte right after it).
+  Package pkg = makeEmptyPackage();
+  MaterialRecord m;
+  m.name = "abc";
+  m.params.alphaMode = AlphaMode::Blend;
+  m.params.alphaCutoff = 0.25f;
+  m.params.textureTransforms[kSlotClearcoatNormal].scale = {3.0f, 4.0f};
+  pkg.materials = {m};
+  const std::vector<uint8_t> bytes = encodePackage(pkg);
+  const testing::SectionSpan s = findSection(bytes, SectionType::Materials);
+  EXPECT_EQ(s.size, 4u + 307u + 3u);
+  const uint64_t afterEmissive = s.offset + 4 + (4 + 3) + 1 + 4 + 21 * 4 + 1 + 5 * 4;
+  EXPECT_EQ(bytes[afterEmissive], 2u) << "alphaMode (blend)";
+  EXPECT_EQ(std::bit_cast<float>(getU32(bytes, afterEmissive + 1)), 0.25f) << "alphaCutoff";
+  // The last float of the record is the clearcoat normal slot's scale[1].
+  EXPECT_EQ(std::bit_cast<float>(getU32(bytes, s.offset + s.size - 4)), 4.0f);
 }
 
 TEST(PackageRoundTrip, FloatsAreBitExact) {
@@ -270,6 +343,18 @@ TEST(PackageEnums, ToStringNamesEveryValue) {
   EXPECT_STREQ(toString(MaterialClass::Specular), "specular");
   EXPECT_STREQ(toString(MaterialClass::Mixed), "mixed");
   EXPECT_STREQ(toString(static_cast<MaterialClass>(3)), "unknown");
+  EXPECT_STREQ(toString(AlphaMode::Opaque), "opaque");
+  EXPECT_STREQ(toString(AlphaMode::Mask), "mask");
+  EXPECT_STREQ(toString(AlphaMode::Blend), "blend");
+  EXPECT_STREQ(toString(static_cast<AlphaMode>(3)), "unknown");
+  std::set<std::string> slots;
+  for (uint32_t slot = 0; slot < kTextureSlotCount; ++slot)
+    slots.insert(toString(static_cast<TextureSlot>(slot)));
+  EXPECT_EQ(slots.size(), size_t(kTextureSlotCount));
+  EXPECT_EQ(slots.count("unknown"), 0u);
+  EXPECT_STREQ(toString(kSlotBaseColor), "baseColor");
+  EXPECT_STREQ(toString(kSlotClearcoatNormal), "clearcoatNormal");
+  EXPECT_STREQ(toString(kTextureSlotCount), "unknown");
   EXPECT_STREQ(toString(LightType::Point), "point");
   EXPECT_STREQ(toString(LightType::Spot), "spot");
   EXPECT_STREQ(toString(LightType::Directional), "directional");

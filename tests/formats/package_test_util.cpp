@@ -114,6 +114,11 @@ Package makeRichPackage() {
   floor.params.roughness = 0.9f;
   floor.params.baseColorImage = 0;
   floor.params.normalImage = 1;
+  // Version 3: a leaf mask whose base colour texture repeats 4 times, turned a quarter.
+  floor.params.alphaMode = AlphaMode::Mask;
+  floor.params.alphaCutoff = 0.3f;
+  floor.params.textureTransforms[kSlotBaseColor] = {{0.5f, -0.25f}, 1.5707964f, {4.0f, 4.0f}};
+  floor.params.textureTransforms[kSlotNormal] = {{0.0f, 1.0f}, 0.0f, {1.0f, -1.0f}};
   MaterialRecord glass;
   glass.name = "glass";
   glass.cls = MaterialClass::Specular;
@@ -129,10 +134,15 @@ Package makeRichPackage() {
   glass.params.doubleSided = true;
   glass.params.transmissionImage = 2;
   glass.params.emissiveImage = 3;
+  glass.params.alphaMode = AlphaMode::Blend;
+  glass.params.alphaCutoff = 1.0f;    // ignored by Blend, still in [0, 1]
+  glass.params.dispersion = 0.3125f;  // 20 / V_d, V_d = 64 (a crown glass)
+  glass.params.textureTransforms[kSlotTransmission] = {{-3.0f, 2.0f}, -0.5f, {0.0f, 1e-3f}};
   MaterialRecord lacquer;
   lacquer.name = "lacquered gold";  // a space, and a metal + diffuse mix
   lacquer.cls = MaterialClass::Mixed;
-  lacquer.reasons = kReasonMetal | kReasonDiffuseBase | kReasonNoSpecular | kReasonTextureScaled;
+  lacquer.reasons = kReasonMetal | kReasonDiffuseBase | kReasonNoSpecular | kReasonTextureScaled |
+                    kReasonClearcoat;
   lacquer.params.metallic = 0.5f;
   lacquer.params.roughness = 0.05f;
   lacquer.params.specularFactor = 0.5f;
@@ -140,6 +150,14 @@ Package makeRichPackage() {
   lacquer.params.emissive = {0.1f, 0.05f, 0.0f};
   lacquer.params.emissiveStrength = 3.0f;
   lacquer.params.metallicRoughnessImage = 3;
+  lacquer.params.alphaCutoff = 0.0f;
+  lacquer.params.clearcoat = 0.75f;
+  lacquer.params.clearcoatRoughness = 0.04f;
+  lacquer.params.clearcoatImage = 4;
+  lacquer.params.clearcoatRoughnessImage = 5;
+  lacquer.params.clearcoatNormalImage = 1;
+  lacquer.params.clearcoatNormalScale = -0.5f;
+  lacquer.params.textureTransforms[kSlotClearcoatNormal] = {{0.25f, 0.25f}, 3.0f, {2.0f, 0.5f}};
   pkg.materials = {floor, glass, lacquer};
 
   const float s = 1.0f / std::sqrt(2.0f);

@@ -64,6 +64,8 @@ const char* reasonName(uint32_t bit) {
       return "no_specular";
     case formats::kReasonTextureScaled:
       return "texture_scaled";
+    case formats::kReasonClearcoat:
+      return "clearcoat";
     default:
       return "unknown";
   }
@@ -238,7 +240,13 @@ nlohmann::json buildReport(const Scene& scene, const formats::Package& pkg,
                          {"metallic_range", range(sm.metallicBounds())},
                          {"transmission_range", range(sm.transmissionBounds())},
                          {"ior", p.ior},
-                         {"specular", p.specularFactor}});
+                         {"specular", p.specularFactor},
+                         {"clearcoat_range", range(sm.clearcoatBounds())},
+                         {"clearcoat_roughness_range", range(sm.clearcoatRoughnessBounds())},
+                         {"alpha_mode", formats::toString(p.alphaMode)},
+                         {"alpha_cutoff", p.alphaCutoff},
+                         {"alpha_texture", sm.alphaTexture.has_value()},
+                         {"dispersion", p.dispersion}});
   }
   report["materials"] = std::move(materials);
 

@@ -3,12 +3,14 @@
 // (gltf_accessor.cpp) and the node hierarchy. docs/gltf-import.md lists what is repaired (with a
 // warning) and what is rejected.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -98,17 +100,21 @@ bool fileExists(const std::string& path, void* user) {
 }
 
 struct ImageState {
-  std::vector<bool> needsRange;  // per image: a metallicRoughness or transmission texture uses it
+  std::vector<detail::ImageUse> uses;  // per image: why it must be decoded, if at all
   // Per image: its texel ranges (decoded images only) and why it cannot be decoded (empty: it can).
   std::vector<std::optional<detail::ChannelRange>> ranges;
   std::vector<std::string> failures;
+  // Per image whose alpha a Mask/Blend base colour needs: the alpha channel (null: none, or the
+  // image has no alpha channel, i.e. alpha 1).
+  std::vector<std::shared_ptr<const TexelChannel>> alphas;
 };
 
 // tinygltf hands every image's bytes here exactly once (external file, data URI or bufferView),
-// so each image is decoded at most once however many materials share it. The baker keeps no
-// pixels: images that classification reads (docs/gltf-import.md, "Texture ranges") are decoded
-// and reduced to their channel ranges; the others are only checked for decodability (stb_image
-// reads the header) and left to the runtime.
+// so each image is decoded at most once however many materials share it. Images that
+// classification reads (docs/gltf-import.md, "Texture ranges") are decoded and reduced to their
+// channel ranges; of Mask/Blend base-colour images the alpha channel is kept, for alpha-tested
+// shadow rays (docs/bake-visibility.md, "Alpha"); the others are only checked for decodability
+// (stb_image reads the header) and left to the runtime.
 bool checkImage(tinygltf::Image* image, const int imageIndex, std::string* /*err*/,
                 std::string* /*warn*/, int /*reqWidth*/, int /*reqHeight*/,
                 const unsigned char* bytes, int size, void* user) {
@@ -124,10 +130,16 @@ bool checkImage(tinygltf::Image* image, const int imageIndex, std::string* /*err
   image->width = w;
   image->height = h;
   image->component = comp;
-  if (state->needsRange[i]) {
+  const detail::ImageUse use = state->uses[i];
+  if (use.range || use.alpha) {
     std::string error;
-    state->ranges[i] = detail::imageChannelRange(bytes, size_t(size), error);
+    TexelChannel alpha;
+    state->ranges[i] =
+        detail::imageChannelRange(bytes, size_t(size), error, use.alpha ? &alpha : nullptr);
     if (!state->ranges[i]) state->failures[i] = error;
+    if (state->ranges[i] && !alpha.texels.empty()) {
+      state->alphas[i] = std::make_shared<const TexelChannel>(std::move(alpha));
+    }
   }
   return true;
 }
@@ -265,9 +277,10 @@ class Importer {
     loader.SetFsCallbacks({&fileExists, &expandFilePath, &tinygltf::ReadWholeFile,
                            &tinygltf::WriteWholeFile, &fsState});
     ImageState imageState;
-    imageState.needsRange = detail::imagesNeedingRanges(doc.json);
-    imageState.ranges.resize(imageState.needsRange.size());
-    imageState.failures.resize(imageState.needsRange.size());
+    imageState.uses = detail::imageUses(doc.json);
+    imageState.ranges.resize(imageState.uses.size());
+    imageState.failures.resize(imageState.uses.size());
+    imageState.alphas.resize(imageState.uses.size());
     loader.SetImageLoader(&checkImage, &imageState);
 
     std::string err, warnText;
@@ -300,6 +313,7 @@ class Importer {
     }
     m_imageRanges = std::move(imageState.ranges);
     m_imageFailures = std::move(imageState.failures);
+    m_imageAlphas = std::move(imageState.alphas);
   }
 
   std::string imageLabel(int index) const {
@@ -308,12 +322,28 @@ class Importer {
            (img.uri.empty() || detail::isDataUri(img.uri) ? "" : " ('" + img.uri + "')");
   }
 
+  // One warning per file naming every extension the importer ignores: those in extensionsUsed,
+  // and those a material carries without the file listing them (extensionsRequired ones are
+  // refused by the schema pass).
   void warnUnsupportedExtensions() {
-    for (const std::string& e : m_model.extensionsUsed) {
-      if (!detail::isSupportedExtension(e)) {
-        warn("extension " + e + " is used by the file but not supported; ignored");
+    std::vector<std::string> ignored;
+    auto note = [&](const std::string& e) {
+      if (!detail::isSupportedExtension(e) &&
+          std::find(ignored.begin(), ignored.end(), e) == ignored.end()) {
+        ignored.push_back(e);
       }
-    }
+    };
+    for (const std::string& e : m_model.extensionsUsed)
+      note(e);
+    for (const tinygltf::Material& m : m_model.materials)
+      for (const auto& [name, value] : m.extensions)
+        note(name);
+    if (ignored.empty()) return;
+    std::string list;
+    for (const std::string& e : ignored)
+      list += (list.empty() ? "" : ", ") + e;
+    warn((ignored.size() == 1 ? "extension " : "extensions ") + list +
+         (ignored.size() == 1 ? " is" : " are") + " used by the file but not supported; ignored");
   }
 
   // --- materials ----------------------------------------------------------------------------
@@ -328,21 +358,77 @@ class Importer {
     return float(value);
   }
 
-  int32_t textureImage(const tinygltf::Value& textureInfo, const std::string& material,
-                       const char* slot) {
-    if (!textureInfo.IsObject() || !textureInfo.Has("index")) return -1;
-    const int texCoord =
-        textureInfo.Has("texCoord") ? textureInfo.Get("texCoord").GetNumberAsInt() : 0;
-    return textureImage(textureInfo.Get("index").GetNumberAsInt(), texCoord, material, slot);
+  // One texture reference (a glTF textureInfo): its texture, texCoord and KHR_texture_transform.
+  struct TextureRef {
+    int texture = -1;
+    int texCoord = 0;
+    const tinygltf::Value* transform = nullptr;  // the KHR_texture_transform object, if any
+  };
+
+  static const tinygltf::Value* transformOf(const tinygltf::ExtensionMap& extensions) {
+    return extension(extensions, "KHR_texture_transform");
+  }
+  // tinygltf's TextureInfo and NormalTextureInfo.
+  template <class Info>
+  requires requires(const Info& i) { i.extensions; }
+  static TextureRef ref(const Info& info) {
+    return {info.index, info.texCoord, transformOf(info.extensions)};
+  }
+  // A textureInfo inside an extension (tinygltf leaves those as JSON values).
+  static TextureRef ref(const tinygltf::Value& info) {
+    if (!info.IsObject() || !info.Has("index")) return {};
+    TextureRef r;
+    r.texture = info.Get("index").GetNumberAsInt();
+    if (info.Has("texCoord")) r.texCoord = info.Get("texCoord").GetNumberAsInt();
+    const tinygltf::Value& ext = info.Get("extensions");
+    if (ext.IsObject() && ext.Has("KHR_texture_transform") &&
+        ext.Get("KHR_texture_transform").IsObject()) {
+      r.transform = &ext.Get("KHR_texture_transform");
+    }
+    return r;
   }
 
-  // texture index -> its source image index (the runtime loads images, not textures).
-  int32_t textureImage(int texture, int texCoord, const std::string& material, const char* slot) {
-    if (texture < 0) return -1;
+  // The texture's source image (-1: none) and, into `transform`, its KHR_texture_transform
+  // (docs/gltf-import.md, "Texture transforms"). Only TEXCOORD_0 is imported: a texture sampled
+  // from another set (its texCoord, or the transform's texCoord override, which wins) is sampled
+  // with TEXCOORD_0 instead, with a warning.
+  int32_t textureImage(const TextureRef& r, const std::string& material, const char* slot,
+                       formats::TextureTransform* transform = nullptr) {
+    if (r.texture < 0) return -1;
+    int texCoord = r.texCoord;
+    if (r.transform) {
+      const tinygltf::Value& t = *r.transform;
+      if (transform) {
+        auto pair = [&](const char* key, std::array<float, 2>& out) {
+          const tinygltf::Value& a = t.Get(key);
+          for (int k = 0; k < 2 && a.IsArray() && size_t(k) < a.ArrayLen(); ++k) {
+            out[size_t(k)] = float(a.Get(k).GetNumberAsDouble());
+          }
+        };
+        pair("offset", transform->offset);
+        pair("scale", transform->scale);
+        if (auto v = number(t, "rotation")) transform->rotation = float(*v);
+      }
+      if (t.Has("texCoord") && t.Get("texCoord").GetNumberAsInt() != texCoord) {
+        const int set = t.Get("texCoord").GetNumberAsInt();
+        if (set != 0) {
+          warn(material + ": " + slot + "'s KHR_texture_transform texCoord " + std::to_string(set) +
+               " overrides texCoord " + std::to_string(texCoord) +
+               "; only TEXCOORD_0 is imported, so it is sampled with TEXCOORD_0");
+          return textureSource(r.texture, material, slot);
+        }
+        texCoord = set;  // an override back to set 0 (ToyCar writes texCoord 0 explicitly)
+      }
+    }
     if (texCoord != 0) {
       warn(material + ": " + slot + " uses TEXCOORD_" + std::to_string(texCoord) +
            "; only TEXCOORD_0 is imported, so it is sampled with TEXCOORD_0");
     }
+    return textureSource(r.texture, material, slot);
+  }
+
+  // texture index -> its source image index (the runtime loads images, not textures).
+  int32_t textureSource(int texture, const std::string& material, const char* slot) {
     const tinygltf::Texture& t = m_model.textures[size_t(texture)];
     if (t.source >= 0) return t.source;
     for (const char* ext : detail::kAlternativeImageSources) {
@@ -400,15 +486,17 @@ class Importer {
         p.emissive[c] = factor(gm.emissiveFactor[c], 0, 1, name, kEmissive[c]);
       }
       p.doubleSided = gm.doubleSided;
-      p.baseColorImage = textureImage(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
-                                      name, "baseColorTexture");
+      auto& transforms = p.textureTransforms;
+      p.baseColorImage = textureImage(ref(pbr.baseColorTexture), name, "baseColorTexture",
+                                      &transforms[formats::kSlotBaseColor]);
       p.metallicRoughnessImage =
-          textureImage(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
-                       name, "metallicRoughnessTexture");
-      p.normalImage =
-          textureImage(gm.normalTexture.index, gm.normalTexture.texCoord, name, "normalTexture");
-      p.emissiveImage = textureImage(gm.emissiveTexture.index, gm.emissiveTexture.texCoord, name,
-                                     "emissiveTexture");
+          textureImage(ref(pbr.metallicRoughnessTexture), name, "metallicRoughnessTexture",
+                       &transforms[formats::kSlotMetallicRoughness]);
+      p.normalImage = textureImage(ref(gm.normalTexture), name, "normalTexture",
+                                   &transforms[formats::kSlotNormal]);
+      p.emissiveImage = textureImage(ref(gm.emissiveTexture), name, "emissiveTexture",
+                                     &transforms[formats::kSlotEmissive]);
+      importAlpha(gm, name, m);
       // glTF 2.0 spec, "Metallic-Roughness Material": the texture's G channel scales roughness,
       // its B channel metalness. Sampling (filtering, mipmaps, KHR_texture_transform) only
       // interpolates texels, so the texel range bounds every sampled value.
@@ -426,7 +514,8 @@ class Importer {
           p.transmission = factor(*v, 0, 1, name, "transmissionFactor");
         }
         p.transmissionImage =
-            textureImage(e->Get("transmissionTexture"), name, "transmissionTexture");
+            textureImage(ref(e->Get("transmissionTexture")), name, "transmissionTexture",
+                         &transforms[formats::kSlotTransmission]);
         // KHR_materials_transmission: the texture's R channel scales transmissionFactor.
         if (p.transmissionImage >= 0) {
           if (const auto* r = imageRange(p.transmissionImage, name, "transmissionTexture",
@@ -479,12 +568,103 @@ class Importer {
           p.emissiveStrength = factor(*v, 0, kInf, name, "emissiveStrength");
         }
       }
+      if (const auto* e = extension(gm.extensions, "KHR_materials_clearcoat")) {
+        importClearcoat(*e, name, m);
+      }
+      if (const auto* e = extension(gm.extensions, "KHR_materials_dispersion")) {
+        // Schema minimum 0; 20 / V_d, 0 = no dispersion. It only acts inside a volume
+        // (KHR_materials_volume thickness > 0), which the runtime decides.
+        if (auto v = number(*e, "dispersion")) {
+          p.dispersion = factor(*v, 0, kInf, name, "dispersion");
+        }
+      }
       if (extension(gm.extensions, "KHR_materials_pbrSpecularGlossiness")) {
         warn(name +
              ": KHR_materials_pbrSpecularGlossiness is not supported; its "
              "pbrMetallicRoughness fallback is used");
       }
       m_scene.materials.push_back(std::move(m));
+    }
+  }
+
+  // glTF 2.0 "Alpha Coverage": alphaMode (the schema checked the enum) and alphaCutoff (schema
+  // minimum 0, no maximum; read by MASK only). A Mask or Blend material keeps its base-colour
+  // texture's alpha channel for the baker's shadow rays.
+  void importAlpha(const tinygltf::Material& gm, const std::string& name, Material& m) {
+    formats::MaterialParams& p = m.params;
+    if (gm.alphaMode == "MASK") {
+      p.alphaMode = formats::AlphaMode::Mask;
+    } else if (gm.alphaMode == "BLEND") {
+      p.alphaMode = formats::AlphaMode::Blend;
+    }
+    // The package holds cutoffs in [0, 1]. A Mask cutoff above 1 (everything cut away) becomes 1
+    // (only alpha-1 texels stay), with a warning; other modes never read it: clamped silently.
+    p.alphaCutoff = p.alphaMode == formats::AlphaMode::Mask
+                        ? factor(gm.alphaCutoff, 0, 1, name, "alphaCutoff")
+                        : float(std::clamp(gm.alphaCutoff, 0.0, 1.0));
+    if (p.alphaMode == formats::AlphaMode::Opaque || p.baseColorImage < 0) return;
+    const size_t image = size_t(p.baseColorImage);
+    if (image < m_imageAlphas.size() && m_imageAlphas[image]) {
+      AlphaTexture a;
+      a.alpha = m_imageAlphas[image];
+      const int sampler =
+          m_model.textures[size_t(gm.pbrMetallicRoughness.baseColorTexture.index)].sampler;
+      if (sampler >= 0) {
+        a.wrapS = wrap(m_model.samplers[size_t(sampler)].wrapS);
+        a.wrapT = wrap(m_model.samplers[size_t(sampler)].wrapT);
+      }
+      m.alphaTexture = std::move(a);
+    } else if (image < m_imageFailures.size() && !m_imageFailures[image].empty()) {
+      imageRange(p.baseColorImage, name, "baseColorTexture",
+                 "shadow rays read its alpha as 1 (baseColorFactor alpha only)");
+    }
+  }
+
+  static Wrap wrap(int mode) {
+    switch (mode) {
+      case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+        return Wrap::ClampToEdge;
+      case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+        return Wrap::MirroredRepeat;
+      default:
+        return Wrap::Repeat;
+    }
+  }
+
+  // KHR_materials_clearcoat: factors in [0, 1]; clearcoatTexture R scales clearcoatFactor,
+  // clearcoatRoughnessTexture G scales clearcoatRoughnessFactor (their ranges enter the
+  // classification, docs/materials.md); the normal texture's scale as for normalTexture.
+  void importClearcoat(const tinygltf::Value& e, const std::string& name, Material& m) {
+    formats::MaterialParams& p = m.params;
+    auto& transforms = p.textureTransforms;
+    if (auto v = number(e, "clearcoatFactor")) {
+      p.clearcoat = factor(*v, 0, 1, name, "clearcoatFactor");
+    }
+    if (auto v = number(e, "clearcoatRoughnessFactor")) {
+      p.clearcoatRoughness = factor(*v, 0, 1, name, "clearcoatRoughnessFactor");
+    }
+    p.clearcoatImage = textureImage(ref(e.Get("clearcoatTexture")), name, "clearcoatTexture",
+                                    &transforms[formats::kSlotClearcoat]);
+    p.clearcoatRoughnessImage =
+        textureImage(ref(e.Get("clearcoatRoughnessTexture")), name, "clearcoatRoughnessTexture",
+                     &transforms[formats::kSlotClearcoatRoughness]);
+    const tinygltf::Value& normal = e.Get("clearcoatNormalTexture");
+    p.clearcoatNormalImage = textureImage(ref(normal), name, "clearcoatNormalTexture",
+                                          &transforms[formats::kSlotClearcoatNormal]);
+    if (p.clearcoatNormalImage >= 0) {
+      if (auto v = number(normal, "scale")) p.clearcoatNormalScale = float(*v);
+    }
+    if (p.clearcoatImage >= 0) {
+      if (const auto* r = imageRange(p.clearcoatImage, name, "clearcoatTexture",
+                                     "clearcoat is taken as its factor")) {
+        m.clearcoatRange = p.clearcoat * glm::vec2(r->lo[0], r->hi[0]);
+      }
+    }
+    if (p.clearcoatRoughnessImage >= 0) {
+      if (const auto* r = imageRange(p.clearcoatRoughnessImage, name, "clearcoatRoughnessTexture",
+                                     "clearcoatRoughness is taken as its factor")) {
+        m.clearcoatRoughnessRange = p.clearcoatRoughness * glm::vec2(r->lo[1], r->hi[1]);
+      }
     }
   }
 
@@ -1004,6 +1184,8 @@ class Importer {
   std::vector<std::optional<double>> m_lightAngularDiameters;  // per glTF light, from its extras
   std::vector<std::optional<detail::ChannelRange>> m_imageRanges;  // per image, decoded ones
   std::vector<std::string> m_imageFailures;  // per image: why it cannot be decoded, or empty
+  // Per image: the alpha channel a Mask/Blend base colour needs (null: not needed, or none).
+  std::vector<std::shared_ptr<const TexelChannel>> m_imageAlphas;
 };
 
 }  // namespace

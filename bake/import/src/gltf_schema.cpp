@@ -22,9 +22,11 @@ using nlohmann::json;
 constexpr int64_t kMaxSafeInteger = int64_t(1) << 53;
 constexpr size_t kMaxReported = 8;
 
+// What the importer reads (docs/gltf-import.md, "Materials"); a file may require only these.
 constexpr std::array kSupportedExtensions = {
-    "KHR_lights_punctual",  "KHR_materials_transmission", "KHR_materials_ior",
-    "KHR_materials_volume", "KHR_materials_specular",     "KHR_materials_emissive_strength",
+    "KHR_lights_punctual",     "KHR_materials_transmission", "KHR_materials_ior",
+    "KHR_materials_volume",    "KHR_materials_specular",     "KHR_materials_emissive_strength",
+    "KHR_materials_clearcoat", "KHR_materials_dispersion",   "KHR_texture_transform",
 };
 
 std::string member(const std::string& path, const char* key) {
@@ -409,6 +411,13 @@ class SchemaValidator {
     numberProp(*t, p, "scale");     // normalTextureInfo
     numberProp(*t, p, "strength");  // occlusionTextureInfo
     extensionsProp(*t, p);
+    if (const json* x = extension(*t, "KHR_texture_transform")) {
+      const std::string xp = member(member(p, "extensions"), "KHR_texture_transform");
+      numberArrayProp(*x, xp, "offset", 2);
+      numberProp(*x, xp, "rotation");
+      numberArrayProp(*x, xp, "scale", 2);
+      intProp(*x, xp, "texCoord", false, 0);
+    }
   }
 
   void material(const json& o, const std::string& p) {
@@ -454,6 +463,17 @@ class SchemaValidator {
     }
     if (const json* e = extension(o, "KHR_materials_emissive_strength")) {
       numberProp(*e, member(ep, "KHR_materials_emissive_strength"), "emissiveStrength");
+    }
+    if (const json* e = extension(o, "KHR_materials_clearcoat")) {
+      const std::string xp = member(ep, "KHR_materials_clearcoat");
+      numberProp(*e, xp, "clearcoatFactor");
+      textureInfo(*e, xp, "clearcoatTexture");
+      numberProp(*e, xp, "clearcoatRoughnessFactor");
+      textureInfo(*e, xp, "clearcoatRoughnessTexture");
+      textureInfo(*e, xp, "clearcoatNormalTexture");
+    }
+    if (const json* e = extension(o, "KHR_materials_dispersion")) {
+      numberProp(*e, member(ep, "KHR_materials_dispersion"), "dispersion");
     }
   }
 

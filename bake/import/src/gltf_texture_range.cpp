@@ -1,6 +1,7 @@
 #include "gltf_texture_range.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -78,6 +79,28 @@ ChannelRange scan(const T* texels, size_t count, int comp, float maxValue) {
   }
 }
 
+// Channel `channel` of `comp` interleaved channels, as 16-bit values (v * 65535 / maxValue:
+// 8-bit v becomes 257 v exactly; floats are clamped to [0, 1] and rounded).
+template <typename T>
+void copyChannel(const T* samples, size_t texels, int comp, int channel, float maxValue,
+                 std::vector<uint16_t>& out) {
+  out.resize(texels);
+  for (size_t t = 0; t < texels; ++t) {
+    const float v =
+        std::clamp(float(samples[t * size_t(comp) + size_t(channel)]) / maxValue, 0.0f, 1.0f);
+    out[t] = static_cast<uint16_t>(std::lround(v * 65535.0f));
+  }
+}
+
+// Fills `alpha` from the decoded texels when the image has an alpha channel (2 or 4 channels).
+template <typename T>
+void keepAlpha(const T* samples, int w, int h, int comp, float maxValue, TexelChannel* alpha) {
+  if (!alpha || (comp != 2 && comp != 4)) return;
+  alpha->width = uint32_t(w);
+  alpha->height = uint32_t(h);
+  copyChannel(samples, size_t(w) * size_t(h), comp, comp - 1, maxValue, alpha->texels);
+}
+
 const char* stbReason() {
   const char* r = stbi_failure_reason();
   return r ? r : "unknown format";
@@ -110,7 +133,7 @@ int imageOfTexture(const nlohmann::json& root, const nlohmann::json& textureInfo
 }  // namespace
 
 std::optional<ChannelRange> imageChannelRange(const unsigned char* bytes, size_t size,
-                                              std::string& error) {
+                                              std::string& error, TexelChannel* alpha) {
   if (size == 0 || size > size_t(std::numeric_limits<int>::max())) {
     error = size == 0 ? "empty" : "larger than 2 GiB";
     return std::nullopt;
@@ -134,6 +157,7 @@ std::optional<ChannelRange> imageChannelRange(const unsigned char* bytes, size_t
       error = stbReason();
       return std::nullopt;
     }
+    keepAlpha(px.get(), w, h, comp, 1.0f, alpha);
     return scan(px.get(), size_t(w) * size_t(h), comp, 1.0f);
   }
   if (stbi_is_16_bit_from_memory(bytes, length)) {
@@ -142,6 +166,7 @@ std::optional<ChannelRange> imageChannelRange(const unsigned char* bytes, size_t
       error = stbReason();
       return std::nullopt;
     }
+    keepAlpha(px.get(), w, h, comp, 65535.0f, alpha);
     return scan(px.get(), size_t(w) * size_t(h), comp, 65535.0f);
   }
   std::unique_ptr<stbi_uc, StbFree> px(stbi_load_from_memory(bytes, length, &w, &h, &comp, 0));
@@ -149,26 +174,35 @@ std::optional<ChannelRange> imageChannelRange(const unsigned char* bytes, size_t
     error = stbReason();
     return std::nullopt;
   }
+  keepAlpha(px.get(), w, h, comp, 255.0f, alpha);
   return scan(px.get(), size_t(w) * size_t(h), comp, 255.0f);
 }
 
-std::vector<bool> imagesNeedingRanges(const nlohmann::json& root) {
+std::vector<ImageUse> imageUses(const nlohmann::json& root) {
   const nlohmann::json* images = member(root, "images");
-  std::vector<bool> needed(images ? images->size() : 0, false);
+  std::vector<ImageUse> uses(images ? images->size() : 0);
   const nlohmann::json* materials = member(root, "materials");
-  if (!materials) return needed;
+  if (!materials) return uses;
   // parent[key][slot] is a textureInfo.
-  auto mark = [&](const nlohmann::json* parent, const char* key, const char* slot) {
+  auto mark = [&](const nlohmann::json* parent, const char* key, const char* slot,
+                  bool ImageUse::*use) {
     const nlohmann::json* owner = parent ? member(*parent, key) : nullptr;
     const nlohmann::json* info = owner ? member(*owner, slot) : nullptr;
     const int image = info ? imageOfTexture(root, *info) : -1;
-    if (image >= 0 && size_t(image) < needed.size()) needed[size_t(image)] = true;
+    if (image >= 0 && size_t(image) < uses.size()) uses[size_t(image)].*use = true;
   };
   for (const nlohmann::json& m : *materials) {
-    mark(&m, "pbrMetallicRoughness", "metallicRoughnessTexture");
-    mark(member(m, "extensions"), "KHR_materials_transmission", "transmissionTexture");
+    const nlohmann::json* ext = member(m, "extensions");
+    mark(&m, "pbrMetallicRoughness", "metallicRoughnessTexture", &ImageUse::range);
+    mark(ext, "KHR_materials_transmission", "transmissionTexture", &ImageUse::range);
+    mark(ext, "KHR_materials_clearcoat", "clearcoatTexture", &ImageUse::range);
+    mark(ext, "KHR_materials_clearcoat", "clearcoatRoughnessTexture", &ImageUse::range);
+    const nlohmann::json* mode = member(m, "alphaMode");
+    if (mode && mode->is_string() && *mode != "OPAQUE") {
+      mark(&m, "pbrMetallicRoughness", "baseColorTexture", &ImageUse::alpha);
+    }
   }
-  return needed;
+  return uses;
 }
 
 }  // namespace caustics::bake::detail

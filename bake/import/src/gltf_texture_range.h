@@ -1,6 +1,7 @@
 // Texel statistics for material classification: the range of every channel of the images that
-// metallicRoughness and transmission textures use (docs/gltf-import.md, "Texture ranges").
-// Internal to caustics_bake_import.
+// metallicRoughness, transmission and clearcoat textures use (docs/gltf-import.md, "Texture
+// ranges"); and the alpha channel of Mask/Blend base-colour images, which the baker's shadow rays
+// test (docs/bake-visibility.md, "Alpha"). Internal to caustics_bake_import.
 #pragma once
 
 #include <array>
@@ -11,6 +12,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "caustics/bake/scene.h"
 
 namespace caustics::bake::detail {
 
@@ -31,14 +34,23 @@ struct ChannelRange {
 inline constexpr uint64_t kMaxDecodedTexels = uint64_t(1) << 28;
 
 // Decodes `bytes` with stb_image (PNG, JPEG, ...; 8 and 16 bits per channel kept exact) and scans
-// every texel once. On failure returns nullopt and sets `error` (stb_image's reason, or the
-// size limit).
+// every texel once. With `alpha`, also copies the image's alpha channel there when it has one
+// (grey + alpha or RGBA; left empty otherwise: alpha is 1). On failure returns nullopt and sets
+// `error` (stb_image's reason, or the size limit).
 std::optional<ChannelRange> imageChannelRange(const unsigned char* bytes, size_t size,
-                                              std::string& error);
+                                              std::string& error, TexelChannel* alpha = nullptr);
 
-// For each image of the (schema-validated) glTF JSON: whether some material's
-// metallicRoughnessTexture or KHR_materials_transmission transmissionTexture samples it (through
-// the texture's `source`, else kAlternativeImageSources). Only these are decoded.
-std::vector<bool> imagesNeedingRanges(const nlohmann::json& root);
+// What the importer needs from one image.
+struct ImageUse {
+  // Some material's metallicRoughnessTexture, KHR_materials_transmission transmissionTexture,
+  // or KHR_materials_clearcoat clearcoatTexture / clearcoatRoughnessTexture samples it: its
+  // channel ranges bound the classification.
+  bool range = false;
+  // Some MASK or BLEND material's baseColorTexture samples it: its alpha channel is kept.
+  bool alpha = false;
+};
+// For each image of the (schema-validated) glTF JSON (reached through a texture's `source`, else
+// kAlternativeImageSources). Only images with a use are decoded.
+std::vector<ImageUse> imageUses(const nlohmann::json& root);
 
 }  // namespace caustics::bake::detail

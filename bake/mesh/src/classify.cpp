@@ -34,13 +34,15 @@ std::optional<std::string> thresholdError(const ClassifyThresholds& t) {
   return std::nullopt;
 }
 
-// The glTF ranges (core, KHR_materials_transmission, _ior, _specular). The importer clamps or
-// rejects; this guards the decision logic against IR built elsewhere.
+// The glTF ranges (core, KHR_materials_transmission, _ior, _specular, _clearcoat). The importer
+// clamps or rejects; this guards the decision logic against IR built elsewhere.
 std::optional<std::string> paramError(const MaterialParams& p) {
   if (auto e = outside01("metallic", p.metallic)) return e;
   if (auto e = outside01("roughness", p.roughness)) return e;
   if (auto e = outside01("transmission", p.transmission)) return e;
   if (auto e = outside01("specularFactor", p.specularFactor)) return e;
+  if (auto e = outside01("clearcoat", p.clearcoat)) return e;
+  if (auto e = outside01("clearcoatRoughness", p.clearcoatRoughness)) return e;
   // KHR_materials_ior: ior >= 1, or exactly 0 (the specular-glossiness mode: ior = infinity).
   if (!(std::isfinite(p.ior) && (p.ior >= 1.0f || p.ior == 0.0f))) {
     return "ior " + formatNumber(p.ior) + " is neither 0 nor >= 1";
@@ -73,6 +75,11 @@ std::optional<std::string> materialError(const Material& m) {
   if (auto e = rangeError("metallicRange", m.metallicRange, "metallic", p.metallic)) return e;
   if (auto e =
           rangeError("transmissionRange", m.transmissionRange, "transmission", p.transmission)) {
+    return e;
+  }
+  if (auto e = rangeError("clearcoatRange", m.clearcoatRange, "clearcoat", p.clearcoat)) return e;
+  if (auto e = rangeError("clearcoatRoughnessRange", m.clearcoatRoughnessRange,
+                          "clearcoatRoughness", p.clearcoatRoughness)) {
     return e;
   }
   return std::nullopt;
@@ -124,8 +131,8 @@ bool varies(glm::vec2 range) {
   return range[0] < range[1];
 }
 
-// docs/materials.md explains every rule and threshold.
-Decision decide(const Material& m, const ClassifyThresholds& t) {
+// Rules 1-5 for the base material (everything under the clearcoat).
+Decision decideBase(const Material& m, const ClassifyThresholds& t) {
   const glm::vec2 roughness = m.roughnessBounds();
   const glm::vec2 metallic = m.metallicBounds();
   const glm::vec2 transmission = m.transmissionBounds();
@@ -147,6 +154,26 @@ Decision decide(const Material& m, const ClassifyThresholds& t) {
   // The range straddles the threshold: the smooth texels reflect or refract caustic paths, the
   // rough ones receive caustic light like any rough surface. Both at once is Mixed.
   return {MaterialClass::Mixed, d.reasons | formats::kReasonRough};
+}
+
+// docs/materials.md explains every rule and threshold.
+Decision decide(const Material& m, const ClassifyThresholds& t) {
+  Decision d = decideBase(m, t);
+  // Rule 6, KHR_materials_clearcoat: a dielectric coat (ior 1.5, F0 0.04) weighted by
+  // clearcoat over the whole base. Where it is smooth it is a mirror layer of its own, whatever
+  // lies beneath: lacquered wood or car paint over a rough base throws reflective caustics, so
+  // the material is at least Mixed. It exists if some texel has a coat (clearcoat hi > 0) and
+  // some texel's coat is smooth (clearcoatRoughness lo <= the threshold); correlation is
+  // ignored, as for the base.
+  const glm::vec2 coat = m.clearcoatBounds();
+  const glm::vec2 coatRoughness = m.clearcoatRoughnessBounds();
+  if (coat[1] > 0.0f && coatRoughness[0] <= t.specularRoughness) {
+    d.reasons |= formats::kReasonClearcoat;
+    if (varies(coat) || varies(coatRoughness)) d.reasons |= formats::kReasonTextureScaled;
+    // A Specular base stays Specular: the coat adds a reflection, never a diffuse part.
+    if (d.cls == MaterialClass::Diffuse) d.cls = MaterialClass::Mixed;
+  }
+  return d;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include <embree3/rtcore.h>
 
+#include "alpha_test.h"
 #include "caustics/bake/scene.h"
 
 namespace caustics::bake::detail {
@@ -27,7 +28,9 @@ struct WorldGeometry {
 class OccluderScene {
  public:
   // Every geometry with triangles becomes one Embree triangle mesh that shares `world`'s vertex
-  // arrays and the scene's index arrays; both must outlive this object.
+  // arrays and the scene's index arrays; both must outlive this object. Alpha coverage
+  // (alpha_test.h): a Transparent material's geometries are left out, a Tested one's get an
+  // Embree filter function that lets shadow rays through where the material's alpha passes.
   OccluderScene(const Scene& scene, const std::vector<WorldGeometry>& world, uint32_t threads);
   ~OccluderScene();
   OccluderScene(const OccluderScene&) = delete;
@@ -50,6 +53,9 @@ class OccluderScene {
   std::unique_ptr<ErrorSink> m_errors;
   std::unique_ptr<RTCDeviceTy, DeviceDeleter> m_device;
   std::unique_ptr<RTCSceneTy, SceneDeleter> m_scene;
+  // The filter functions' user data, one per alpha-tested geometry (reserved up front: Embree
+  // holds pointers into it).
+  std::vector<AlphaTest> m_alphaTests;
 };
 
 }  // namespace caustics::bake::detail

@@ -125,6 +125,27 @@ void validateScene(const Scene& scene) {
           fail("position " + std::to_string(v) + " is " + str(g.positions[v]) + " (not finite)");
         }
       }
+      // Alpha-tested shadow rays interpolate uvs (alpha_test.h).
+      if (!g.uvs.empty() && g.uvs.size() != g.positions.size()) {
+        fail(std::to_string(g.uvs.size()) + " uvs for " + std::to_string(g.positions.size()) +
+             " positions");
+      }
+    }
+  }
+  for (uint32_t m = 0; m < scene.materials.size(); ++m) {
+    const Material& mat = scene.materials[m];
+    const uint8_t mode = static_cast<uint8_t>(mat.params.alphaMode);
+    const float cutoff = mat.params.alphaCutoff, alpha = mat.params.baseColor[3];
+    if (mode > static_cast<uint8_t>(formats::AlphaMode::Blend) ||
+        !(cutoff >= 0.0f && cutoff <= 1.0f) || !(alpha >= 0.0f && alpha <= 1.0f)) {
+      throw BakeError(scene.gltfPath, "material '" + mat.name + "'",
+                      "alphaMode " + std::to_string(mode) + ", alphaCutoff " +
+                          std::to_string(cutoff) + ", baseColor alpha " + std::to_string(alpha) +
+                          " (need a known mode and both in [0, 1])");
+    }
+    if (mat.alphaTexture && !mat.alphaTexture->alpha) {
+      throw BakeError(scene.gltfPath, "material '" + mat.name + "'",
+                      "alpha texture without texels");
     }
   }
   for (uint32_t ii = 0; ii < scene.instances.size(); ++ii) {

@@ -986,14 +986,325 @@ TEST(GltfImport, MalformedJsonIsAParseError) {
   EXPECT_TRUE(containsAll(err, {"broken.gltf", "JSON parse error"})) << err;
 }
 
-TEST(GltfImport, UnsupportedUsedExtensionIsAWarning) {
+TEST(GltfImport, IgnoredExtensionsGiveOneWarningPerFileNamingThemAll) {
+  TempDir dir;
+  GltfBuilder b;
+  // KHR_materials_anisotropy is only on the material, not listed: it is named too.
+  const int mat = b.addMaterial({{"name", "paint"},
+                                 {"extensions",
+                                  {{"KHR_materials_anisotropy", {{"anisotropyStrength", 0.5}}},
+                                   {"KHR_materials_sheen", {{"sheenColorFactor", {1, 0, 0}}}},
+                                   {"KHR_materials_clearcoat", {{"clearcoatFactor", 1.0}}},
+                                   {"KHR_materials_dispersion", {{"dispersion", 0.1}}}}}});
+  b.setScene({b.addNode({{"mesh", b.addTriangleMesh("tri", mat)}}),
+              b.addNode({{"mesh", b.addTriangleMesh("tri2", mat)}})});
+  b.json()["extensionsUsed"] = {"KHR_materials_sheen",      "KHR_materials_clearcoat",
+                                "KHR_materials_ior",        "KHR_texture_transform",
+                                "KHR_materials_dispersion", "KHR_materials_iridescence"};
+  const Scene scene = importGltf(b.writeGltf(dir.path(), "ext"));
+  ASSERT_EQ(scene.warnings.size(), 1u) << joinWarnings(scene);
+  const std::string& w = scene.warnings[0];
+  EXPECT_TRUE(containsAll(w, {"extensions KHR_materials_sheen, KHR_materials_iridescence, "
+                              "KHR_materials_anisotropy are used by the file but not supported; "
+                              "ignored"}))
+      << w;
+  for (const char* supported : {"KHR_materials_clearcoat", "KHR_texture_transform",
+                                "KHR_materials_dispersion", "KHR_materials_ior"}) {
+    EXPECT_EQ(w.find(supported), std::string::npos) << supported << " is supported: " << w;
+  }
+
+  // A single one is named in the singular.
+  GltfBuilder one;
+  one.setScene({one.addNode({{"mesh", one.addTriangleMesh("tri")}})});
+  one.json()["extensionsUsed"] = {"KHR_materials_volume_scatter"};
+  const Scene s1 = importGltf(one.writeGltf(dir.path(), "one"));
+  ASSERT_EQ(s1.warnings.size(), 1u) << joinWarnings(s1);
+  EXPECT_TRUE(containsAll(s1.warnings[0], {"extension KHR_materials_volume_scatter is used"}))
+      << s1.warnings[0];
+}
+
+TEST(GltfImport, RequiredTextureTransformClearcoatAndDispersionAreAccepted) {
   TempDir dir;
   GltfBuilder b;
   b.setScene({b.addNode({{"mesh", b.addTriangleMesh("tri")}})});
-  b.json()["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_materials_ior"};
-  const Scene scene = importGltf(b.writeGltf(dir.path(), "ext"));
+  const json required = {"KHR_texture_transform", "KHR_materials_clearcoat",
+                         "KHR_materials_dispersion"};
+  b.json()["extensionsUsed"] = required;
+  b.json()["extensionsRequired"] = required;
+  const Scene scene = importGltf(b.writeGltf(dir.path(), "required"));
+  EXPECT_TRUE(scene.warnings.empty()) << joinWarnings(scene);
+
+  // Still refused: a required extension the importer ignores, named with the file.
+  b.json()["extensionsUsed"].push_back("KHR_materials_sheen");
+  b.json()["extensionsRequired"].push_back("KHR_materials_sheen");
+  const std::string err = importError(b.writeGltf(dir.path(), "sheen"));
+  EXPECT_TRUE(containsAll(
+      err, {"sheen.gltf", "extensionsRequired[3]", "KHR_materials_sheen", "not supported"}))
+      << err;
+}
+
+TEST(GltfImport, AlphaModeAndCutoffAreRead) {
+  TempDir dir;
+  GltfBuilder b;
+  b.addMaterial({{"name", "leaf"}, {"alphaMode", "MASK"}, {"alphaCutoff", 0.25}});
+  b.addMaterial({{"name", "veil"},
+                 {"alphaMode", "BLEND"},
+                 {"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 0.3}}}}});
+  b.addMaterial({{"name", "plain"}});
+  b.addMaterial({{"name", "never"}, {"alphaMode", "MASK"}, {"alphaCutoff", 1.5}});
+  b.addMaterial({{"name", "opaque cutoff"}, {"alphaMode", "OPAQUE"}, {"alphaCutoff", 3.0}});
+  std::vector<int> nodes;
+  for (int m = 0; m < 5; ++m)
+    nodes.push_back(b.addNode({{"mesh", b.addTriangleMesh("tri" + std::to_string(m), m)}}));
+  b.setScene(nodes);
+  const Scene scene = importGltf(b.writeGltf(dir.path(), "alpha"));
+  ASSERT_EQ(scene.materials.size(), 5u);
+  const auto& leaf = scene.materials[0].params;
+  EXPECT_EQ(leaf.alphaMode, formats::AlphaMode::Mask);
+  EXPECT_FLOAT_EQ(leaf.alphaCutoff, 0.25f);
+  const auto& veil = scene.materials[1].params;
+  EXPECT_EQ(veil.alphaMode, formats::AlphaMode::Blend);
+  EXPECT_FLOAT_EQ(veil.baseColor[3], 0.3f);
+  EXPECT_FLOAT_EQ(veil.alphaCutoff, 0.5f) << "glTF's default";
+  EXPECT_EQ(scene.materials[2].params.alphaMode, formats::AlphaMode::Opaque);
+  EXPECT_FLOAT_EQ(scene.materials[2].params.alphaCutoff, 0.5f);
+  // The schema has no maximum, the package [0, 1]: a Mask cutoff above 1 is clamped with a
+  // warning; another mode's cutoff is unused and clamped silently.
+  EXPECT_FLOAT_EQ(scene.materials[3].params.alphaCutoff, 1.0f);
+  EXPECT_FLOAT_EQ(scene.materials[4].params.alphaCutoff, 1.0f);
   ASSERT_EQ(scene.warnings.size(), 1u) << joinWarnings(scene);
-  EXPECT_TRUE(containsAll(scene.warnings[0], {"KHR_materials_clearcoat", "not supported"}));
+  EXPECT_TRUE(containsAll(scene.warnings[0], {"material 3 'never': alphaCutoff 1.5 is outside [0, "
+                                              "1]; clamped to 1"}))
+      << scene.warnings[0];
+  // An alphaMode glTF does not define is a schema error.
+  GltfBuilder bad;
+  bad.addMaterial({{"alphaMode", "SOMETIMES"}});
+  bad.setScene({bad.addNode({{"mesh", bad.addTriangleMesh("tri", 0)}})});
+  const std::string err = importError(bad.writeGltf(dir.path(), "badalpha"));
+  EXPECT_TRUE(containsAll(err, {"badalpha.gltf", "materials[0].alphaMode", "SOMETIMES"})) << err;
+}
+
+json transformJson(double ox, double oy, double r, double sx, double sy) {
+  return {{"KHR_texture_transform", {{"offset", {ox, oy}}, {"rotation", r}, {"scale", {sx, sy}}}}};
+}
+
+void expectTransform(const formats::TextureTransform& t, float ox, float oy, float r, float sx,
+                     float sy, const char* slot) {
+  SCOPED_TRACE(slot);
+  EXPECT_FLOAT_EQ(t.offset[0], ox);
+  EXPECT_FLOAT_EQ(t.offset[1], oy);
+  EXPECT_FLOAT_EQ(t.rotation, r);
+  EXPECT_FLOAT_EQ(t.scale[0], sx);
+  EXPECT_FLOAT_EQ(t.scale[1], sy);
+}
+
+TEST(GltfImport, TextureTransformsAreReadForEveryImportedSlot) {
+  TempDir dir;
+  writeFile(dir / "a.png", tinyPng());
+  GltfBuilder b;
+  json& j = b.json();
+  j["extensionsUsed"] = {"KHR_texture_transform", "KHR_materials_transmission",
+                         "KHR_materials_clearcoat"};
+  j["images"] = json::array({{{"uri", "a.png"}}});
+  j["textures"] = json::array({{{"source", 0}}});
+  auto tex = [](int k) {
+    return json{{"index", 0}, {"extensions", transformJson(k, -k, 0.1 * k, 1 + k, 2 + k)}};
+  };
+  json normal = tex(3);
+  normal["scale"] = 0.5;
+  json coatNormal = tex(8);
+  coatNormal["scale"] = -2.0;
+  const int mat =
+      b.addMaterial({{"name", "all"},
+                     {"pbrMetallicRoughness",
+                      {{"baseColorTexture", tex(1)}, {"metallicRoughnessTexture", tex(2)}}},
+                     {"normalTexture", normal},
+                     {"occlusionTexture", tex(9)},
+                     {"emissiveTexture", tex(5)},
+                     {"extensions",
+                      {{"KHR_materials_transmission", {{"transmissionTexture", tex(4)}}},
+                       {"KHR_materials_clearcoat",
+                        {{"clearcoatFactor", 1.0},
+                         {"clearcoatTexture", tex(6)},
+                         {"clearcoatRoughnessTexture", tex(7)},
+                         {"clearcoatNormalTexture", coatNormal}}}}}});
+  // Only the base colour transformed; the rest stay identity.
+  const int one = b.addMaterial({{"name", "one"},
+                                 {"pbrMetallicRoughness", {{"baseColorTexture", tex(1)}}},
+                                 {"normalTexture", {{"index", 0}}}});
+  b.setScene({b.addNode({{"mesh", b.addTriangleMesh("tri", mat)}}),
+              b.addNode({{"mesh", b.addTriangleMesh("tri1", one)}})});
+  const Scene scene = importGltf(b.writeGltf(dir.path(), "transforms"));
+  EXPECT_TRUE(scene.warnings.empty()) << joinWarnings(scene);
+  const formats::MaterialParams& p = scene.materials.at(0).params;
+  using namespace formats;
+  const std::pair<TextureSlot, int> slots[] = {
+      {kSlotBaseColor, 1},          {kSlotMetallicRoughness, 2}, {kSlotNormal, 3},
+      {kSlotTransmission, 4},       {kSlotEmissive, 5},          {kSlotClearcoat, 6},
+      {kSlotClearcoatRoughness, 7}, {kSlotClearcoatNormal, 8}};
+  for (const auto& [slot, k] : slots) {
+    const float f = float(k);
+    expectTransform(p.textureTransforms[slot], f, -f, 0.1f * f, 1 + f, 2 + f, toString(slot));
+  }
+  EXPECT_EQ(p.clearcoatNormalImage, 0);
+  EXPECT_FLOAT_EQ(p.clearcoatNormalScale, -2.0f);
+  const formats::MaterialParams& q = scene.materials.at(1).params;
+  expectTransform(q.textureTransforms[kSlotBaseColor], 1, -1, 0.1f, 2, 3, "one: baseColor");
+  for (uint32_t slot = 1; slot < kTextureSlotCount; ++slot) {
+    EXPECT_EQ(q.textureTransforms[slot], TextureTransform{})
+        << "slot " << toString(static_cast<TextureSlot>(slot)) << " has no transform";
+  }
+  // Defaults of absent properties: offset 0, rotation 0, scale 1.
+  GltfBuilder partial;
+  partial.json()["images"] = json::array({{{"uri", "a.png"}}});
+  partial.json()["textures"] = json::array({{{"source", 0}}});
+  partial.addMaterial(
+      {{"pbrMetallicRoughness",
+        {{"baseColorTexture",
+          {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"rotation", 1.5}}}}}}}}}});
+  partial.setScene({partial.addNode({{"mesh", partial.addTriangleMesh("tri", 0)}})});
+  const Scene ps = importGltf(partial.writeGltf(dir.path(), "partial"));
+  expectTransform(ps.materials.at(0).params.textureTransforms[kSlotBaseColor], 0, 0, 1.5f, 1, 1,
+                  "rotation only");
+}
+
+TEST(GltfImport, TextureTransformTexCoordOverrideIsAWarning) {
+  TempDir dir;
+  writeFile(dir / "a.png", tinyPng());
+  GltfBuilder b;
+  json& j = b.json();
+  j["images"] = json::array({{{"uri", "a.png"}}});
+  j["textures"] = json::array({{{"source", 0}}});
+  // Override to set 1 (not imported): a warning naming material, slot and the set.
+  b.addMaterial(
+      {{"name", "atlas"},
+       {"pbrMetallicRoughness",
+        {{"baseColorTexture",
+          {{"index", 0},
+           {"extensions", {{"KHR_texture_transform", {{"texCoord", 1}, {"scale", {2, 2}}}}}}}}}}});
+  // texCoord 1 overridden back to 0 (ToyCar writes the override explicitly): no warning.
+  b.addMaterial({{"name", "back"},
+                 {"emissiveTexture",
+                  {{"index", 0},
+                   {"texCoord", 1},
+                   {"extensions", {{"KHR_texture_transform", {{"texCoord", 0}}}}}}}});
+  b.setScene({b.addNode({{"mesh", b.addTriangleMesh("tri", 0)}}),
+              b.addNode({{"mesh", b.addTriangleMesh("tri1", 1)}})});
+  const Scene scene = importGltf(b.writeGltf(dir.path(), "texcoord"));
+  ASSERT_EQ(scene.warnings.size(), 1u) << joinWarnings(scene);
+  EXPECT_TRUE(containsAll(
+      scene.warnings[0], {"material 0 'atlas': baseColorTexture's KHR_texture_transform texCoord 1",
+                          "only TEXCOORD_0 is imported"}))
+      << scene.warnings[0];
+  // The texture and its transform are still imported.
+  EXPECT_EQ(scene.materials[0].params.baseColorImage, 0);
+  EXPECT_FLOAT_EQ(scene.materials[0].params.textureTransforms[formats::kSlotBaseColor].scale[0],
+                  2.0f);
+  EXPECT_EQ(scene.materials[1].params.emissiveImage, 0);
+}
+
+TEST(GltfImport, ClearcoatAndDispersionAreRead) {
+  TempDir dir;
+  const std::vector<uint8_t> white = encodePng(1, 1, 3, 8, {255, 255, 255});
+  writeFile(dir / "a.png", white);
+  writeFile(dir / "b.png", white);
+  GltfBuilder b;
+  json& j = b.json();
+  j["images"] = json::array({{{"uri", "a.png"}}, {{"uri", "b.png"}}});
+  j["textures"] = json::array({{{"source", 1}}, {{"source", 0}}});
+  b.addMaterial({{"name", "car paint"},
+                 {"extensions",
+                  {{"KHR_materials_clearcoat",
+                    {{"clearcoatFactor", 0.8},
+                     {"clearcoatRoughnessFactor", 0.05},
+                     {"clearcoatTexture", {{"index", 0}}},
+                     {"clearcoatRoughnessTexture", {{"index", 1}}},
+                     {"clearcoatNormalTexture", {{"index", 0}, {"scale", 0.75}}}}},
+                   {"KHR_materials_dispersion", {{"dispersion", 0.25}}}}}});
+  b.addMaterial(
+      {{"name", "hot coat"},
+       {"extensions",
+        {{"KHR_materials_clearcoat", {{"clearcoatFactor", 1.5}, {"clearcoatRoughnessFactor", -1}}},
+         {"KHR_materials_dispersion", {{"dispersion", -2}}}}}});
+  b.addMaterial({{"name", "none"}});
+  b.setScene({b.addNode({{"mesh", b.addTriangleMesh("tri", 0)}}),
+              b.addNode({{"mesh", b.addTriangleMesh("tri1", 1)}}),
+              b.addNode({{"mesh", b.addTriangleMesh("tri2", 2)}})});
+  const Scene scene = importGltf(b.writeGltf(dir.path(), "coat"));
+  const formats::MaterialParams& p = scene.materials.at(0).params;
+  EXPECT_FLOAT_EQ(p.clearcoat, 0.8f);
+  EXPECT_FLOAT_EQ(p.clearcoatRoughness, 0.05f);
+  EXPECT_EQ(p.clearcoatImage, 1);
+  EXPECT_EQ(p.clearcoatRoughnessImage, 0);
+  EXPECT_EQ(p.clearcoatNormalImage, 1);
+  EXPECT_FLOAT_EQ(p.clearcoatNormalScale, 0.75f);
+  EXPECT_FLOAT_EQ(p.dispersion, 0.25f);
+  // One white texel: the ranges are the factors.
+  ASSERT_TRUE(scene.materials[0].clearcoatRange.has_value());
+  EXPECT_EQ(*scene.materials[0].clearcoatRange, glm::vec2(0.8f, 0.8f));
+  ASSERT_TRUE(scene.materials[0].clearcoatRoughnessRange.has_value());
+  EXPECT_EQ(*scene.materials[0].clearcoatRoughnessRange, glm::vec2(0.05f, 0.05f));
+
+  const formats::MaterialParams& hot = scene.materials.at(1).params;
+  EXPECT_FLOAT_EQ(hot.clearcoat, 1.0f);
+  EXPECT_FLOAT_EQ(hot.clearcoatRoughness, 0.0f);
+  EXPECT_FLOAT_EQ(hot.dispersion, 0.0f);
+  EXPECT_EQ(hot.clearcoatImage, -1);
+  const std::string w = joinWarnings(scene);
+  EXPECT_TRUE(containsAll(w, {"material 1 'hot coat': clearcoatFactor 1.5 is outside [0, 1]",
+                              "clearcoatRoughnessFactor -1", "dispersion -2"}))
+      << w;
+  EXPECT_EQ(scene.warnings.size(), 3u) << w;
+
+  const formats::MaterialParams& none = scene.materials.at(2).params;
+  EXPECT_EQ(none.clearcoat, 0.0f);
+  EXPECT_EQ(none.clearcoatNormalScale, 1.0f);
+  EXPECT_EQ(none.dispersion, 0.0f);
+  EXPECT_FALSE(scene.materials[2].clearcoatRange);
+}
+
+TEST(GltfImport, MistypedTransformClearcoatAndDispersionAreSchemaErrors) {
+  TempDir dir;
+  struct Case {
+    const char* what;
+    json material;
+    std::vector<std::string> expect;
+  };
+  const std::vector<Case> cases = {
+      {"offset of 3",
+       {{"emissiveTexture",
+         {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"offset", {0, 0, 0}}}}}}}}},
+       {"materials[0].emissiveTexture.extensions.KHR_texture_transform.offset", "expected 2"}},
+      {"rotation string",
+       {{"normalTexture",
+         {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"rotation", "90"}}}}}}}},
+       {"KHR_texture_transform.rotation", "expected a number"}},
+      {"negative texCoord",
+       {{"pbrMetallicRoughness",
+         {{"baseColorTexture",
+           {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"texCoord", -1}}}}}}}}}},
+       {"KHR_texture_transform.texCoord", "-1 is outside"}},
+      {"clearcoat factor string",
+       {{"extensions", {{"KHR_materials_clearcoat", {{"clearcoatFactor", "1"}}}}}},
+       {"materials[0].extensions.KHR_materials_clearcoat.clearcoatFactor", "expected a number"}},
+      {"clearcoat texture index",
+       {{"extensions", {{"KHR_materials_clearcoat", {{"clearcoatTexture", {{"index", 5}}}}}}}},
+       {"KHR_materials_clearcoat.clearcoatTexture.index", "out of range"}},
+      {"dispersion array",
+       {{"extensions", {{"KHR_materials_dispersion", {{"dispersion", {0.1}}}}}}},
+       {"materials[0].extensions.KHR_materials_dispersion.dispersion", "expected a number"}},
+  };
+  writeFile(dir / "a.png", tinyPng());
+  for (const Case& c : cases) {
+    GltfBuilder b;
+    b.json()["images"] = json::array({{{"uri", "a.png"}}});
+    b.json()["textures"] = json::array({{{"source", 0}}});
+    b.addMaterial(c.material);
+    b.setScene({b.addNode({{"mesh", b.addTriangleMesh("tri", 0)}})});
+    const std::string err = importError(b.writeGltf(dir.path(), "typed"));
+    EXPECT_TRUE(containsAll(err, c.expect)) << c.what << ": " << err;
+    EXPECT_TRUE(containsAll(err, {"typed.gltf"})) << c.what << ": " << err;
+  }
 }
 
 }  // namespace

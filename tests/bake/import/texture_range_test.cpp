@@ -243,6 +243,98 @@ TEST(TextureRange, UndecodableTextureWarnsNamingMaterialAndImageAndKeepsTheFacto
   EXPECT_EQ(scene.sourceFiles.size(), 4u);
 }
 
+TEST(TextureRange, ClearcoatTexturesGiveTheirRanges) {
+  TempDir dir;
+  // ormPng: R in [0, 255] (clearcoat), G in [20, 200] (clearcoat roughness).
+  writeFile(dir / "orm.png", ormPng());
+  writeFile(dir / "t.png", transmissionPng());
+  GltfBuilder b;
+  json& j = b.json();
+  j["extensionsUsed"] = {"KHR_materials_clearcoat"};
+  j["images"] = json::array({{{"uri", "orm.png"}}, {{"uri", "t.png"}}});
+  j["textures"] = json::array({{{"source", 0}}, {{"source", 1}}});
+  json coat = material("coat", 1.0, 0.0, -1);
+  coat["extensions"] = {{"KHR_materials_clearcoat",
+                         {{"clearcoatFactor", 0.5},
+                          {"clearcoatTexture", {{"index", 1}}},
+                          {"clearcoatRoughnessFactor", 0.25},
+                          {"clearcoatRoughnessTexture", {{"index", 0}}}}}};
+  b.addMaterial(coat);
+  addTriangles(b);
+  const Scene scene = importGltf(b.writeGltf(dir.path(), "coat"));
+  EXPECT_TRUE(scene.warnings.empty()) << joinWarnings(scene);
+  const Material& m = scene.materials.at(0);
+  // clearcoatTexture R (t.png: [51, 204]), clearcoatRoughnessTexture G (orm.png: [20, 200]).
+  expectRange(m.clearcoatRange, 0.5f * (51.0f / 255), 0.5f * (204.0f / 255), "clearcoat (R)");
+  expectRange(m.clearcoatRoughnessRange, 0.25f * (20.0f / 255), 0.25f * (200.0f / 255),
+              "clearcoat roughness (G)");
+  EXPECT_FALSE(m.roughnessRange) << "no metallicRoughnessTexture";
+  EXPECT_EQ(m.clearcoatBounds(), *m.clearcoatRange);
+}
+
+TEST(TextureRange, MaskAndBlendBaseColourKeepTheAlphaChannel) {
+  TempDir dir;
+  // 2 x 2 RGBA: alpha 0, 51, 204, 255 in reading order (row 0 is the image's top).
+  writeFile(dir / "leaf.png",
+            encodePng(2, 2, 4, 8, {9, 9, 9, 0, 9, 9, 9, 51, 9, 9, 9, 204, 9, 9, 9, 255}));
+  writeFile(dir / "rgb.png", encodePng(1, 1, 3, 8, {1, 2, 3}));
+  writeFile(dir / "deep.png", encodePng(2, 1, 2, 16, {0, 1, 0, 65534}));  // grey + alpha, 16 bit
+  writeFile(dir / "junk.png", std::string("not an image"));
+  GltfBuilder b;
+  json& j = b.json();
+  j["images"] = json::array(
+      {{{"uri", "leaf.png"}}, {{"uri", "rgb.png"}}, {{"uri", "deep.png"}}, {{"uri", "junk.png"}}});
+  j["samplers"] = json::array({{{"wrapS", 33071}, {"wrapT", 33648}}});
+  j["textures"] = json::array({{{"source", 0}, {"sampler", 0}},
+                               {{"source", 1}},
+                               {{"source", 2}},
+                               {{"source", 3}},
+                               {{"source", 0}}});
+  auto base = [](const std::string& name, const char* mode, int texture) {
+    return json{{"name", name},
+                {"alphaMode", mode},
+                {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", texture}}}}}};
+  };
+  b.addMaterial(base("mask", "MASK", 0));
+  b.addMaterial(base("blend", "BLEND", 4));  // same image, default sampler
+  b.addMaterial(base("opaque", "OPAQUE", 0));
+  b.addMaterial(base("rgb", "MASK", 1));
+  b.addMaterial(base("deep", "BLEND", 2));
+  b.addMaterial(base("junk", "MASK", 3));
+  addTriangles(b);
+  const Scene scene = importGltf(b.writeGltf(dir.path(), "alpha"));
+  ASSERT_EQ(scene.materials.size(), 6u);
+
+  const Material& mask = scene.materials[0];
+  ASSERT_TRUE(mask.alphaTexture.has_value());
+  ASSERT_TRUE(mask.alphaTexture->alpha);
+  const TexelChannel& a = *mask.alphaTexture->alpha;
+  EXPECT_EQ(a.width, 2u);
+  EXPECT_EQ(a.height, 2u);
+  EXPECT_EQ(a.texels, (std::vector<uint16_t>{0, 51 * 257, 204 * 257, 65535}));
+  EXPECT_EQ(mask.alphaTexture->wrapS, Wrap::ClampToEdge);
+  EXPECT_EQ(mask.alphaTexture->wrapT, Wrap::MirroredRepeat);
+
+  const Material& blend = scene.materials[1];
+  ASSERT_TRUE(blend.alphaTexture.has_value());
+  EXPECT_EQ(blend.alphaTexture->alpha, mask.alphaTexture->alpha) << "decoded once, shared";
+  EXPECT_EQ(blend.alphaTexture->wrapS, Wrap::Repeat);
+  EXPECT_EQ(blend.alphaTexture->wrapT, Wrap::Repeat);
+
+  EXPECT_FALSE(scene.materials[2].alphaTexture) << "opaque: alpha is ignored";
+  EXPECT_FALSE(scene.materials[3].alphaTexture) << "RGB: alpha is 1";
+  const Material& deep = scene.materials[4];
+  ASSERT_TRUE(deep.alphaTexture.has_value());
+  EXPECT_EQ(deep.alphaTexture->alpha->texels, (std::vector<uint16_t>{1, 65534}));
+
+  EXPECT_FALSE(scene.materials[5].alphaTexture);
+  const std::string w = joinWarnings(scene);
+  EXPECT_TRUE(containsAll(w, {"material 5 'junk': baseColorTexture image 3 ('junk.png') cannot "
+                              "be decoded",
+                              "shadow rays read its alpha as 1"}))
+      << w;
+}
+
 TEST(TextureRange, ImageBufferViewOutsideItsBufferIsAnError) {
   TempDir dir;
   const std::vector<uint8_t> png = ormPng();

@@ -315,5 +315,119 @@ TEST(Classify, ClassifyMaterialsClassifiesEveryMaterial) {
   EXPECT_EQ(scene.materials[2].cls, MaterialClass::Mixed);
 }
 
+// --- KHR_materials_clearcoat, alphaMode, dispersion ---------------------------------------------
+
+Material coated(Material m, float clearcoat, float clearcoatRoughness) {
+  m.params.clearcoat = clearcoat;
+  m.params.clearcoatRoughness = clearcoatRoughness;
+  return m;
+}
+
+TEST(Classify, SmoothClearcoatMakesARoughOrDiffuseBaseMixed) {
+  // Lacquered wood: a rough dielectric base (Diffuse alone) under a smooth coat.
+  EXPECT_CLASS(classify(coated(material(0.0f, 0.8f), 1.0f, 0.0f)), MaterialClass::Mixed,
+               kReasonRough | kReasonClearcoat);
+  // Car paint: a rough metallic flake base, a faint coat still counts (any clearcoat > 0).
+  EXPECT_CLASS(classify(coated(material(1.0f, 0.6f), 0.05f, 0.03f)), MaterialClass::Mixed,
+               kReasonRough | kReasonClearcoat);
+  // A coat over a base without any specular layer (ior 1, specular off): Mixed too.
+  Material flat = coated(material(0.0f, 0.0f, 0.0f, 1.0f), 1.0f, 0.0f);
+  EXPECT_CLASS(classify(flat), MaterialClass::Mixed,
+               kReasonNoSpecular | kReasonDiffuseBase | kReasonClearcoat);
+  // Controls: the same bases without the coat, with a rough coat, or a coat of weight 0.
+  EXPECT_CLASS(classify(material(0.0f, 0.8f)), MaterialClass::Diffuse, kReasonRough);
+  EXPECT_CLASS(classify(coated(material(0.0f, 0.8f), 1.0f, 0.5f)), MaterialClass::Diffuse,
+               kReasonRough);
+  EXPECT_CLASS(classify(coated(material(0.0f, 0.8f), 0.0f, 0.0f)), MaterialClass::Diffuse,
+               kReasonRough);
+}
+
+TEST(Classify, ClearcoatKeepsSpecularAndMixedBasesAndAddsItsReason) {
+  // A coat never adds a diffuse part: coated chrome stays Specular.
+  EXPECT_CLASS(classify(coated(material(1.0f, 0.0f), 1.0f, 0.0f)), MaterialClass::Specular,
+               kReasonMetal | kReasonClearcoat);
+  EXPECT_CLASS(classify(coated(material(0.0f, 0.0f), 0.5f, 0.1f)), MaterialClass::Mixed,
+               kReasonDielectricSpecular | kReasonDiffuseBase | kReasonClearcoat);
+}
+
+TEST(Classify, ClearcoatRoughnessUsesTheSpecularThreshold) {
+  const ClassifyThresholds t;
+  const float above = std::nextafter(t.specularRoughness, 1.0f);
+  EXPECT_CLASS(classify(coated(material(0.0f, 1.0f), 1.0f, t.specularRoughness), t),
+               MaterialClass::Mixed, kReasonRough | kReasonClearcoat);
+  EXPECT_CLASS(classify(coated(material(0.0f, 1.0f), 1.0f, above), t), MaterialClass::Diffuse,
+               kReasonRough);
+  // A looser threshold admits the rougher coat.
+  ClassifyThresholds loose;
+  loose.specularRoughness = 0.3f;
+  EXPECT_CLASS(classify(coated(material(0.0f, 1.0f), 1.0f, 0.25f), loose), MaterialClass::Mixed,
+               kReasonRough | kReasonClearcoat);
+}
+
+TEST(Classify, ClearcoatTextureRangesDecideWhereTheCoatIs) {
+  // ToyCar: clearcoatFactor 1 and a clearcoatTexture masking the body: some texels coated.
+  Material body = coated(material(0.0f, 0.9f), 1.0f, 0.0f);
+  body.clearcoatRange = glm::vec2(0.0f, 1.0f);
+  EXPECT_CLASS(classify(body), MaterialClass::Mixed,
+               kReasonRough | kReasonClearcoat | kReasonTextureScaled);
+  // A black coat texture: no texel is coated.
+  body.clearcoatRange = glm::vec2(0.0f, 0.0f);
+  EXPECT_CLASS(classify(body), MaterialClass::Diffuse, kReasonRough);
+  // Coat roughness from a texture: smooth somewhere is enough; rough everywhere is not.
+  Material rough = coated(material(0.0f, 0.9f), 1.0f, 1.0f);
+  rough.clearcoatRoughnessRange = glm::vec2(0.05f, 0.8f);
+  EXPECT_CLASS(classify(rough), MaterialClass::Mixed,
+               kReasonRough | kReasonClearcoat | kReasonTextureScaled);
+  rough.clearcoatRoughnessRange = glm::vec2(0.2f, 0.8f);
+  EXPECT_CLASS(classify(rough), MaterialClass::Diffuse, kReasonRough);
+  // A uniform texture is no variation.
+  rough.clearcoatRoughnessRange = glm::vec2(0.05f, 0.05f);
+  EXPECT_CLASS(classify(rough), MaterialClass::Mixed, kReasonRough | kReasonClearcoat);
+}
+
+TEST(Classify, InvalidClearcoatIsAnError) {
+  EXPECT_THROW(classify(coated(material(0.0f, 0.5f), 1.5f, 0.0f)), std::invalid_argument);
+  EXPECT_THROW(classify(coated(material(0.0f, 0.5f), 1.0f, -0.1f)), std::invalid_argument);
+  EXPECT_THROW(classify(coated(material(0.0f, 0.5f), std::numeric_limits<float>::quiet_NaN(), 0)),
+               std::invalid_argument);
+  Material m = coated(material(0.0f, 0.5f), 0.5f, 0.0f);
+  m.clearcoatRange = glm::vec2(0.0f, 0.75f);  // above its factor 0.5
+  EXPECT_THROW(classify(m), std::invalid_argument);
+  Scene scene;
+  scene.gltfPath = "coat.gltf";
+  scene.materials = {coated(material(0.0f, 0.5f), 0.5f, 0.2f)};
+  scene.materials[0].name = "Lacquer";
+  scene.materials[0].clearcoatRoughnessRange = glm::vec2(0.1f, 0.3f);
+  try {
+    classifyMaterials(scene);
+    ADD_FAILURE() << "no error for clearcoatRoughnessRange [0.1, 0.3] with factor 0.2";
+  } catch (const BakeError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("coat.gltf: material 0 'Lacquer': clearcoatRoughnessRange [0.1, 0.3] "
+                           "is not an interval within [0, clearcoatRoughness 0.2]"),
+              std::string::npos)
+        << message;
+  }
+}
+
+TEST(Classify, AlphaModeAndDispersionDoNotChangeTheClass) {
+  // Alpha decides where a surface is, not what it is: a masked or blended material keeps the
+  // class of its opaque texels (docs/materials.md); dispersion only splits a refraction.
+  for (const Material& base : {material(1.0f, 0.0f), material(0.0f, 0.0f, 1.0f),
+                               material(0.0f, 0.0f), material(0.0f, 0.7f)}) {
+    const Result reference = classify(base);
+    Material m = base;
+    m.params.alphaMode = formats::AlphaMode::Mask;
+    m.params.alphaCutoff = 0.9f;
+    m.params.baseColor[3] = 0.1f;
+    EXPECT_CLASS(classify(m), reference.cls, reference.reasons);
+    m.params.alphaMode = formats::AlphaMode::Blend;
+    EXPECT_CLASS(classify(m), reference.cls, reference.reasons);
+    m = base;
+    m.params.dispersion = 0.5f;
+    EXPECT_CLASS(classify(m), reference.cls, reference.reasons);
+  }
+}
+
 }  // namespace
 }  // namespace caustics::bake

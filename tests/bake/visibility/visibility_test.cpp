@@ -2,11 +2,13 @@
 #include "caustics/bake/visibility.h"
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "alpha_test.h"
 #include "caustics/bake/error.h"
 #include "test_scenes.h"
 
@@ -462,6 +464,188 @@ TEST(Visibility, MalformedInputNamesTheObject) {
   VisibilityOptions o;
   o.samples = 0;
   EXPECT_THROW(computeVisibility(s, o), BakeError);
+}
+
+// --- alpha coverage (docs/bake-visibility.md, "Alpha") --------------------------------------
+
+// 8 x 8 alpha texels: `hole` where both texel coordinates lie in [lo, hi], `outside` elsewhere.
+std::shared_ptr<const TexelChannel> holeTexels(uint16_t outside, uint16_t hole, uint32_t lo,
+                                               uint32_t hi) {
+  auto t = std::make_shared<TexelChannel>();
+  t->width = t->height = 8;
+  t->texels.assign(64, outside);
+  for (uint32_t y = lo; y <= hi; ++y)
+    for (uint32_t x = lo; x <= hi; ++x)
+      t->texels[y * 8 + x] = hole;
+  return t;
+}
+
+// mirrorAndLight's mirror (z = 0) and light (z = 4) with a 2 x 2 card halfway, at z = 2, in
+// place of the wall: every ray from the light to the mirror crosses the card within
+// [-0.25, 0.25]^2, i.e. uv [0.375, 0.625]^2 (u = x / 2 + 0.5, v = 0.5 - y / 2, v down as glTF).
+Scene cardScene(formats::AlphaMode mode, std::shared_ptr<const TexelChannel> texels,
+                float factor = 1.0f, float cutoff = 0.5f,
+                const formats::TextureTransform& transform = {}, Wrap wrap = Wrap::Repeat) {
+  Scene s = mirrorAndLight(false);
+  const uint32_t card = addMaterial(s, "card", MaterialClass::Diffuse);
+  Material& m = s.materials[card];
+  m.params.alphaMode = mode;
+  m.params.alphaCutoff = cutoff;
+  m.params.baseColor[3] = factor;
+  m.params.textureTransforms[formats::kSlotBaseColor] = transform;
+  if (texels) m.alphaTexture = AlphaTexture{std::move(texels), wrap, wrap};
+  Geometry g = test::gridGeometry(card);
+  for (const glm::vec3& p : g.positions)
+    g.uvs.emplace_back(p.x + 0.5f, 0.5f - p.y);
+  addInstance(s, "card", addMesh(s, "card_mesh", std::move(g)),
+              test::placeRect({0, 0, 2}, {0, 0, 1}, 2.0f, 2.0f));
+  return s;
+}
+
+TEST(Visibility, ALightSeenOnlyThroughAMaskedCardsCutOutIsKept) {
+  using formats::AlphaMode;
+  const VisibilityResult open = computeVisibility(mirrorAndLight(false));
+  ASSERT_EQ(open.lights[0].cull, CullReason::None);
+  const float share = open.lights[0].specularFluxShare;
+  // Texels 2..5 of 8 (uv [0.25, 0.75), the card's middle metre) are cut out (alpha 0).
+  const auto hole = holeTexels(65535, 0, 2, 5);
+
+  // An opaque card blocks the mirror whatever its texture holds: culled.
+  const VisibilityResult opaque = computeVisibility(cardScene(AlphaMode::Opaque, hole));
+  EXPECT_EQ(opaque.lights[0].cull, CullReason::NoSpecularVisible);
+  // Masked, the light sees the whole mirror through the cut-out: kept, with the open share.
+  const VisibilityResult masked = computeVisibility(cardScene(AlphaMode::Mask, hole));
+  EXPECT_EQ(masked.lights[0].cull, CullReason::None);
+  EXPECT_FLOAT_EQ(masked.lights[0].specularFluxShare, share);
+  EXPECT_EQ(masked.lights[0].samples.size(), open.lights[0].samples.size());
+  // The same card with the hole beside the rays' crossing (texels 0..1): culled.
+  const VisibilityResult beside =
+      computeVisibility(cardScene(AlphaMode::Mask, holeTexels(65535, 0, 0, 1)));
+  EXPECT_EQ(beside.lights[0].cull, CullReason::NoSpecularVisible);
+
+  // The cutoff decides: a hole of alpha 0.4 is cut out at cutoff 0.5, kept opaque at 0.3.
+  const auto faint = holeTexels(65535, 26214, 2, 5);  // 0.4 * 65535
+  EXPECT_EQ(computeVisibility(cardScene(AlphaMode::Mask, faint, 1.0f, 0.5f)).lights[0].cull,
+            CullReason::None);
+  EXPECT_EQ(computeVisibility(cardScene(AlphaMode::Mask, faint, 1.0f, 0.3f)).lights[0].cull,
+            CullReason::NoSpecularVisible);
+  // baseColorFactor alpha multiplies the texel: 0.75 x 0.4 = 0.3 < 0.35; and a factor below
+  // the cutoff cuts the whole card away (no texture needed).
+  EXPECT_EQ(computeVisibility(cardScene(AlphaMode::Mask, faint, 0.75f, 0.35f)).lights[0].cull,
+            CullReason::None);
+  EXPECT_EQ(computeVisibility(cardScene(AlphaMode::Mask, nullptr, 0.25f, 0.5f)).lights[0].cull,
+            CullReason::None);
+  EXPECT_EQ(computeVisibility(cardScene(AlphaMode::Mask, nullptr, 0.5f, 0.5f)).lights[0].cull,
+            CullReason::NoSpecularVisible);
+
+  // Blend transmits 1 - alpha: any alpha below 1 lets light through, alpha 1 blocks.
+  EXPECT_EQ(computeVisibility(cardScene(AlphaMode::Blend, faint)).lights[0].cull, CullReason::None);
+  const auto full = holeTexels(65535, 65535, 0, 0);
+  EXPECT_EQ(computeVisibility(cardScene(AlphaMode::Blend, full)).lights[0].cull,
+            CullReason::NoSpecularVisible);
+  EXPECT_EQ(computeVisibility(cardScene(AlphaMode::Blend, nullptr, 0.99f)).lights[0].cull,
+            CullReason::None);
+  EXPECT_EQ(computeVisibility(cardScene(AlphaMode::Blend, full, 0.99f)).lights[0].cull,
+            CullReason::None);
+}
+
+TEST(Visibility, TheBaseColourTextureTransformAndWrapMoveTheCutOut) {
+  using formats::AlphaMode;
+  // The hole is texels 0..2 (uv [0, 0.375)); the rays cross uv [0.375, 0.625]: blocked.
+  const auto corner = holeTexels(65535, 0, 0, 2);
+  EXPECT_EQ(computeVisibility(cardScene(AlphaMode::Mask, corner)).lights[0].cull,
+            CullReason::NoSpecularVisible);
+  // Offset -0.3 moves the crossing to [0.075, 0.325]: inside the hole.
+  formats::TextureTransform shift;
+  shift.offset = {-0.3f, -0.3f};
+  EXPECT_EQ(computeVisibility(cardScene(AlphaMode::Mask, corner, 1.0f, 0.5f, shift)).lights[0].cull,
+            CullReason::None);
+  // Scale 0.5 maps it to [0.1875, 0.3125]: inside too.
+  formats::TextureTransform half;
+  half.scale = {0.5f, 0.5f};
+  EXPECT_EQ(computeVisibility(cardScene(AlphaMode::Mask, corner, 1.0f, 0.5f, half)).lights[0].cull,
+            CullReason::None);
+  // Offset -1: REPEAT wraps [-0.625, -0.375] back onto the opaque middle, CLAMP_TO_EDGE reads
+  // the hole's edge texel.
+  formats::TextureTransform away;
+  away.offset = {-1.0f, -1.0f};
+  EXPECT_EQ(computeVisibility(cardScene(AlphaMode::Mask, corner, 1.0f, 0.5f, away, Wrap::Repeat))
+                .lights[0]
+                .cull,
+            CullReason::NoSpecularVisible);
+  EXPECT_EQ(
+      computeVisibility(cardScene(AlphaMode::Mask, corner, 1.0f, 0.5f, away, Wrap::ClampToEdge))
+          .lights[0]
+          .cull,
+      CullReason::None);
+}
+
+TEST(AlphaTest, TextureTransformIsTheExtensionsMatrix) {
+  // KHR_texture_transform's README example: offset (0, 1), rotation pi/2, scale 0.5 "utilizes
+  // only the lower left quadrant of the source image" (u in [0, 0.5], v in [0.5, 1], v down).
+  formats::TextureTransform t;
+  t.offset = {0.0f, 1.0f};
+  t.rotation = 1.57079632679f;
+  t.scale = {0.5f, 0.5f};
+  auto expectNear = [](glm::dvec2 a, glm::dvec2 b) {
+    EXPECT_NEAR(a.x, b.x, 1e-6);
+    EXPECT_NEAR(a.y, b.y, 1e-6);
+  };
+  expectNear(detail::applyTextureTransform(t, {0, 0}), {0.0, 1.0});
+  expectNear(detail::applyTextureTransform(t, {1, 0}), {0.0, 0.5});
+  expectNear(detail::applyTextureTransform(t, {0, 1}), {0.5, 1.0});
+  expectNear(detail::applyTextureTransform(t, {1, 1}), {0.5, 0.5});
+  // The README's GLSL listing (its transpose, KhronosGroup/glTF#1563) would send (1, 0) to
+  // (0, 1.5), outside the image: the line above is what tells them apart.
+  expectNear(detail::applyTextureTransform({}, {0.3, -7.0}), {0.3, -7.0});
+}
+
+TEST(AlphaTest, NearestTexelFollowsTheWrapModes) {
+  TexelChannel row;  // 4 x 1: 0, 1/3, 2/3, 1
+  row.width = 4;
+  row.height = 1;
+  row.texels = {0, 21845, 43690, 65535};
+  auto at = [&](double u, Wrap w) { return detail::sampleNearest(row, w, Wrap::Repeat, {u, 0.5}); };
+  EXPECT_EQ(at(0.0, Wrap::Repeat), 0.0f);
+  EXPECT_EQ(at(0.26, Wrap::Repeat), 21845.0f / 65535.0f);
+  EXPECT_EQ(at(0.99, Wrap::Repeat), 1.0f);
+  EXPECT_EQ(at(1.0, Wrap::Repeat), 0.0f);  // texel 4 wraps to 0
+  EXPECT_EQ(at(-0.1, Wrap::Repeat), 1.0f);
+  EXPECT_EQ(at(-0.1, Wrap::ClampToEdge), 0.0f);
+  EXPECT_EQ(at(7.5, Wrap::ClampToEdge), 1.0f);
+  EXPECT_EQ(at(1.1, Wrap::MirroredRepeat), 1.0f);   // texel 4 mirrors to 3
+  EXPECT_EQ(at(1.8, Wrap::MirroredRepeat), 0.0f);   // texel 7 mirrors to 0
+  EXPECT_EQ(at(-0.1, Wrap::MirroredRepeat), 0.0f);  // texel -1 mirrors to 0
+  EXPECT_EQ(at(std::nan(""), Wrap::Repeat), 0.0f);
+  EXPECT_EQ(at(1e30, Wrap::Repeat), at(0.0, Wrap::Repeat)) << "huge coordinates stay in range";
+  // Rows from the top: v in [0, 1/h) is row 0.
+  TexelChannel column;
+  column.width = 1;
+  column.height = 2;
+  column.texels = {0, 65535};
+  EXPECT_EQ(detail::sampleNearest(column, Wrap::Repeat, Wrap::Repeat, {0.5, 0.25}), 0.0f);
+  EXPECT_EQ(detail::sampleNearest(column, Wrap::Repeat, Wrap::Repeat, {0.5, 0.75}), 1.0f);
+}
+
+TEST(AlphaTest, CoverageOfAWholeSurface) {
+  using detail::AlphaCoverage;
+  using formats::AlphaMode;
+  Material m;
+  EXPECT_EQ(detail::alphaCoverage(m), AlphaCoverage::Opaque);
+  m.params.baseColor[3] = 0.0f;
+  EXPECT_EQ(detail::alphaCoverage(m), AlphaCoverage::Opaque) << "OPAQUE ignores alpha";
+  m.params.alphaMode = AlphaMode::Mask;
+  EXPECT_EQ(detail::alphaCoverage(m), AlphaCoverage::Transparent);
+  m.params.baseColor[3] = 0.5f;  // == cutoff: kept (glTF: alpha >= cutoff is opaque)
+  EXPECT_EQ(detail::alphaCoverage(m), AlphaCoverage::Opaque);
+  m.alphaTexture = AlphaTexture{holeTexels(65535, 0, 2, 5)};
+  EXPECT_EQ(detail::alphaCoverage(m), AlphaCoverage::Tested);
+  m.params.alphaMode = AlphaMode::Blend;
+  EXPECT_EQ(detail::alphaCoverage(m), AlphaCoverage::Transparent) << "0.5 x every texel < 1";
+  m.params.baseColor[3] = 1.0f;
+  EXPECT_EQ(detail::alphaCoverage(m), AlphaCoverage::Tested);
+  m.alphaTexture = AlphaTexture{holeTexels(65535, 65535, 0, 0)};
+  EXPECT_EQ(detail::alphaCoverage(m), AlphaCoverage::Opaque);
 }
 
 }  // namespace

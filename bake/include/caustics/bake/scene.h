@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,21 +37,53 @@ struct Instance {
   glm::mat4 transform{1.0f};  // object -> world
 };
 
+// One channel of a decoded image, row-major from the top row (glTF: uv (0, 0) is the image's
+// upper-left corner), as 16-bit values: texel / 65535 is the value (8-bit v is stored as 257 v,
+// so v / 255 is exact).
+struct TexelChannel {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  std::vector<uint16_t> texels;
+};
+
+// glTF sampler wrap modes (glTF 2.0, "Samplers").
+enum class Wrap : uint8_t { Repeat, ClampToEdge, MirroredRepeat };
+
+// The alpha channel of a Mask or Blend material's base-colour texture, for the baker's
+// alpha-tested shadow rays (docs/bake-visibility.md, "Alpha"). The image is decoded once and
+// shared by every material that samples it; the texture transform is the material's
+// params.textureTransforms[kSlotBaseColor].
+struct AlphaTexture {
+  std::shared_ptr<const TexelChannel> alpha;
+  Wrap wrapS = Wrap::Repeat;
+  Wrap wrapT = Wrap::Repeat;
+};
+
 struct Material {
   std::string name;
   formats::MaterialParams params;
   // [min, max] a parameter takes over the surface: its factor times the range of the texel
   // values its texture holds (glTF: metallicRoughnessTexture G = roughness, B = metallic;
-  // KHR_materials_transmission: transmissionTexture R). Empty: no decodable texture, the factor
+  // KHR_materials_transmission: transmissionTexture R; KHR_materials_clearcoat:
+  // clearcoatTexture R, clearcoatRoughnessTexture G). Empty: no decodable texture, the factor
   // holds everywhere. Set by the importer; classification reads them (docs/materials.md).
   std::optional<glm::vec2> roughnessRange;
   std::optional<glm::vec2> metallicRange;
   std::optional<glm::vec2> transmissionRange;
+  std::optional<glm::vec2> clearcoatRange;
+  std::optional<glm::vec2> clearcoatRoughnessRange;
   glm::vec2 roughnessBounds() const { return roughnessRange.value_or(glm::vec2(params.roughness)); }
   glm::vec2 metallicBounds() const { return metallicRange.value_or(glm::vec2(params.metallic)); }
   glm::vec2 transmissionBounds() const {
     return transmissionRange.value_or(glm::vec2(params.transmission));
   }
+  glm::vec2 clearcoatBounds() const { return clearcoatRange.value_or(glm::vec2(params.clearcoat)); }
+  glm::vec2 clearcoatRoughnessBounds() const {
+    return clearcoatRoughnessRange.value_or(glm::vec2(params.clearcoatRoughness));
+  }
+  // Mask and Blend materials with a decodable base-colour texture that has an alpha channel;
+  // empty otherwise (the alpha is then params.baseColor[3] everywhere).
+  std::optional<AlphaTexture> alphaTexture;
   // Filled by classification:
   formats::MaterialClass cls = formats::MaterialClass::Diffuse;
   uint32_t reasons = 0;

@@ -27,7 +27,9 @@ inline constexpr std::array<char, 8> kMagic = {'C', 'A', 'U', 'S', 'T', 'B', 'K'
 // misinterpretation is not.
 // 2: area lights (LightType::Area and its emitter fields), directional angularDiameter, the
 //    Environment section (ambient fill, constant or equirectangular environment).
-inline constexpr uint32_t kFormatVersion = 2;
+// 3: materials carry alphaMode/alphaCutoff, KHR_texture_transform per texture slot,
+//    KHR_materials_clearcoat and KHR_materials_dispersion; the kReasonClearcoat reason bit.
+inline constexpr uint32_t kFormatVersion = 3;
 
 using Vec3 = std::array<float, 3>;
 using Vec4 = std::array<float, 4>;
@@ -63,11 +65,48 @@ enum MaterialReason : uint32_t {
   kReasonDiffuseBase = 1u << 4,         // a non-negligible diffuse (base colour) part remains
   kReasonNoSpecular = 1u << 5,          // KHR_materials_specular turns the specular layer off
   kReasonTextureScaled = 1u << 6,       // a deciding parameter varies over a texture
+  kReasonClearcoat = 1u << 7,           // a smooth KHR_materials_clearcoat layer reflects
 };
 // Every MaterialReason bit: the reader refuses any other (a new bit goes here too).
-inline constexpr uint32_t kAllMaterialReasons = kReasonRough | kReasonMetal | kReasonTransmissive |
-                                                kReasonDielectricSpecular | kReasonDiffuseBase |
-                                                kReasonNoSpecular | kReasonTextureScaled;
+inline constexpr uint32_t kAllMaterialReasons =
+    kReasonRough | kReasonMetal | kReasonTransmissive | kReasonDielectricSpecular |
+    kReasonDiffuseBase | kReasonNoSpecular | kReasonTextureScaled | kReasonClearcoat;
+
+// glTF alphaMode (glTF 2.0 §3.9.4): Opaque ignores alpha; Mask cuts the surface out where
+// baseColor alpha (factor x texel) < alphaCutoff; Blend is a thin layer of coverage alpha
+// (docs/materials.md: transmittance 1 - alpha, no bending).
+enum class AlphaMode : uint8_t { Opaque = 0, Mask = 1, Blend = 2 };
+const char* toString(AlphaMode m);
+
+// The texture slots of a material, indexing MaterialParams::textureTransforms.
+enum TextureSlot : uint32_t {
+  kSlotBaseColor = 0,
+  kSlotMetallicRoughness = 1,
+  kSlotNormal = 2,
+  kSlotTransmission = 3,
+  kSlotEmissive = 4,
+  kSlotClearcoat = 5,
+  kSlotClearcoatRoughness = 6,
+  kSlotClearcoatNormal = 7,
+  kTextureSlotCount = 8,
+};
+// "baseColor", "metallicRoughness", ... (the glTF texture's name without "Texture").
+const char* toString(TextureSlot s);
+
+// KHR_texture_transform of one texture reference: uv' = T(offset) R(rotation) S(scale) uv, i.e.
+// uv' = offset + [cos r, sin r; -sin r, cos r] (scale * uv), the matrix written by rows (rotation
+// in radians, counter-clockwise in glTF's v-down uv space). That is the transpose of the GLSL
+// listing in the extension's README, which is wrong (KhronosGroup/glTF#1563); the sample model
+// TextureTransformTest, Babylon.js and Blender's importer agree on this one. The identity is the
+// default. A texCoord override other than 0 is imported with a warning and sampled with
+// TEXCOORD_0 (the package carries one uv set; docs/gltf-import.md).
+struct TextureTransform {
+  std::array<float, 2> offset{0, 0};
+  float rotation = 0.0f;
+  std::array<float, 2> scale{1, 1};
+
+  friend bool operator==(const TextureTransform&, const TextureTransform&) = default;
+};
 
 struct MaterialParams {
   Vec4 baseColor{1, 1, 1, 1};
@@ -84,13 +123,28 @@ struct MaterialParams {
   Vec3 emissive{0, 0, 0};
   float emissiveStrength = 1.0f;
   bool doubleSided = false;
-  // glTF image indices (-1 for none) and their texcoord sets; the runtime loads the images.
+  // glTF image indices (-1 for none), all sampled with TEXCOORD_0 (the vertices' one uv set);
+  // the runtime loads the images.
   int32_t baseColorImage = -1;
   int32_t metallicRoughnessImage = -1;
   int32_t normalImage = -1;
   int32_t transmissionImage = -1;
   // emissiveTexture (sRGB): the emitted radiance is emissive * emissiveStrength * its texel.
   int32_t emissiveImage = -1;
+  AlphaMode alphaMode = AlphaMode::Opaque;
+  float alphaCutoff = 0.5f;  // [0, 1]; read by Mask only
+  // KHR_materials_clearcoat: a dielectric coat of IOR 1.5 over the base (docs/materials.md; a
+  // smooth coat sets kReasonClearcoat). 0, 0 without the extension.
+  float clearcoat = 0.0f;           // clearcoatFactor (x clearcoatTexture R)
+  float clearcoatRoughness = 0.0f;  // clearcoatRoughnessFactor (x clearcoatRoughnessTexture G)
+  int32_t clearcoatImage = -1;
+  int32_t clearcoatRoughnessImage = -1;
+  int32_t clearcoatNormalImage = -1;
+  float clearcoatNormalScale = 1.0f;
+  // KHR_materials_dispersion: 20 / V_d (Abbe number V_d); 0 = no dispersion. Volumes only.
+  float dispersion = 0.0f;
+  // KHR_texture_transform of each texture slot (TextureSlot).
+  std::array<TextureTransform, kTextureSlotCount> textureTransforms{};
 
   friend bool operator==(const MaterialParams&, const MaterialParams&) = default;
 };

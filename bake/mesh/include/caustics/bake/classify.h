@@ -21,8 +21,10 @@ struct ClassifyThresholds {
 // the factors, or factor x texel range where the importer decoded a texture). A texture that
 // makes a parameter vary adds kReasonTextureScaled; a roughness range straddling
 // specularRoughness makes a material with a specular part Mixed (docs/materials.md, "Textures").
-// Throws std::invalid_argument (naming the material) for parameters outside glTF's ranges, a
-// range outside [0, its factor], or thresholds outside [0, 1].
+// A smooth KHR_materials_clearcoat (clearcoat > 0 somewhere, clearcoatRoughness <=
+// specularRoughness somewhere) adds kReasonClearcoat and makes a Diffuse base Mixed. alphaMode
+// and dispersion do not change the class. Throws std::invalid_argument (naming the material) for
+// parameters outside glTF's ranges, a range outside [0, its factor], or thresholds outside [0, 1].
 void classifyMaterial(Material& m, const ClassifyThresholds& t = {});
 // Every material of the scene. Throws BakeError naming the file and the material; validates all
 // materials before changing any.
