@@ -11,6 +11,7 @@ set(CAUSTICS_PASS_SHADERS
   ${CMAKE_SOURCE_DIR}/shaders/passes/observation.rgen.glsl
   ${CMAKE_SOURCE_DIR}/shaders/passes/observation.rchit.glsl
   ${CMAKE_SOURCE_DIR}/shaders/passes/observation.rmiss.glsl
+  ${CMAKE_SOURCE_DIR}/shaders/passes/alpha_test.rahit.glsl
   ${CMAKE_SOURCE_DIR}/shaders/passes/composite.comp.glsl)
 set(CAUSTICS_PASS_SOURCES
   src/frame_graph.cpp

@@ -1,9 +1,9 @@
 // Direct light at a Lambertian point with ray-traced shadows (raygen shaders only): the delta
 // lights (point, spot, directional without an angular size: deterministic) and the Monte Carlo
 // lights (directional lights with an angular size, area lights, the environment). The pipeline's
-// miss shader 0 must be passes/shadow.rmiss (sets the payload to 1). Any hit blocks, glass and
-// mirrors included: light through specular surfaces arrives as caustics (caustic_trace), never
-// as direct light. Include after common/scene.glsl with CAUSTICS_SCENE_TLAS defined.
+// miss shader 0 must be passes/shadow.rmiss (sets the payload to 1). Any surface the alpha test
+// keeps (common/alpha_test.glsl) blocks, glass and mirrors included: light through specular
+// surfaces arrives as caustics (caustic_trace), never as direct light. Include after common/scene.glsl with CAUSTICS_SCENE_TLAS defined.
 #ifndef CAUSTICS_COMMON_LIGHTING_GLSL
 #define CAUSTICS_COMMON_LIGHTING_GLSL
 
@@ -18,7 +18,7 @@ float traceShadow(vec3 origin, vec3 dir, float tMax) {
   shadowVisible = 0u;
   traceRayEXT(
       tlas,
-      gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsOpaqueEXT | gl_RayFlagsSkipClosestHitShaderEXT,
+      gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT,
       0xFF, 0, 0, 0, origin, 0.0, dir, tMax, 1);
   return float(shadowVisible);
 }

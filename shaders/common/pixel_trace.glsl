@@ -47,6 +47,10 @@ GbufferTexel loadGbuffer(ivec2 pixel) {
   g.m.metallic = material.x;
   g.m.roughness = material.y;
   g.m.transmission = material.z;
+  g.m.alpha = 1.0;
+  // The G-buffer keeps no clear coat: its factors (the coat's textures are not applied here).
+  g.m.clearcoat = g.background ? 0.0 : materials[g.material].clearcoat;
+  g.m.clearcoatRoughness = g.background ? 0.0 : materials[g.material].clearcoatRoughness;
   g.m.materialClass = g.background ? kMaterialDiffuse : uint(material.w + 0.5);
   return g;
 }

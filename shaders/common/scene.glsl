@@ -40,54 +40,7 @@ layout(set = 0, binding = kSceneBindingEnvironment, scalar) readonly buffer Scen
 layout(set = 0, binding = kSceneBindingEnvironmentMap) uniform sampler2D environmentMap;
 layout(set = 0, binding = kSceneBindingTextures) uniform sampler2D textures[];
 
-// Material parameters at a surface point (textures applied; glTF 2.0 §3.9.2: metallic in B,
-// roughness in G of the metallicRoughness texture; transmission in R).
-struct MaterialSample {
-  vec3 baseColor;
-  float metallic;
-  float roughness;
-  float transmission;
-  uint materialClass;
-};
-
-vec4 sampleTexture(int index, vec2 uv) {
-  // Explicit LOD 0: ray-tracing stages have no derivatives (the textures have one mip).
-  return textureLod(textures[nonuniformEXT(index)], uv, 0.0);
-}
-
-MaterialSample evalMaterial(uint materialIndex, vec2 uv) {
-  GpuMaterial m = materials[materialIndex];
-  MaterialSample s;
-  vec4 base = m.baseColor;
-  if (m.baseColorTexture >= 0) base *= sampleTexture(m.baseColorTexture, uv);
-  s.baseColor = base.rgb;
-  s.metallic = m.metallic;
-  s.roughness = m.roughness;
-  if (m.metallicRoughnessTexture >= 0) {
-    vec4 mr = sampleTexture(m.metallicRoughnessTexture, uv);
-    s.roughness *= mr.g;
-    s.metallic *= mr.b;
-  }
-  s.transmission = m.transmission;
-  if (m.transmissionTexture >= 0) s.transmission *= sampleTexture(m.transmissionTexture, uv).r;
-  s.materialClass = m.materialClass;
-  return s;
-}
-
-// Emitted radiance at a surface point: emissiveFactor * emissiveStrength, times the emissive
-// texture's texel where there is one (glTF 2.0 §3.9.5; sRGB, decoded by the sampler).
-vec3 surfaceEmission(uint materialIndex, vec2 uv) {
-  GpuMaterial m = materials[materialIndex];
-  vec3 e = m.emissive;
-  if (m.emissiveTexture >= 0 && any(greaterThan(e, vec3(0.0))))
-    e *= sampleTexture(m.emissiveTexture, uv).rgb;
-  return e;
-}
-
-// Albedo of the Lambertian part: baseColor * (1 - metallic) * (1 - transmission).
-vec3 diffuseAlbedo(MaterialSample s) {
-  return s.baseColor * (1.0 - s.metallic) * (1.0 - s.transmission);
-}
+#include "common/material.glsl"
 
 // A surface point of a triangle hit, in world space.
 struct SurfaceHit {

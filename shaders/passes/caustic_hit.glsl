@@ -2,15 +2,14 @@
 // (caustic.rchit.glsl for light paths, photon_map.rchit.glsl for camera paths): the world
 // position, interpolated shading normal, geometric normal, material and textured base colour, from
 // the scene buffers via the instance custom index (GpuInstance), gl_GeometryIndexEXT and
-// gl_PrimitiveID. Both passes' paths thus see the same surface (albedo included).
+// gl_PrimitiveID, and the uv at which the raygen evaluates the material (common/material.glsl).
+// Both passes' paths thus see the same surface.
 // Include in a closest-hit stage after shared/scene_types.h, shared/caustics.h and
-// passes/caustic_scene.glsl. Declares the scene's textures (kCausticBindingTextures).
+// passes/caustic_scene.glsl.
 #ifndef CAUSTICS_SHADERS_PASSES_CAUSTIC_HIT_GLSL
 #define CAUSTICS_SHADERS_PASSES_CAUSTIC_HIT_GLSL
 
 #extension GL_EXT_nonuniform_qualifier : require
-
-layout(set = 0, binding = kCausticBindingTextures) uniform sampler2D textures[];
 
 struct TriangleHit {
   GpuVertex v0, v1, v2;  // the triangle's vertices (object space)
@@ -20,7 +19,7 @@ struct TriangleHit {
   vec3 geoNormal;        // world geometric normal, unit, cross(v1 - v0, v2 - v0) order
   uint material;         // index into materials
   uint instance;         // custom index (GpuInstance)
-  vec3 baseColor;        // base colour factor times the base-colour texture at the hit (linear)
+  vec2 uv;               // texture coordinates (interpolated TEXCOORD_0)
 };
 
 // bary: the triangle's hit attributes (barycentrics of v1 and v2).
@@ -41,14 +40,7 @@ TriangleHit reconstructHit(vec2 bary) {
   h.normal = dot(ns, ns) > 0.0 ? normalize(ns) : h.geoNormal;
   h.material = g.material;
   h.instance = gl_InstanceCustomIndexEXT;
-  // glTF: baseColor = factor * texture (the texture is sRGB, decoded by the sampler). Explicit
-  // LOD 0: ray-tracing stages have no derivatives (textures have one mip).
-  GpuMaterial m = materials[g.material];
-  h.baseColor = m.baseColor.rgb;
-  if (m.baseColorTexture >= 0) {
-    vec2 uv = w.x * vec2(h.v0.u, h.v0.v) + w.y * vec2(h.v1.u, h.v1.v) + w.z * vec2(h.v2.u, h.v2.v);
-    h.baseColor *= textureLod(textures[nonuniformEXT(m.baseColorTexture)], uv, 0.0).rgb;
-  }
+  h.uv = w.x * vec2(h.v0.u, h.v0.v) + w.y * vec2(h.v1.u, h.v1.v) + w.z * vec2(h.v2.u, h.v2.v);
   return h;
 }
 
@@ -61,6 +53,6 @@ TriangleHit reconstructHit(vec2 bary) {
   payload.geoNormal = h.geoNormal;     \
   payload.material = h.material;       \
   payload.instance = h.instance;       \
-  payload.baseColor = h.baseColor
+  payload.uv = h.uv
 
 #endif  // CAUSTICS_SHADERS_PASSES_CAUSTIC_HIT_GLSL

@@ -36,6 +36,10 @@ layout(set = 0, binding = kCausticBindingEmitters, scalar) readonly buffer Emitt
   GpuEmitter emitters[];
 };
 
+// The scene's material textures (common/material.glsl reads them by these names).
+layout(set = 0, binding = kCausticBindingTextures) uniform sampler2D textures[];
+#include "common/material.glsl"
+
 // The light maps of one texture array (one layer per light view).
 layout(set = 0, binding = 12,
        rgba32f) uniform image2DArray mapPosition;                        // xyz world, w 1: specular

@@ -89,7 +89,7 @@ bool cameraSees(vec3 p, vec3 ng, vec3 dir, float d) {
   hit.t = 0.0;  // the miss shader writes -1: nothing between p and the camera
   traceRayEXT(
       sceneTlas,
-      gl_RayFlagsOpaqueEXT | gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT,
+      gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT,
       0xFF, 0, 0, 0, origin, 0.0, dir, tMax, 0);
   atomicAdd(stats.raysTraced, 1u);
   atomicAdd(stats.visibilityRays, 1u);
@@ -100,23 +100,22 @@ bool cameraSees(vec3 p, vec3 ng, vec3 dir, float d) {
 
 #include "common/specular_event.glsl"
 
-// albedo: the surface's textured base colour (CausticHit::baseColor), used for every baseColor
-// term of the glTF material below.
-void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 albedo, vec3 d, vec3 phi) {
+// uv: the hit's texture coordinates (CausticHit::uv): the material is evaluated there
+// (common/material.glsl), textures and their transforms included, as every pass does.
+void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec2 uv, vec3 d, vec3 phi) {
   vec3 phi0 = phi;
   uint medium = kNoMedium;
   uint events = 0u;
   for (;;) {
     GpuMaterial m = materials[mat];
+    MaterialSample s = evalMaterial(mat, uv);
     bool front = dot(d, ng) < 0.0;
     vec3 nf = dot(d, n) < 0.0 ? n : -n;  // shading normal on the incoming side
-    float cosIn = max(dot(-d, nf), 0.0);
     // 1. diffuse receiver (diffuse class, or the diffuse part of a mixed surface), only after at
     //    least one specular event: a first diffuse hit is direct light, shaded elsewhere.
     if (m.materialClass != kMaterialSpecular && events > 0u) {
-      vec3 rho = albedo;
-      if (m.materialClass == kMaterialMixed)
-        rho *= interfaceDiffuse(m.metallic, m.transmission, m.ior, m.thickness, front, cosIn);
+      // The base's albedo as the camera sees it (common/material.glsl baseAlbedo).
+      vec3 rho = baseAlbedo(s, m, abs(dot(normalize(camera.position - pos), n)));
       deposit(pos, nf, ng, phi, rho);
       gatherPhotonSpheres(pos, nf, d, phi);  // mixed caustics: spheres this segment ends in
     }
@@ -124,7 +123,7 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 albedo, vec3 d, vec3 ph
 
     // 2. a specular event (common/specular_event.glsl): the light path's weight is its flux phi.
     float eta;
-    uint lobe = specularEvent(m, mat, albedo, nf, front, pc.specularRoughness, events, phi0, d, phi,
+    uint lobe = specularEvent(m, s, mat, nf, front, pc.specularRoughness, events, phi0, d, phi,
                               medium, eta);
     if (lobe == kSpecularAbsorbed) break;
     events++;
@@ -155,7 +154,7 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec3 albedo, vec3 d, vec3 ph
     n = hit.normal;
     ng = hit.geoNormal;
     mat = hit.material;
-    albedo = hit.baseColor;
+    uv = hit.uv;
   }
 }
 
@@ -191,14 +190,14 @@ vec3 texelFlux(GpuLightView v, GpuLight light, vec2 ndc, vec2 size, vec3 dir, fl
 void traceTexelRay(TexelRays t, vec2 ndc, vec3 origin, vec3 dir) {
   hit.t = -1.0;
   // From the light: a relative tMin (common/ray_offset.glsl) skips a surface the light sits on.
-  traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, origin, offsetDistance(origin, 0.0),
+  traceRayEXT(sceneTlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, 0, origin, offsetDistance(origin, 0.0),
               dir, 1e30, 0);
   atomicAdd(stats.raysTraced, 1u);
   if (hit.t < 0.0 || !viewCoversInstance(t.view, hit.instance) ||
       materials[hit.material].materialClass == kMaterialDiffuse)
     return;
   vec3 phi = texelFlux(t.v, lights[t.v.light], ndc, t.size, dir, hit.t, t.source) / t.nRays;
-  tracePath(hit.position, hit.normal, hit.geoNormal, hit.material, hit.baseColor, dir, phi);
+  tracePath(hit.position, hit.normal, hit.geoNormal, hit.material, hit.uv, dir, phi);
 }
 
 void main() {

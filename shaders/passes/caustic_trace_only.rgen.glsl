@@ -31,7 +31,7 @@ layout(location = 0) rayPayloadEXT float hitT;
 void traceTexelRay(TexelRays t, vec2 ndc, vec3 origin, vec3 dir) {
   hitT = -1.0;
   // The same first segment as caustic_trace_body.glsl's traceTexelRay.
-  traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, origin, offsetDistance(origin, 0.0),
+  traceRayEXT(sceneTlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, 0, origin, offsetDistance(origin, 0.0),
               dir, 1e30, 0);
 }
 

@@ -27,6 +27,10 @@ layout(push_constant, scalar) uniform Push {
   GbufferPush pc;
 };
 
+// constant_id 0: the pipeline draws alpha-tested (MASK / BLEND) geometries. The opaque pipeline
+// has no discard, so the driver keeps its early depth test.
+layout(constant_id = 0) const bool kAlphaTested = false;
+
 layout(location = 0) in vec3 inWorldPos;
 layout(location = 1) in vec3 inNormal;
 layout(location = 2) in vec2 inUv;
@@ -47,8 +51,11 @@ vec2 pixelOf(mat4 m, vec3 p) {
 // flip), or n when the material has no normal map or the uv mapping is degenerate here.
 vec3 applyNormalMap(GpuMaterial gm, vec3 n) {
   if (gm.normalTexture < 0) return n;
+  // The frame follows the normal texture's own uv (KHR_texture_transform applied: a rotated
+  // texture rotates its tangent frame with it).
+  vec2 uv = transformUv(gm.uvRow0[kSlotNormal], gm.uvRow1[kSlotNormal], inUv);
   vec3 dpx = dFdxFine(inWorldPos), dpy = dFdyFine(inWorldPos);
-  vec2 dux = dFdxFine(inUv), duy = dFdyFine(inUv);
+  vec2 dux = dFdxFine(uv), duy = dFdyFine(uv);
   float det = dux.x * duy.y - dux.y * duy.x;
   if (abs(det) < 1e-20) return n;
   vec3 dpdu = (dpx * duy.y - dpy * dux.y) / det;
@@ -59,13 +66,18 @@ vec3 applyNormalMap(GpuMaterial gm, vec3 n) {
   // B toward decreasing v: w = +1 when cross(N, T) and dp/dv point apart.
   float w = dot(cross(n, t), dpdv) < 0.0 ? 1.0 : -1.0;
   vec3 b = w * cross(n, t);
-  vec3 tex = sampleTexture(gm.normalTexture, inUv).xyz * 2.0 - 1.0;
+  vec3 tex = sampleTexture(gm.normalTexture, uv).xyz * 2.0 - 1.0;
   vec3 nt = normalize(tex * vec3(gm.normalScale, gm.normalScale, 1.0));
   return normalize(nt.x * t + nt.y * b + nt.z * n);
 }
 
 void main() {
   uint materialIndex = geometries[pc.geometry].material;
+  // Alpha (glTF 2.0 §3.9.4): a masked texel is not there; a blended one covers the pixel with
+  // probability alpha (stochastic transparency, the same rule as the ray passes' any-hit test).
+  uint h = pcgHash(uint(gl_FragCoord.x) + 65536u * uint(gl_FragCoord.y) + pcgHash(camera.frame));
+  if (kAlphaTested && !alphaKeeps(materialIndex, inUv, uintToUnitFloat(pcgHash(h ^ pc.geometry))))
+    discard;
   MaterialSample m = evalMaterial(materialIndex, inUv);
   vec3 n = applyNormalMap(materials[materialIndex], normalize(inNormal));
   // The side of the surface the camera sees (glTF: a negative determinant swaps the winding). Back

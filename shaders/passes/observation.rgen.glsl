@@ -1,6 +1,7 @@
 #version 460
-// Observation caustics (E S+ D, method.md): for pixels whose G-buffer material has a specular part
-// (class Specular or Mixed), follow the camera path by reflection or refraction, chosen by
+// Observation caustics (E S+ D, method.md): for pixels whose G-buffer material has camera lobes
+// (common/material.glsl tracesCameraLobes: class Specular or Mixed, or a rough metal or rough
+// glass), follow the camera path by reflection or refraction, chosen by
 // importance sampling the Fresnel-weighted lobes with a per-pixel PCG stream seeded by
 // (seed, frame, pixel), for at most maxDepth specular events (the G-buffer surface is the first).
 // Inside glass, Beer-Lambert absorption (KHR_materials_volume): T = attenuationColor^(t / d).
@@ -8,7 +9,9 @@
 // scaled by (n_camera / n_surface)^2 (method.md, (1)); a mixed hit adds its diffuse part and
 // continues, the delta lights deterministic, the Monte Carlo lights (area, environment, angular
 // sources) one sample per hit (common/lighting.glsl). A miss adds the environment's radiance
-// (0 without one). Specular lobes are treated as perfect (delta).
+// (0 without one). Each specular event is common/specular_event.glsl's, as the light and photon
+// paths take it: the clear coat, Fresnel-weighted reflection and refraction, GGX micro normals
+// for rough lobes (every roughness: no cutoff for the camera), Russian roulette.
 // The camera's medium: air, unless the G-buffer surface is the back side of a closed (non
 // thin-walled) transmissive mesh, i.e. the camera is inside it: then the path starts inside with
 // n_camera = ior and Beer-Lambert from the camera to the surface. eta = 1/ior entering, ior leaving
@@ -31,14 +34,20 @@ float nextRandom() {
   return uintToUnitFloat(rngState);
 }
 
-float luminance(vec3 c) {
-  return luminance709(c);
+// What common/specular_event.glsl needs from its includer.
+float rnd() {
+  return nextRandom();
 }
+float maxComponent(vec3 v) {
+  return max(v.x, max(v.y, v.z));
+}
+const uint kNoMedium = 0xFFFFFFFFu;
+#include "common/specular_event.glsl"
 
 void main() {
   ivec2 pixel = ivec2(gl_LaunchIDEXT.xy);
   GbufferTexel g = loadGbuffer(pixel);
-  if (g.background || g.m.materialClass == kMaterialDiffuse) {
+  if (g.background || !tracesCameraLobes(g.m)) {
     imageStore(outImage, pixel, vec4(0.0, 0.0, 0.0, 1.0));
     return;
   }
@@ -58,60 +67,40 @@ void main() {
   float reach = distance(p, camera.position);  // the segment that ended at p (ray_offset.glsl)
   vec3 throughput = vec3(1.0);
   vec3 radiance = vec3(0.0);
-  bool inside = cameraInside;  // inside a transmissive volume
-  float mediumIor = cameraInside ? max(first.ior, 1.0) : 1.0;
-  float cameraIor = mediumIor;  // n_r of method.md (1)
-  vec3 mediumAttenuation = cameraInside ? first.attenuationColor : vec3(1.0);
-  float mediumDistance = cameraInside ? first.attenuationDistance : 0.0;
-  if (inside && mediumDistance > 0.0) {
-    throughput *= pow(max(mediumAttenuation, vec3(1e-6)),
-                      vec3(distance(camera.position, p) / mediumDistance));
+  uint medium = cameraInside ? matIndex : kNoMedium;  // the volume the path is in
+  float cameraIor = cameraInside ? max(first.ior, 1.0) : 1.0;  // n_r of method.md (1)
+  if (cameraInside && first.attenuationDistance > 0.0) {
+    throughput *= pow(max(first.attenuationColor, vec3(1e-6)),
+                      vec3(distance(camera.position, p) / first.attenuationDistance));
   }
 
   for (uint depth = 0u; depth < pc.maxDepth; ++depth) {
     GpuMaterial gm = materials[matIndex];
     // n on the incident side.
     if (dot(n, d) > 0.0) n = -n;
-    float cosI = clamp(-dot(d, n), 0.0, 1.0);
-    float ior = max(gm.ior, 1.0);
-    // The interface rule (shared/interface.h), as the caustic and photon paths take it.
-    InterfaceLobes lobes =
-        interfaceLobes(m.baseColor, m.metallic, m.transmission, gm.ior, gm.specularFactor,
-                       gm.specularColor, gm.thickness, entering, cosI);
-    bool thin = lobes.thin != 0u;
-    float eta = lobes.eta;  // n_incident / n_transmitted (1: a thin wall)
-    vec3 wReflect = lobes.reflect;
-    vec3 wRefract = lobes.transmit;
-    float lr = luminance(wReflect);
-    float lt = luminance(wRefract);
-    if (lr + lt <= 0.0) break;
-    float pReflect = lr / (lr + lt);
-    vec3 origin;
-    if (nextRandom() < pReflect) {
-      throughput *= wReflect / pReflect;
-      d = reflectDirection(d, n);
-      origin = offsetOrigin(p, n, d, reach);
-    } else {
-      throughput *= wRefract / (1.0 - pReflect);
-      if (!thin) {
-        d = normalize(refractDirection(d, n, eta));
-        inside = entering;
-        mediumIor = inside ? ior : 1.0;
-        mediumAttenuation = gm.attenuationColor;
-        mediumDistance = gm.attenuationDistance;
-      }
-      origin = offsetOrigin(p, n, d, reach);
-    }
+    // The interface rule as the caustic and photon paths take it (common/specular_event.glsl:
+    // the clear coat, the base's reflection and transmission, GGX micro normals for rough lobes,
+    // Russian roulette after the first event).
+    float eta;
+    // Every lobe is traced here, however rough (roughness cutoff 1): the camera sees frosted glass
+    // and glossy paint; the caustic paths trace only lobes up to CausticPush::specularRoughness.
+    uint lobe = specularEvent(gm, m, matIndex, n, entering, 1.0, depth, vec3(1.0), d, throughput,
+                              medium, eta);
+    if (lobe == kSpecularAbsorbed) break;
+    vec3 origin = offsetOrigin(p, n, d, reach);
 
-    traceRayEXT(tlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 1, origin, 0.0, d, 1e30, 0);
+    traceRayEXT(tlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, 1, origin, 0.0, d, 1e30, 0);
     // Radiance scales with n^2 across interfaces: (n_camera / n_surface)^2, method.md (1).
+    float mediumIor = medium != kNoMedium ? max(materials[medium].ior, 1.0) : 1.0;
     float nRatio = cameraIor / mediumIor;
     if (payload.t < 0.0) {
       radiance += throughput * environmentRadiance(d) * (nRatio * nRatio);
       break;
     }
-    if (inside && mediumDistance > 0.0) {
-      throughput *= pow(max(mediumAttenuation, vec3(1e-6)), vec3(payload.t / mediumDistance));
+    // Beer-Lambert inside glass: glTF volume, sigma = -ln(attenuationColor) / attenuationDistance.
+    if (medium != kNoMedium && materials[medium].attenuationDistance > 0.0) {
+      throughput *= pow(max(materials[medium].attenuationColor, vec3(1e-6)),
+                        vec3(payload.t / materials[medium].attenuationDistance));
     }
     SurfaceHit h =
         fetchSurface(payload.instance, payload.geometry, payload.primitive, payload.bary);
@@ -122,14 +111,14 @@ void main() {
     m = evalMaterial(matIndex, h.uv);
     entering = payload.frontFace == 1u;
     if (m.materialClass != kMaterialSpecular) {
-      // Diffuse or mixed: shade the diffuse part here.
+      // Diffuse or mixed: shade the diffuse base here (common/material.glsl baseAlbedo).
       vec3 ns = dot(n, d) > 0.0 ? -n : n;
-      vec3 rho = diffuseAlbedo(m);
+      vec3 rho = baseAlbedo(m, materials[matIndex], abs(dot(ns, d)));
       vec3 shaded = directLight(p, ns, rho, pc.lightCount, reach) +
                     sampledLight(p, ns, rho, pc.lightCount, reach, rngState) +
                     environment.ambient * rho + surfaceEmission(matIndex, h.uv);
       radiance += throughput * shaded * (nRatio * nRatio);
-      if (m.materialClass == kMaterialDiffuse) break;
+      if (!tracesCameraLobes(m)) break;
     }
   }
   imageStore(outImage, pixel, vec4(radiance, 1.0));

@@ -60,7 +60,7 @@ void traceLightSegment(vec3 origin, vec3 d) {
   if (photonSameTraversal()) {
     traceRayEXT(photonSceneTlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, 0, origin, 0.0, d, 1e30, 0);
   } else {
-    traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, origin, 0.0, d, 1e30, 0);
+    traceRayEXT(sceneTlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, 0, origin, 0.0, d, 1e30, 0);
   }
 }
 
@@ -74,7 +74,7 @@ void traceExitProbe(vec3 origin, vec3 d, float tMax) {
     traceRayEXT(photonSceneTlas, gl_RayFlagsNoneEXT, kMaskDiffuse | kPhotonSphereMask, 0, 0, 0,
                 origin, 0.0, d, tMax, 0);
   } else {
-    traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, kMaskDiffuse, 0, 0, 0, origin, 0.0, d, tMax, 0);
+    traceRayEXT(sceneTlas, gl_RayFlagsNoneEXT, kMaskDiffuse, 0, 0, 0, origin, 0.0, d, tMax, 0);
   }
 }
 

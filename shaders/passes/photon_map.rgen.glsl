@@ -96,9 +96,10 @@ void main() {
   vec3 n = normalize(gn.xyz);  // faces the camera
   vec3 ng = n;                 // the camera (in air) enters the primary surface from outside
   uint mat = uint(gn.w + 0.5);
-  // Base colour: the hits' textured one (photon_map.rchit); at the G-buffer point the factor (set 1
-  // binds no albedo image; only the first event's tint and conductor Fresnel use it).
-  vec3 albedo = materials[mat].baseColor.rgb;
+  // The material: at the hits evaluated at their uv (common/material.glsl); at the G-buffer point
+  // its factors alone (the G-buffer keeps no uv; only the first event's tint, conductor Fresnel
+  // and textured metallic/transmission would use them).
+  MaterialSample s = materialFactors(mat);
   uint instance = 0u;
   vec3 d = normalize(pos - camera.position);
   float pathLength = length(pos - camera.position);
@@ -122,9 +123,8 @@ void main() {
     // 1. a diffuse (or mixed) surface from the second on: a record. Its pixel radiance from a
     //    light segment of flux Phi ending in the sphere: T (n_r/n_s)^2 (rho/pi) Phi / (pi r^2).
     if (!first && m.materialClass != kMaterialSpecular) {
-      vec3 rho = albedo;
-      if (m.materialClass == kMaterialMixed)
-        rho *= interfaceDiffuse(m.metallic, m.transmission, m.ior, m.thickness, front, cosIn);
+      // The base's albedo seen along the camera path (common/material.glsl baseAlbedo).
+      vec3 rho = baseAlbedo(s, m, cosIn);
       float ior = medium != kNoMedium ? max(materials[medium].ior, 1.0) : 1.0;
       float radius = photonFrame.radiusScale *
                      max(abs(width), kPhotonMinWidthFraction * alpha * pathLength) *
@@ -137,7 +137,7 @@ void main() {
     //    caustic_trace_body.glsl's tracePath); the weight is the camera path's throughput T. The
     //    ray cone (camera paths only) follows the lobe taken.
     float eta;
-    uint lobe = specularEvent(m, mat, albedo, nf, front, pc.specularRoughness, events, T0, d, T,
+    uint lobe = specularEvent(m, s, mat, nf, front, pc.specularRoughness, events, T0, d, T,
                               medium, eta);
     if (lobe == kSpecularAbsorbed) break;
     if (lobe == kSpecularRefracted)
@@ -153,13 +153,13 @@ void main() {
       vec3 probeOrigin;
       float probeLength = exitProbe(pos, ng, d, segment, probeOrigin);
       hit.t = -1.0;
-      traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, kMaskDiffuse, 0, 0, 0, probeOrigin, 0.0, d,
+      traceRayEXT(sceneTlas, gl_RayFlagsNoneEXT, kMaskDiffuse, 0, 0, 0, probeOrigin, 0.0, d,
                   probeLength, 0);
       landed = hit.t >= 0.0 && hit.instance != instance;
     }
     if (!landed) {
       hit.t = -1.0;
-      traceRayEXT(sceneTlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 0, offsetOrigin(pos, ng, d, segment),
+      traceRayEXT(sceneTlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, 0, offsetOrigin(pos, ng, d, segment),
                   0.0, d, 1e30, 0);
     }
     if (hit.t < 0.0) break;
@@ -173,7 +173,7 @@ void main() {
     n = hit.normal;
     ng = hit.geoNormal;
     mat = hit.material;
-    albedo = hit.baseColor;
+    s = evalMaterial(mat, hit.uv);
     instance = hit.instance;
     curvature = hit.curvature;
     first = false;

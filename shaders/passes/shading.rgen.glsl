@@ -47,12 +47,15 @@ void main() {
     storeSampled(pixel, vec3(0.0));
     return;
   }
-  vec3 rho = diffuseAlbedo(g.m);
+  // The diffuse base as the camera sees it (common/material.glsl baseAlbedo: what the specular
+  // layers and the clear coat leave).
+  vec3 rho = baseAlbedo(g.m, materials[g.material],
+                        abs(dot(g.normal, normalize(camera.position - g.position))));
   // The offset's reach: the camera distance (the G-buffer point's error, common/ray_offset.glsl).
   float reach = distance(camera.position, g.position);
   vec3 emission = materials[g.material].emissive;
   if (materials[g.material].emissiveTexture >= 0 && any(greaterThan(emission, vec3(0.0)))) {
-    traceRayEXT(tlas, gl_RayFlagsOpaqueEXT, 0xFF, 0, 0, 1, camera.position, 0.0,
+    traceRayEXT(tlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, 1, camera.position, 0.0,
                 cameraRayDirection(pixel), 1e30, 0);
     if (payload.t >= 0.0) {
       SurfaceHit h =

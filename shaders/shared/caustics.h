@@ -111,7 +111,8 @@ struct CausticHit {
   uint material;   // index into materials
   vec3 geoNormal;  // world geometric normal, unit, cross(v1 - v0, v2 - v0) order
   uint instance;   // custom index (GpuInstance)
-  vec3 baseColor;  // base colour factor times the base-colour texture at the hit (linear)
+  vec2 uv;         // texture coordinates at the hit (the raygen evaluates the material there)
+  uint _padUv;
   // Mixed caustics, same-traversal variant: photon-sphere candidates the trace collected
   // (photon_sphere_collect.rahit; the scene's closest hit and miss leave it alone).
   uint photonCandidates;

@@ -13,7 +13,9 @@
 //   entering (1 / ior) for F, the direction is kept, and no medium is entered: one Fresnel event
 //   per wall crossing (the thin-wall model; a real pane's second interface and internal
 //   reflections are folded into that one event);
-// - a volume boundary refracts with eta = 1 / ior entering, ior leaving (Snell).
+// - a volume boundary refracts with eta = 1 / ior entering, ior leaving (Snell);
+// - KHR_materials_clearcoat: a dielectric coat of IOR 1.5 over all of it reflects
+//   clearcoat * F_c(cos) (coatReflectance) and passes 1 - clearcoat * F_c to the layers below.
 #ifndef CAUSTICS_SHADERS_SHARED_INTERFACE_H
 #define CAUSTICS_SHADERS_SHARED_INTERFACE_H
 
@@ -56,6 +58,14 @@ CAUSTICS_FN float interfaceDiffuse(float metallic, float transmission, float ior
   float n = max(ior, 1.0f);
   float eta = (entering || thickness <= 0.0f) ? 1.0f / n : n;
   return (1.0f - metallic) * (1.0f - transmission) * (1.0f - fresnelDielectric(cosI, eta));
+}
+
+// KHR_materials_clearcoat's coat: IOR 1.5 (the extension's fixed value), reflectance
+// clearcoat * F_c(cosI) with F_c the exact dielectric Fresnel from air (not the extension's
+// Schlick with F0 = 0.04: the same at normal incidence, up to 20 % apart at 60 degrees), as every
+// other dielectric interface here. The layers below receive 1 - clearcoat * F_c.
+CAUSTICS_FN float coatReflectance(float clearcoat, float cosI) {
+  return clearcoat > 0.0f ? clearcoat * fresnelDielectric(cosI, 1.0f / 1.5f) : 0.0f;
 }
 
 #ifdef __cplusplus

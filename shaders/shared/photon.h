@@ -132,7 +132,8 @@ struct PhotonHit {
   uint material;
   vec3 geoNormal;
   uint instance;
-  vec3 baseColor;   // base colour factor times the base-colour texture at the hit (linear)
+  vec2 uv;          // texture coordinates at the hit (the raygen evaluates the material there)
+  uint _padUv;
   float curvature;  // mean normal curvature of the hit triangle, for the stored normal (1/m)
 };
 CAUSTICS_ASSERT_SIZE(PhotonHit, 64);

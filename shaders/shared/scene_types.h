@@ -19,6 +19,22 @@ CAUSTICS_CONST(uint, kLightSpot, 1u);
 CAUSTICS_CONST(uint, kLightDirectional, 2u);
 CAUSTICS_CONST(uint, kLightArea, 3u);  // emissive triangles (GpuEmitter), Lambertian
 
+// glTF alphaMode, as formats::AlphaMode.
+CAUSTICS_CONST(uint, kAlphaOpaque, 0u);
+CAUSTICS_CONST(uint, kAlphaMask, 1u);
+CAUSTICS_CONST(uint, kAlphaBlend, 2u);
+
+// Texture slots, as formats::TextureSlot (GpuMaterial::uvRow0/uvRow1).
+CAUSTICS_CONST(uint, kSlotBaseColor, 0u);
+CAUSTICS_CONST(uint, kSlotMetallicRoughness, 1u);
+CAUSTICS_CONST(uint, kSlotNormal, 2u);
+CAUSTICS_CONST(uint, kSlotTransmission, 3u);
+CAUSTICS_CONST(uint, kSlotEmissive, 4u);
+CAUSTICS_CONST(uint, kSlotClearcoat, 5u);
+CAUSTICS_CONST(uint, kSlotClearcoatRoughness, 6u);
+CAUSTICS_CONST(uint, kSlotClearcoatNormal, 7u);
+CAUSTICS_CONST(uint, kTextureSlotCount, 8u);
+
 // Instance mask bits, as formats::InstanceMask (diffuse = 1, specular = 2).
 CAUSTICS_CONST(uint, kMaskDiffuse, 1u);
 CAUSTICS_CONST(uint, kMaskSpecular, 2u);
@@ -74,8 +90,23 @@ struct GpuMaterial {
   uint doubleSided;
   float normalScale;    // glTF normalTexture.scale (not in the package: read from the glTF)
   int emissiveTexture;  // sRGB; the emission is emissive * its texel (-1: none)
+  uint alphaMode;       // kAlphaOpaque / kAlphaMask / kAlphaBlend
+  float alphaCutoff;    // kAlphaMask: cut out where alpha < alphaCutoff
+  // KHR_materials_clearcoat (common/material.glsl): factor and roughness, their textures (R and
+  // G), the coat's normal map.
+  float clearcoat;
+  float clearcoatRoughness;
+  int clearcoatTexture;
+  int clearcoatRoughnessTexture;
+  int clearcoatNormalTexture;
+  float clearcoatNormalScale;
+  float dispersion;  // KHR_materials_dispersion: 20 / V_d, 0: none
+  // KHR_texture_transform of slot s (kSlot*): uv' = (dot(uvRow0[s].xy, uv) + uvRow0[s].z,
+  // dot(uvRow1[s].xy, uv) + uvRow1[s].z), the extension's T * R * S.
+  vec3 uvRow0[kTextureSlotCount];
+  vec3 uvRow1[kTextureSlotCount];
 };
-CAUSTICS_ASSERT_SIZE(GpuMaterial, 112);
+CAUSTICS_ASSERT_SIZE(GpuMaterial, 340);
 
 // A light (kept or culled: culled lights still light the scene directly, they only produce no
 // caustics).

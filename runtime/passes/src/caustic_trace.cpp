@@ -89,8 +89,7 @@ void CausticTracePass::execute(FrameContext& ctx) {
     ctx.cmd.bindDescriptorSet(m_state->tracePipeline.pipeline(), shader::kPhotonSet,
                               m_state->photonSet);
     ctx.cmd.pushConstants(m_state->layout(),
-                          VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
-                              VK_SHADER_STAGE_MISS_BIT_KHR,
+                          CausticState::kStages,
                           m_state->push(a, ctx.settings));
     m_state->traceSbt.cmdTraceRays(ctx.cmd, a.resolution, a.resolution, a.layers);
   }

@@ -37,10 +37,12 @@ void CausticTraceOnlyPass::setScene(scene::GpuScene& scene, FrameResources&,
   const auto gen = vk::ShaderModule::fromFile(device, dir / "caustic_trace_only.rgen.spv");
   const auto miss = vk::ShaderModule::fromFile(device, dir / "caustic_trace_only.rmiss.spv");
   const auto chit = vk::ShaderModule::fromFile(device, dir / "caustic_trace_only.rchit.spv");
+  // MASK / BLEND geometries (non-opaque) run the alpha test (common/alpha_test.glsl).
+  const auto alphaTest = vk::ShaderModule::fromFile(device, dir / "caustic_alpha_test.rahit.spv");
   rt::RtPipelineBuilder b;
   b.addRaygen(gen);
   b.addMiss(miss);
-  b.addTriangleHitGroup(&chit);  // hit group 0, as caustic_trace's scene triangles
+  b.addTriangleHitGroup(&chit, &alphaTest);  // hit group 0, as caustic_trace's scene triangles
   b.setMaxRecursionDepth(1);
   m_pipeline = b.build(device, m_state->layout(), "caustic_trace_only");
   m_sbt = rt::ShaderBindingTable(device, m_pipeline, rt::SbtRecords::onePerGroup(m_pipeline),
@@ -59,8 +61,7 @@ void CausticTraceOnlyPass::execute(FrameContext& ctx) {
     ctx.cmd.bindPipeline(m_pipeline.pipeline());
     ctx.cmd.bindDescriptorSet(m_pipeline.pipeline(), 0, a.set);
     ctx.cmd.pushConstants(m_state->layout(),
-                          VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
-                              VK_SHADER_STAGE_MISS_BIT_KHR,
+                          CausticState::kStages,
                           m_state->push(a, ctx.settings));
     m_sbt.cmdTraceRays(ctx.cmd, a.resolution, a.resolution, a.layers);
   }

@@ -1,4 +1,7 @@
 #include "caustics/passes/render_passes.h"
+
+#include <algorithm>
+
 #include "caustics/scene/gpu_scene.h"
 #include "caustics/vk/raster.h"
 #include "shared/render_passes.h"
@@ -61,6 +64,18 @@ void GbufferPass::setScene(scene::GpuScene& scene, FrameResources& resources,
   desc.depthFormat = VK_FORMAT_D32_SFLOAT;
   desc.cullMode = VK_CULL_MODE_NONE;  // glass back faces and double-sided planes must show
   m_pipeline = vk::createGraphicsPipeline(device, m_layout, vert, frag, desc, "gbuffer");
+  // Alpha-tested geometries (MASK, BLEND) draw with the discarding variant (constant_id 0).
+  m_alphaPipeline = vk::Pipeline();
+  const formats::Package& p = scene.package();
+  if (std::any_of(p.materials.begin(), p.materials.end(), [](const formats::MaterialRecord& m) {
+        return m.params.alphaMode != formats::AlphaMode::Opaque;
+      })) {
+    vk::SpecializationConstants alpha;
+    alpha.set(0, uint32_t(1));
+    desc.fragmentConstants = &alpha;
+    m_alphaPipeline =
+        vk::createGraphicsPipeline(device, m_layout, vert, frag, desc, "gbuffer (alpha-tested)");
+  }
 }
 
 void GbufferPass::execute(FrameContext& ctx) {
@@ -86,14 +101,25 @@ void GbufferPass::execute(FrameContext& ctx) {
     meshFirstGeometry.push_back(firstGeometry);
     firstGeometry += static_cast<uint32_t>(m.geometries.size());
   }
+  // Opaque geometries first (pass 0), then the alpha-tested ones with their pipeline (pass 1).
+  for (int pass = 0; pass < (m_alphaPipeline.handle() ? 2 : 1); ++pass) {
+  if (pass == 1) {
+    ctx.cmd.bindPipeline(m_alphaPipeline);
+    ctx.cmd.bindDescriptorSet(m_alphaPipeline, 0, m_sceneSet.set());
+  }
   for (uint32_t i = 0; i < p.instances.size(); ++i) {
     const uint32_t mesh = p.instances[i].mesh;
     for (uint32_t g = 0; g < p.meshes[mesh].geometries.size(); ++g) {
+      const uint32_t material = p.meshes[mesh].geometries[g].material;
+      const bool alpha = material < p.materials.size() &&
+                         p.materials[material].params.alphaMode != formats::AlphaMode::Opaque;
+      if (alpha != (pass == 1)) continue;
       const shader::GbufferPush push{i, meshFirstGeometry[mesh] + g};
       ctx.cmd.pushConstants(m_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
                             push);
       vk::cmdDraw(ctx.cmd, p.meshes[mesh].geometries[g].indexCount);
     }
+  }
   }
   vk::cmdEndRendering(ctx.cmd);
 }

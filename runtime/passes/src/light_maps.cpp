@@ -21,9 +21,7 @@ namespace caustics::passes {
 
 namespace {
 
-constexpr VkShaderStageFlags kRtStages = VK_SHADER_STAGE_RAYGEN_BIT_KHR |
-                                         VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
-                                         VK_SHADER_STAGE_MISS_BIT_KHR;
+constexpr VkShaderStageFlags kRtStages = CausticState::kStages;
 
 vk::DescriptorBinding binding(uint32_t b, VkDescriptorType type, const char* name,
                               bool partiallyBound = false) {
@@ -213,7 +211,7 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
        binding(shader::kCausticBindingViewInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                "view instances"),
        binding(shader::kCausticBindingEmitters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "emitters"),
-       // Base-colour textures of the caustic paths' hits (caustic.rchit.glsl).
+       // The material textures of the caustic and photon paths' hits (common/material.glsl).
        {shader::kCausticBindingTextures, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
         scene.textureCount(), kRtStages, true, false, "textures"}},
       "caustics");
@@ -226,6 +224,8 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
   const std::filesystem::path dir =
       (m_options.spirvDir.empty() ? defaultSpirvDir() : m_options.spirvDir) / "passes";
   const auto chit = vk::ShaderModule::fromFile(device, dir / "caustic.rchit.spv");
+  // MASK / BLEND geometries (non-opaque) run the alpha test (common/alpha_test.glsl).
+  const auto alphaTest = vk::ShaderModule::fromFile(device, dir / "caustic_alpha_test.rahit.spv");
   const auto miss = vk::ShaderModule::fromFile(device, dir / "caustic.rmiss.spv");
   const auto traceGen = vk::ShaderModule::fromFile(
       device, dir / (m_fixedPoint ? "caustic_trace_fixed.rgen.spv" : "caustic_trace.rgen.spv"));
@@ -242,7 +242,7 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
     rt::RtPipelineBuilder b;
     b.addRaygen(traceGen);
     b.addMiss(miss);
-    b.addTriangleHitGroup(&chit);
+    b.addTriangleHitGroup(&chit, &alphaTest);
     b.addMiss(sphereMiss);
     b.addProceduralHitGroup(sphereInt, nullptr, &sphereHit);
     b.addProceduralHitGroup(sphereInt, nullptr, &sphereCollect);

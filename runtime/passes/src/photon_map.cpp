@@ -162,10 +162,12 @@ void PhotonState::setScene(scene::GpuScene& scene, FrameResources& resources,
   const auto gen = vk::ShaderModule::fromFile(device, dir / "photon_map.rgen.spv");
   const auto miss = vk::ShaderModule::fromFile(device, dir / "photon_map.rmiss.spv");
   const auto chit = vk::ShaderModule::fromFile(device, dir / "photon_map.rchit.spv");
+  // MASK / BLEND geometries (non-opaque) run the alpha test (common/alpha_test.glsl).
+  const auto alphaTest = vk::ShaderModule::fromFile(device, dir / "caustic_alpha_test.rahit.spv");
   rt::RtPipelineBuilder b;
   b.addRaygen(gen);
   b.addMiss(miss);
-  b.addTriangleHitGroup(&chit);
+  b.addTriangleHitGroup(&chit, &alphaTest);
   b.setMaxRecursionDepth(1);
   m_mapPipeline = b.build(device, m_caustics->layout(), "photon_map");
   m_mapSbt = rt::ShaderBindingTable(device, m_mapPipeline,
@@ -325,8 +327,7 @@ void PhotonState::cmdMap(FrameContext& ctx) {
   cmd.bindDescriptorSet(m_mapPipeline.pipeline(), 0, a.set);
   cmd.bindDescriptorSet(m_mapPipeline.pipeline(), shader::kPhotonSet, m_set);
   cmd.pushConstants(m_caustics->layout(),
-                    VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
-                        VK_SHADER_STAGE_MISS_BIT_KHR,
+                    CausticState::kStages,
                     m_caustics->push(a, ctx.settings));
   m_mapSbt.cmdTraceRays(cmd, ctx.settings.width, ctx.settings.height, 1);
   cmd.transition(m_counters, vk::state::kHostRead);

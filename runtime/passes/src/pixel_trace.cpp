@@ -95,8 +95,10 @@ void PixelTracePass::setScene(scene::GpuScene& scene, FrameResources& resources,
   // the closest hit report them (common/payload.glsl); shadow rays skip the closest hit.
   const auto miss = vk::ShaderModule::fromFile(device, dir / "observation.rmiss.spv");
   const auto chit = vk::ShaderModule::fromFile(device, dir / "observation.rchit.spv");
+  // MASK / BLEND geometries (non-opaque) run the alpha test (common/alpha_test.glsl).
+  const auto alphaTest = vk::ShaderModule::fromFile(device, dir / "alpha_test.rahit.spv");
   b.addMiss(miss);  // miss 1: the path leaves the scene
-  b.addTriangleHitGroup(&chit);
+  b.addTriangleHitGroup(&chit, &alphaTest);
   m_pipeline = b.build(device, m_layout, m_name);
   m_sbt =
       rt::ShaderBindingTable(device, m_pipeline, rt::SbtRecords::onePerGroup(m_pipeline), m_name);

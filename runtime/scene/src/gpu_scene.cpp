@@ -16,6 +16,7 @@
 #include "caustics/vk/commands.h"
 #include "caustics/vk/transfer.h"
 #include "gltf_images.h"
+#include "shared/material.h"
 
 namespace caustics::scene {
 namespace {
@@ -105,8 +106,39 @@ shader::GpuMaterial toGpuMaterial(const formats::MaterialRecord& m,
   g.materialClass = static_cast<uint32_t>(m.cls);
   g.doubleSided = p.doubleSided ? 1u : 0u;
   g.normalScale = 1.0f;  // the glTF's factor is applied by the caller (not in the package)
+  g.alphaMode = static_cast<uint32_t>(p.alphaMode);
+  g.alphaCutoff = p.alphaCutoff;
+  g.clearcoat = p.clearcoat;
+  g.clearcoatRoughness = p.clearcoatRoughness;
+  g.clearcoatTexture = texture(p.clearcoatImage);
+  g.clearcoatRoughnessTexture = texture(p.clearcoatRoughnessImage);
+  g.clearcoatNormalTexture = texture(p.clearcoatNormalImage);
+  g.clearcoatNormalScale = p.clearcoatNormalScale;
+  g.dispersion = p.dispersion;
+  // KHR_texture_transform: M = T(offset) * R(rotation) * S(scale), R = [cos sin; -sin cos] (the
+  // extension's rotation matrix), as two rows of [M | offset].
+  for (uint32_t s = 0; s < formats::kTextureSlotCount; ++s) {
+    const formats::TextureTransform& t = p.textureTransforms[s];
+    const float c = std::cos(t.rotation), sn = std::sin(t.rotation);
+    g.uvRow0[s] = glm::vec3(c * t.scale[0], sn * t.scale[1], t.offset[0]);
+    g.uvRow1[s] = glm::vec3(-sn * t.scale[0], c * t.scale[1], t.offset[1]);
+  }
   return g;
 }
+static_assert(shader::kTextureSlotCount == formats::kTextureSlotCount &&
+                  shader::kSlotBaseColor == formats::kSlotBaseColor &&
+                  shader::kSlotMetallicRoughness == formats::kSlotMetallicRoughness &&
+                  shader::kSlotNormal == formats::kSlotNormal &&
+                  shader::kSlotTransmission == formats::kSlotTransmission &&
+                  shader::kSlotEmissive == formats::kSlotEmissive &&
+                  shader::kSlotClearcoat == formats::kSlotClearcoat &&
+                  shader::kSlotClearcoatRoughness == formats::kSlotClearcoatRoughness &&
+                  shader::kSlotClearcoatNormal == formats::kSlotClearcoatNormal,
+              "shared/scene_types.h's texture slots are formats::TextureSlot");
+static_assert(shader::kAlphaOpaque == uint32_t(formats::AlphaMode::Opaque) &&
+                  shader::kAlphaMask == uint32_t(formats::AlphaMode::Mask) &&
+                  shader::kAlphaBlend == uint32_t(formats::AlphaMode::Blend),
+              "shared/scene_types.h's alpha modes are formats::AlphaMode");
 
 shader::GpuLight toGpuLight(const formats::LightRecord& l) {
   shader::GpuLight g{};
@@ -209,7 +241,10 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
                                              {m.params.metallicRoughnessImage, false},
                                              {m.params.normalImage, false},
                                              {m.params.transmissionImage, false},
-                                             {m.params.emissiveImage, true}};
+                                             {m.params.emissiveImage, true},
+                                             {m.params.clearcoatImage, false},
+                                             {m.params.clearcoatRoughnessImage, false},
+                                             {m.params.clearcoatNormalImage, false}};
     for (const auto& u : uses) {
       if (u.first >= 0 && !textureOf.count(u)) {
         textureOf[u] = static_cast<int32_t>(wanted.size());
@@ -277,8 +312,11 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
   std::map<int32_t, size_t> decodedOf;
   for (size_t i = 0; i < wanted.size(); ++i)
     if (wanted[i].second) decodedOf[wanted[i].first] = i;
-  const EmissionTexel texel = [&](uint32_t material, glm::vec2 uv) {
+  const EmissionTexel texel = [&](uint32_t material, glm::vec2 uvIn) {
     const int32_t image = p.materials[material].params.emissiveImage;
+    const shader::GpuMaterial& gm = materials[material];
+    const glm::vec2 uv = shader::transformUv(gm.uvRow0[shader::kSlotEmissive],
+                                             gm.uvRow1[shader::kSlotEmissive], uvIn);
     const auto it = decodedOf.find(image);
     if (it == decodedOf.end()) return glm::vec3(1.0f);
     const vk::ImageDesc& d = m_textures[it->second]->desc();
@@ -379,7 +417,10 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
       t.indexAddress = m_indices.address() + VkDeviceAddress(g.firstIndex) * sizeof(uint32_t);
       t.indexCount = g.indexCount;
       t.firstVertex = g.firstVertex;
-      t.opaque = true;  // no any-hit: every surface blocks shadow rays (docs/runtime.md)
+      // Alpha-tested (MASK) and blended (BLEND) materials run the any-hit alpha test
+      // (common/alpha_test.glsl); every other geometry stays opaque: no any-hit invocation.
+      t.opaque = g.material >= p.materials.size() ||
+                 p.materials[g.material].params.alphaMode == formats::AlphaMode::Opaque;
       d.triangles.push_back(t);
     }
     descs.push_back(std::move(d));

@@ -11,6 +11,7 @@
 #include <numeric>
 
 #include "caustic_harness.h"
+#include "shared/interface.h"
 #include "shared/optics.h"
 #include "vk_test_env.h"
 
@@ -190,6 +191,69 @@ TEST_P(MirrorTest, ReflectionEqualsMirroredLight) {
 }
 INSTANTIATE_TEST_SUITE_P(Accumulation, MirrorTest, ::testing::Values(false, true),
                          [](const auto& p) { return p.param ? "FixedPoint" : "Float"; });
+
+// KHR_materials_clearcoat: the mirror scene with the mirror replaced by a rough diffuse plane under
+// a smooth coat of clearcoatFactor 0.6 (the baker makes it Mixed: kReasonClearcoat). The coat
+// reflects 0.6 F_c(theta) I toward the floor, F_c the exact dielectric Fresnel of IOR 1.5 at the
+// incidence angle theta on the plane (shared/interface.h coatReflectance), 0.024 to 0.034 across
+// the patch: the caustic must be the mirrored direct light times that, on average and in the
+// patch's near and far halves (theta differs between them).
+TEST_F(CausticsTest, AClearcoatReflectsItsFresnelShareOfTheLight) {
+  const auto dir = tempDir("clearcoat");
+  constexpr float kCoat = 0.6f;
+  TestMaterial coated({0.3f, 0.3f, 0.3f, 1.0f}, 0.0f, 1.0f);
+  coated.extra = {{"extensions",
+                   {{"KHR_materials_clearcoat",
+                     {{"clearcoatFactor", kCoat}, {"clearcoatRoughnessFactor", 0.0}}}}}};
+  const std::vector<TestMaterial> materials = {{{kAlbedo, kAlbedo, kAlbedo, 1.0f}, 0.0f, 1.0f},
+                                               coated};
+  const std::vector<TestMesh> meshes = {
+      makeQuad({-2, 0, -2}, {4, 0, 0}, {0, 0, 4}, {0, 1, 0}, 0),
+      makeQuad({1, 0.05f, -0.8f}, {0, 1.15f, 0}, {0, 0, 1.6f}, {-1, 0, 0}, 1)};
+  const auto gltf = writeGltf(dir, "clearcoat", meshes, materials, {{kLight, kLightI}});
+  const formats::Package pkg = bake(gltf);
+  ASSERT_EQ(pkg.materials.at(1).cls, formats::MaterialClass::Mixed);
+  ASSERT_NE(pkg.materials.at(1).reasons & formats::kReasonClearcoat, 0u);
+  auto settings = baseSettings();
+  settings.raysPerTexel = 16.0f;
+  CausticHarness h(device(), pkg, gltf, mirrorCamera(), settings);
+  const std::vector<glm::vec3> img = h.accumulate(settings, 8);
+  ASSERT_TRUE(allFinite(img));
+  const auto& pos = h.positions();
+  // The coat's reflectance for floor point p: the ray from the light to the plane point c that
+  // reflects to p meets the plane x = 1 at cos(theta) = |d.x|.
+  const auto coatAt = [&](glm::vec3 p) {
+    const float t = (kImage.x - 1.0f) / (kImage.x - p.x);
+    const glm::vec3 c = kImage + t * (p - kImage);
+    const glm::vec3 d = glm::normalize(c - kLight);
+    return shader::coatReflectance(kCoat, std::abs(d.x));
+  };
+  double sum[2] = {0, 0}, ref[2] = {0, 0};
+  float lo = 1.0f, hi = 0.0f;
+  std::vector<glm::vec3> analytic(img.size(), glm::vec3(0.0f));
+  for (size_t i = 0; i < img.size(); ++i) {
+    const glm::vec3 p(pos[i]);
+    if (!isFloor(pos[i]) || !inReflection(p, 0.03f)) continue;
+    const float r = coatAt(p);
+    lo = std::min(lo, r), hi = std::max(hi, r);
+    const int half = p.x > 0.0f ? 1 : 0;  // nearer the plane: steeper incidence, less Fresnel
+    analytic[i] = glm::vec3(mirroredDirect(p) * r);
+    sum[half] += double(img[i].x);
+    ref[half] += double(analytic[i].x);
+  }
+  writePng(dir / "caustics.png", kW, kH, img, 100.0f);
+  writePng(dir / "analytic.png", kW, kH, analytic, 100.0f);
+  ASSERT_GT(ref[0], 0.0);
+  ASSERT_GT(ref[1], 0.0);
+  EXPECT_GT(hi, 1.3f * lo) << "the patch must span visibly different Fresnel factors";
+  const double all = (sum[0] + sum[1]) / (ref[0] + ref[1]);
+  EXPECT_NEAR(all, 1.0, 0.03);
+  EXPECT_NEAR(sum[0] / ref[0], 1.0, 0.05) << "far half";
+  EXPECT_NEAR(sum[1] / ref[1], 1.0, 0.05) << "near half";
+  std::cout << "clearcoat: caustic / (0.6 F_c(theta) x mirrored direct) = " << all << " (far "
+            << sum[0] / ref[0] << ", near " << sum[1] / ref[1] << "; 0.6 F_c from " << lo
+            << " to " << hi << ")\n";
+}
 
 TEST_F(CausticsTest, SameSeedIsBitIdenticalDifferentSeedsDiffer) {
   const auto gltf = writeMirrorScene(tempDir("mirror_seed"));

@@ -354,6 +354,256 @@ TEST_F(RenderFeaturesTest, CameraInsideGlassSeesTheOutsideThroughTheFresnelTrans
   EXPECT_GT(reflected, 0) << "Fresnel reflection back into the box must occur";
 }
 
+// --- alpha (glTF 2.0 §3.9.4) and KHR_texture_transform --------------------------------------------
+
+// A leaf: the lens where two discs of radius 0.42 with centres 0.3 apart (along x) overlap, in
+// card coordinates (x, z) around the card's centre; inside() > 0 inside, |value| the distance to
+// the outline (the nearer circle's).
+float leafSigned(float x, float z) {
+  const float r = 0.42f, c = 0.15f;
+  const float a = r - std::hypot(x - c, z), b = r - std::hypot(x + c, z);
+  return std::min(a, b);
+}
+
+// A masked card (alphaMode MASK, cutoff 0.5, a 128^2 base-colour texture whose alpha is the leaf)
+// at y = 1 over a diffuse floor y = 0, a point light at (0, 2, 0), the camera straight above at
+// (0, 5, 0) looking down. The G-buffer sees the card where the leaf is and the floor through the
+// cut-out; a floor point p is in shadow iff the card point p / 2 (on the line to the light) is
+// inside the leaf, so the floor seen through the cut-out shows the leaf's shadow at twice its size:
+// dark where leaf(p / 2), lit (rho I cos / (pi d^2)) elsewhere. An opaque card (the alpha
+// ignored) would hide all of it.
+TEST_F(RenderFeaturesTest, AMaskedLeafCardCastsALeafShapedShadow) {
+  const fs::path dir = s_dir / "alpha_mask";
+  fs::create_directories(dir);
+  const int n = 128;
+  std::vector<uint8_t> png(size_t(n) * n * 4);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      // Texel (i, j) at uv ((i + 0.5) / n, (j + 0.5) / n); the card maps uv to (x, z) = uv - 0.5.
+      const float x = (float(i) + 0.5f) / n - 0.5f, z = (float(j) + 0.5f) / n - 0.5f;
+      uint8_t* t = &png[(size_t(j) * n + i) * 4];
+      t[0] = 60, t[1] = 160, t[2] = 60;
+      t[3] = leafSigned(x, z) > 0.0f ? 255 : 0;
+    }
+  }
+  ASSERT_NE(stbi_write_png((dir / "leaf.png").c_str(), n, n, 4, png.data(), n * 4), 0);
+  const float albedo = 0.5f, intensity = 10.0f;
+  const glm::vec3 light(0.0f, 2.0f, 0.0f);
+  Mesh floor, card;
+  floor.name = "floor";
+  floor.material = 0;
+  addQuad(floor, {-3, 0, 3}, {6, 0, 0}, {0, 0, -6}, 4);
+  card.name = "card";
+  card.material = 1;
+  addQuad(card, {-0.5f, 1, -0.5f}, {1, 0, 0}, {0, 0, 1}, 2);  // uv = (x + 0.5, z + 0.5)
+  const nlohmann::json materials = {
+      {{"name", "floor"},
+       {"pbrMetallicRoughness",
+        {{"baseColorFactor", {albedo, albedo, albedo, 1}},
+         {"metallicFactor", 0.0},
+         {"roughnessFactor", 1.0}}}},
+      {{"name", "leaf"},
+       {"alphaMode", "MASK"},
+       {"alphaCutoff", 0.5},
+       {"doubleSided", true},
+       {"pbrMetallicRoughness",
+        {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}}}};
+  const nlohmann::json extra = {{"images", {{{"uri", "leaf.png"}}}},
+                                {"samplers", {nlohmann::json::object()}},
+                                {"textures", {{{"source", 0}, {"sampler", 0}}}}};
+  const fs::path gltf =
+      writeGltf(dir, "alpha_mask", {floor, card}, materials, {{light, intensity}}, extra);
+  const fs::path pkg = dir / "alpha_mask.cbk";
+  bakePackage(gltf, pkg);
+  const Frame f =
+      render(gltf, pkg, passes::lookAtCameraToWorld({0.0f, 5.0f, 0.0f}, {0, 0, 0}, {0, 0, -1}),
+             glm::radians(16.0f), 96);
+  // The band of a texel and a pixel around each outline is not judged (bilinear alpha, pixel
+  // footprint); everything else must be classified exactly.
+  const float band = 0.025f;
+  int cardSeen = 0, holeSeen = 0, shadowed = 0, lit = 0, wrong = 0;
+  for (uint32_t y = 0; y < f.height; ++y) {
+    for (uint32_t x = 0; x < f.width; ++x) {
+      const size_t i = f.at(x, y);
+      if (f.position[i + 3] <= 0.0f) continue;
+      const glm::vec3 p(f.position[i], f.position[i + 1], f.position[i + 2]);
+      if (p.y > 0.5f) {  // the card: only inside the leaf
+        const float d = leafSigned(p.x, p.z);
+        if (std::abs(d) < band) continue;
+        wrong += d < 0.0f;
+        ++cardSeen;
+        continue;
+      }
+      // The floor: seen through the card only where the camera ray crosses the cut-out.
+      const glm::vec2 onCard = glm::vec2(p.x, p.z) * 0.8f;  // camera at 5, card at 1
+      if (std::abs(onCard.x) < 0.5f && std::abs(onCard.y) < 0.5f) {
+        const float d = leafSigned(onCard.x, onCard.y);
+        if (std::abs(d) < band) continue;
+        wrong += d > 0.0f;  // the leaf hides this floor point from the camera
+        ++holeSeen;
+      }
+      const glm::vec2 shadowOnCard = glm::vec2(p.x, p.z) * 0.5f;
+      const bool underCard = std::abs(shadowOnCard.x) < 0.5f && std::abs(shadowOnCard.y) < 0.5f;
+      const float d = underCard ? leafSigned(shadowOnCard.x, shadowOnCard.y) : -1.0f;
+      if (std::abs(d) < band) continue;
+      const glm::vec3 l = light - p;
+      const float dist = glm::length(l);
+      const float expected =
+          d > 0.0f ? 0.0f
+                   : shader::lambertPointLight(glm::vec3(albedo), glm::vec3(intensity),
+                                               std::max(0.0f, l.y / dist), dist)
+                         .x;
+      SCOPED_TRACE("pixel " + std::to_string(x) + "," + std::to_string(y));
+      EXPECT_NEAR(f.direct[i], expected, 0.01f * expected + 1e-4f);
+      (d > 0.0f ? shadowed : lit)++;
+    }
+  }
+  // To look at (CAUSTICS_KEEP_TEST_DIR keeps it): the leaf, and its shadow through the cut-out.
+  image::Layer rgb{"", {"R", "G", "B"}, {}};
+  for (size_t i = 0; i < size_t(f.width) * f.height; ++i)
+    for (size_t c = 0; c < 3; ++c)
+      rgb.pixels.push_back(f.direct[4 * i + c] +
+                           0.5f * f.albedo[4 * i + c] * float(f.position[4 * i + 1] > 0.5f));
+  image::writePng(dir / "direct.png", f.width, f.height, rgb);
+  EXPECT_EQ(wrong, 0) << "pixels where the G-buffer saw the card outside the leaf or missed it";
+  EXPECT_GT(cardSeen, 300);
+  EXPECT_GT(holeSeen, 300);
+  EXPECT_GT(shadowed, 100) << "the leaf's shadow must be seen through the cut-out";
+  EXPECT_GT(lit, 300);
+}
+
+// A blended pane (alphaMode BLEND, baseColor alpha 0.5, no texture) between a point light and a
+// diffuse floor passes half the light: over the floor under the pane the direct light averages
+// 0.5 of the unoccluded value (the any-hit test keeps the pane with probability alpha per ray);
+// the camera sees the pane in half its pixels.
+TEST_F(RenderFeaturesTest, AHalfTransparentPanePassesHalfTheLight) {
+  const fs::path dir = s_dir / "alpha_blend";
+  fs::create_directories(dir);
+  const float albedo = 0.5f, intensity = 10.0f;
+  const glm::vec3 light(0.0f, 2.0f, 0.0f);
+  Mesh floor, pane;
+  floor.name = "floor";
+  addQuad(floor, {-3, 0, 3}, {6, 0, 0}, {0, 0, -6}, 4);
+  pane.name = "pane";
+  pane.material = 1;
+  addQuad(pane, {-0.5f, 1, -0.5f}, {1, 0, 0}, {0, 0, 1}, 2);
+  const nlohmann::json materials = {
+      {{"name", "floor"},
+       {"pbrMetallicRoughness",
+        {{"baseColorFactor", {albedo, albedo, albedo, 1}},
+         {"metallicFactor", 0.0},
+         {"roughnessFactor", 1.0}}}},
+      {{"name", "half"},
+       {"alphaMode", "BLEND"},
+       {"doubleSided", true},
+       {"pbrMetallicRoughness",
+        {{"baseColorFactor", {0.2, 0.2, 0.8, 0.5}},
+         {"metallicFactor", 0.0},
+         {"roughnessFactor", 1.0}}}}};
+  const fs::path gltf = writeGltf(dir, "alpha_blend", {floor, pane}, materials, {{light, intensity}});
+  const fs::path pkg = dir / "alpha_blend.cbk";
+  bakePackage(gltf, pkg);
+  const Frame f =
+      render(gltf, pkg, passes::lookAtCameraToWorld({0.0f, 5.0f, 0.0f}, {0, 0, 0}, {0, 0, -1}),
+             glm::radians(16.0f), 96);
+  double ratio = 0.0;
+  int under = 0, paneSeen = 0, paneRegion = 0;
+  for (uint32_t y = 0; y < f.height; ++y) {
+    for (uint32_t x = 0; x < f.width; ++x) {
+      const size_t i = f.at(x, y);
+      if (f.position[i + 3] <= 0.0f) continue;
+      const glm::vec3 p(f.position[i], f.position[i + 1], f.position[i + 2]);
+      const bool onPane = p.y > 0.5f;
+      // Where the camera ray crosses the pane (inside 0.45 of its half-size 0.5).
+      const glm::vec2 onCard = glm::vec2(p.x, p.z) * (onPane ? 1.0f : 0.8f);
+      if (std::abs(onCard.x) < 0.45f && std::abs(onCard.y) < 0.45f) {
+        ++paneRegion;
+        paneSeen += onPane;
+      }
+      const glm::vec2 shadowOnCard = glm::vec2(p.x, p.z) * 0.5f;
+      if (onPane || std::abs(shadowOnCard.x) > 0.45f || std::abs(shadowOnCard.y) > 0.45f)
+        continue;
+      const glm::vec3 l = light - p;
+      const float dist = glm::length(l);
+      const float unoccluded = shader::lambertPointLight(glm::vec3(albedo), glm::vec3(intensity),
+                                                         l.y / dist, dist)
+                                   .x;
+      ratio += double(f.direct[i] / unoccluded);
+      ++under;
+    }
+  }
+  ASSERT_GT(under, 500);
+  ASSERT_GT(paneRegion, 1000);
+  EXPECT_NEAR(ratio / under, 0.5, 0.03) << under << " floor pixels under the pane";
+  EXPECT_NEAR(double(paneSeen) / paneRegion, 0.5, 0.04) << paneRegion << " pixels";
+}
+
+// KHR_texture_transform: a floor whose base-colour texture has offset (0.25, -0.1), rotation 0.6
+// rad and scale (2, 1.5) renders the albedo of the same floor with no transform whose uv are the
+// transformed ones (uv' = T R S uv, the extension's order), pixel for pixel.
+TEST_F(RenderFeaturesTest, TextureTransformEqualsPreTransformedUvs) {
+  const fs::path dir = s_dir / "texture_transform";
+  fs::create_directories(dir);
+  const int n = 16;
+  std::vector<uint8_t> png(size_t(n) * n * 3);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      uint8_t* t = &png[(size_t(j) * n + i) * 3];
+      t[0] = uint8_t(16 * i), t[1] = uint8_t(16 * j), t[2] = uint8_t(((i / 4 + j / 4) % 2) * 200);
+    }
+  ASSERT_NE(stbi_write_png((dir / "grid.png").c_str(), n, n, 3, png.data(), n * 3), 0);
+  const glm::vec2 offset(0.25f, -0.1f), scale(2.0f, 1.5f);
+  const float rotation = 0.6f;
+  Mesh plain, mapped;
+  plain.name = mapped.name = "floor";
+  addQuad(plain, {-1, 0, 1}, {2, 0, 0}, {0, 0, -2}, 8);
+  mapped = plain;
+  for (glm::vec2& uv : mapped.uvs) {
+    const glm::vec2 s = uv * scale;
+    const float c = std::cos(rotation), sn = std::sin(rotation);
+    uv = offset + glm::vec2(c * s.x + sn * s.y, -sn * s.x + c * s.y);
+  }
+  const auto material = [](const nlohmann::json& textureInfo) {
+    return nlohmann::json::array({{{"name", "grid"},
+                                   {"pbrMetallicRoughness",
+                                    {{"baseColorTexture", textureInfo},
+                                     {"metallicFactor", 0.0},
+                                     {"roughnessFactor", 1.0}}}}});
+  };
+  const nlohmann::json textures = {{"images", {{{"uri", "grid.png"}}}},
+                                   {"samplers", {nlohmann::json::object()}},
+                                   {"textures", {{{"source", 0}, {"sampler", 0}}}}};
+  nlohmann::json withExt = textures;
+  withExt["extensionsUsed"] = {"KHR_texture_transform"};
+  const nlohmann::json transformed = {
+      {"index", 0},
+      {"extensions",
+       {{"KHR_texture_transform",
+         {{"offset", {offset.x, offset.y}}, {"rotation", rotation}, {"scale", {scale.x, scale.y}}}}}}};
+  const fs::path a = writeGltf(dir, "transformed", {plain}, material(transformed),
+                               {{{0, 2, 0}, 10.0f}}, withExt);
+  const fs::path b = writeGltf(dir, "pretransformed", {mapped}, material({{"index", 0}}),
+                               {{{0, 2, 0}, 10.0f}}, textures);
+  bakePackage(a, dir / "a.cbk");
+  bakePackage(b, dir / "b.cbk");
+  const glm::mat4 cam = passes::lookAtCameraToWorld({0.0f, 3.0f, 1.5f}, {0, 0, 0});
+  const Frame fa = render(a, dir / "a.cbk", cam, glm::radians(50.0f), 48);
+  const Frame fb = render(b, dir / "b.cbk", cam, glm::radians(50.0f), 48);
+  int checked = 0, varied = 0;
+  for (uint32_t y = 0; y < fa.height; ++y)
+    for (uint32_t x = 0; x < fa.width; ++x) {
+      const size_t i = fa.at(x, y);
+      if (fa.position[i + 3] <= 0.0f) continue;
+      SCOPED_TRACE("pixel " + std::to_string(x) + "," + std::to_string(y));
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(fa.albedo[i + c], fb.albedo[i + c], 2e-3f);
+      varied += std::abs(fa.albedo[i] - fa.albedo[fa.at(0, 0)]) > 0.05f;
+      ++checked;
+    }
+  EXPECT_GT(checked, 700);
+  EXPECT_GT(varied, checked / 4) << "the texture must vary over the floor";
+}
+
 // --- caustics-render --deterministic ----------------------------------------------------------
 
 // With the caustic passes, --deterministic (fixed-point accumulation) gives bit-identical EXRs for

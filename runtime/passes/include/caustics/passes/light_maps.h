@@ -67,6 +67,11 @@ inline constexpr const char* kCausticStatsBuffer = "caustics.stats";
 // Resources and pipelines shared by light_maps and caustic_trace (one per frame graph).
 class CausticState {
  public:
+  // The stages of the caustic set (set 0) and its push constants: every ray-tracing stage that
+  // reads the scene (any-hit: the alpha test, common/alpha_test.glsl).
+  static constexpr VkShaderStageFlags kStages =
+      VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR |
+      VK_SHADER_STAGE_MISS_BIT_KHR | VK_SHADER_STAGE_ANY_HIT_BIT_KHR;
   explicit CausticState(CausticOptions options) : m_options(std::move(options)) {}
   void setScene(scene::GpuScene& scene, FrameResources& resources, const FrameSettings& settings);
 

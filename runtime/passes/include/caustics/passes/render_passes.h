@@ -33,6 +33,7 @@ class GbufferPass : public Pass {
   SceneSet m_sceneSet;
   vk::PipelineLayout m_layout;
   vk::Pipeline m_pipeline;
+  vk::Pipeline m_alphaPipeline;  // MASK / BLEND geometries (none: no such material)
 };
 
 // A ray-tracing pass with one raygen per G-buffer pixel writing one RGBA32F image (and, where
