@@ -47,6 +47,10 @@ using bench::num;
 
 namespace {
 
+// The least wall time of warm-up frames before a timed run when warm-up is on (the full sweep;
+// --quick has none): the GPU clock ramps back from idle within about a second.
+constexpr double kWarmupSeconds = 0.75;
+
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -391,7 +395,14 @@ struct Bench {
                 const shader::GpuCamera& camera, uint32_t frames, uint32_t warmup,
                 bool keepPrefix = false, bool images = true) {
     passes::Renderer renderer(*device, scene, fs_);
-    for (uint32_t f = 0; f < warmup; ++f) {
+    // Warm-up: `warmup` frames, and on a GPU at least kWarmupSeconds of back-to-back frames: after
+    // the seconds of host work of the previous setting (read-backs, metrics) the clock has fallen
+    // and a few frames do not bring it back (docs/bench/h100-2026-12-22-c/NOTES.md).
+    const auto warmStart = std::chrono::steady_clock::now();
+    for (uint32_t f = 0;; ++f) {
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - warmStart).count();
+      if (f >= warmup && (warmup == 0 || seconds >= kWarmupSeconds)) break;
       shader::GpuCamera c = camera;
       c.frame = 0;
       renderer.renderFrame(c, 0);
@@ -455,7 +466,11 @@ struct Bench {
     f.denoise = true;
     passes::Renderer renderer(*device, scene, f);
     requireDenoiser(renderer);
-    for (uint32_t k = 0; k < warmup; ++k) {
+    const auto warmStart = std::chrono::steady_clock::now();  // as run(): frames and time
+    for (uint32_t k = 0;; ++k) {
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - warmStart).count();
+      if (k >= warmup && (warmup == 0 || seconds >= kWarmupSeconds)) break;
       shader::GpuCamera c = camera;
       c.frame = 0;
       renderer.renderFrame(c, 0);
