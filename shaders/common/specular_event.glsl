@@ -10,6 +10,7 @@
 #define CAUSTICS_COMMON_SPECULAR_EVENT_GLSL
 
 #include "shared/interface.h"
+#include "shared/spectral.h"
 
 // What specularEvent did.
 const uint kSpecularAbsorbed = 0u;   // the path ends (no lobe, lost to the roulette)
@@ -32,12 +33,24 @@ vec3 sampleMicroNormal(vec3 nf, vec3 d, float roughness) {
   return toWorld(b, sampleGgxVndf(ve, roughness * roughness, rnd(), rnd()));
 }
 
+// lambda: the path's wavelength (nm), 0 until it meets a dispersive volume
+// (KHR_materials_dispersion, shared/spectral.h): there it draws one, its weight rgbWeights(lambda)
+// multiplies the path, and every dispersive interface after refracts by n(lambda).
 uint specularEvent(GpuMaterial m, MaterialSample s, uint mat, vec3 nf, bool front,
                    float specularRoughness, uint events, vec3 weight0, inout vec3 d,
-                   inout vec3 weight, inout uint medium, out float eta) {
+                   inout vec3 weight, inout uint medium, inout float lambda, out float eta) {
   eta = 1.0;
   float cosN = dot(-d, nf);
   if (cosN <= 0.0) return kSpecularAbsorbed;
+  // Dispersion applies to volumes only (never thin walls, as the extension says).
+  if (m.dispersion > 0.0 && m.thickness > 0.0) {
+    if (lambda == 0.0) {
+      lambda = sampleWavelength(rnd());
+      weight *= rgbWeights(lambda);
+      weight0 *= rgbWeights(lambda);  // the roulette's scale follows the path's new weight
+    }
+    m.ior = dispersionIor(m.ior, m.dispersion, lambda);
+  }
   // The traced lobes: the clear coat's reflection (KHR_materials_clearcoat) when the coat is
   // smooth enough, and the base's reflection and transmission (shared/interface.h) when the base
   // is; rougher lobes are not traced (their light is the diffuse base's or lost, docs/materials.md).

@@ -106,6 +106,7 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec2 uv, vec3 d, vec3 phi) {
   vec3 phi0 = phi;
   uint medium = kNoMedium;
   uint events = 0u;
+  float lambda = 0.0;  // the path's wavelength once it meets a dispersive volume
   for (;;) {
     GpuMaterial m = materials[mat];
     MaterialSample s = evalMaterial(mat, uv);
@@ -124,7 +125,7 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec2 uv, vec3 d, vec3 phi) {
     // 2. a specular event (common/specular_event.glsl): the light path's weight is its flux phi.
     float eta;
     uint lobe = specularEvent(m, s, mat, nf, front, pc.specularRoughness, events, phi0, d, phi,
-                              medium, eta);
+                              medium, lambda, eta);
     if (lobe == kSpecularAbsorbed) break;
     events++;
 

@@ -74,6 +74,7 @@ void main() {
                       vec3(distance(camera.position, p) / first.attenuationDistance));
   }
 
+  float lambda = 0.0;  // the path's wavelength once it meets a dispersive volume
   for (uint depth = 0u; depth < pc.maxDepth; ++depth) {
     GpuMaterial gm = materials[matIndex];
     // n on the incident side.
@@ -85,7 +86,7 @@ void main() {
     // Every lobe is traced here, however rough (roughness cutoff 1): the camera sees frosted glass
     // and glossy paint; the caustic paths trace only lobes up to CausticPush::specularRoughness.
     uint lobe = specularEvent(gm, m, matIndex, n, entering, 1.0, depth, vec3(1.0), d, throughput,
-                              medium, eta);
+                              medium, lambda, eta);
     if (lobe == kSpecularAbsorbed) break;
     vec3 origin = offsetOrigin(p, n, d, reach);
 

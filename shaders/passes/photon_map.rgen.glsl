@@ -112,6 +112,7 @@ void main() {
   vec3 T0 = T;
   uint medium = kNoMedium;
   uint events = 0u;
+  float lambda = 0.0;  // the path's wavelength once it meets a dispersive volume
   bool first = true;
   for (;;) {
     GpuMaterial m = materials[mat];
@@ -138,7 +139,7 @@ void main() {
     //    ray cone (camera paths only) follows the lobe taken.
     float eta;
     uint lobe = specularEvent(m, s, mat, nf, front, pc.specularRoughness, events, T0, d, T,
-                              medium, eta);
+                              medium, lambda, eta);
     if (lobe == kSpecularAbsorbed) break;
     if (lobe == kSpecularRefracted)
       spread = eta * spread + (eta - 1.0) * kappa * width;

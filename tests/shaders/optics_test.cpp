@@ -5,7 +5,9 @@
 #include <vector>
 
 #include "shared/interface.h"
+#include "shared/material.h"
 #include "shared/optics.h"
+#include "shared/spectral.h"
 #include "shared/scene_types.h"  // its CAUSTICS_ASSERT_SIZE checks run at compile time
 
 namespace caustics::shader {
@@ -210,6 +212,74 @@ TEST(Interface, OneRuleExactFresnelThinWallsMetalAndIorOne) {
   EXPECT_GT(std::abs(fresnelDielectric(c60, 1.0f / 1.5f) - fresnelSchlick(vec3(0.04f), c60).x) /
                 fresnelDielectric(c60, 1.0f / 1.5f),
             0.1f);
+}
+
+}  // namespace
+}  // namespace caustics::shader
+
+namespace caustics::shader {
+namespace {
+
+// shared/spectral.h: the RGB weights of a uniform wavelength average to exactly (1, 1, 1) (white
+// sums back to white: the normalization constants are the clamped channels' integrals), are never
+// negative, peak in the right order (blue < green < red), and the CMF fit integrates y-bar to the
+// CIE's 106.86 nm within 0.1 %.
+TEST(Spectral, WhiteSumsBackToWhiteAndTheCmfFitIsTheCies) {
+  const int n = 40000;
+  glm::dvec3 mean(0.0), peak(0.0), peakAt(0.0);
+  double yBar = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const float lambda = sampleWavelength((float(k) + 0.5f) / float(n));
+    const vec3 w = rgbWeights(lambda);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_GE(w[c], 0.0f);
+      if (double(w[c]) > peak[c]) peak[c] = double(w[c]), peakAt[c] = double(lambda);
+    }
+    mean += glm::dvec3(w) / double(n);
+    yBar += double(cieXyz(lambda).y) * 400.0 / n;
+  }
+  EXPECT_NEAR(mean.x, 1.0, 1e-3);
+  EXPECT_NEAR(mean.y, 1.0, 1e-3);
+  EXPECT_NEAR(mean.z, 1.0, 1e-3);
+  EXPECT_LT(peakAt.z, peakAt.y);
+  EXPECT_LT(peakAt.y, peakAt.x);
+  EXPECT_NEAR(yBar, 106.86, 0.11);
+}
+
+// KHR_materials_dispersion's formula: n(587.56 nm) = n_d; dispersion 0 is no dispersion; blue
+// bends more; the IOR never falls below 1.
+TEST(Spectral, DispersionIorFollowsTheExtensionsFormula) {
+  EXPECT_NEAR(dispersionIor(1.5f, 1.0f, 587.56f), 1.5f, 1e-4f);
+  EXPECT_FLOAT_EQ(dispersionIor(1.5f, 0.0f, 420.0f), 1.5f);
+  EXPECT_GT(dispersionIor(1.5f, 1.0f, 420.0f), dispersionIor(1.5f, 1.0f, 680.0f));
+  // V_d = 20 / dispersion = 20: n_F - n_C = (n_d - 1) / V_d for F (486.13) and C (656.27 nm).
+  const float dn = dispersionIor(1.5f, 1.0f, 486.13f) - dispersionIor(1.5f, 1.0f, 656.27f);
+  EXPECT_NEAR(dn, 0.5f / 20.0f, 2e-4f);
+  EXPECT_GE(dispersionIor(1.01f, 100.0f, 780.0f), 1.0f);
+}
+
+// shared/material.h: KHR_texture_transform's T R S order and the alpha coverage of each mode.
+TEST(Material, TextureTransformAndAlphaCoverage) {
+  const float r = 0.6f, c = std::cos(r), s = std::sin(r);
+  const vec3 row0(c * 2.0f, s * 1.5f, 0.25f), row1(-s * 2.0f, c * 1.5f, -0.1f);
+  const vec2 uv = transformUv(row0, row1, vec2(0.3f, 0.7f));
+  const vec2 sc(0.3f * 2.0f, 0.7f * 1.5f);
+  EXPECT_NEAR(uv.x, 0.25f + c * sc.x + s * sc.y, 1e-6f);
+  EXPECT_NEAR(uv.y, -0.1f - s * sc.x + c * sc.y, 1e-6f);
+  EXPECT_EQ(alphaCoverage(0u, 0.0f, 0.5f), 1.0f);
+  EXPECT_EQ(alphaCoverage(1u, 0.49f, 0.5f), 0.0f);
+  EXPECT_EQ(alphaCoverage(1u, 0.5f, 0.5f), 1.0f);
+  EXPECT_EQ(alphaCoverage(2u, 0.3f, 0.5f), 0.3f);
+}
+
+// The clear coat: exact dielectric Fresnel at 1.5 from air, scaled by the factor (4 % at normal
+// incidence, 1 at grazing).
+TEST(Material, CoatReflectanceIsTheFactorTimesExactFresnel) {
+  EXPECT_NEAR(coatReflectance(1.0f, 1.0f), 0.04f, 1e-5f);
+  EXPECT_NEAR(coatReflectance(0.5f, 1.0f), 0.02f, 1e-5f);
+  EXPECT_FLOAT_EQ(coatReflectance(0.0f, 0.3f), 0.0f);
+  EXPECT_NEAR(coatReflectance(1.0f, 0.0f), 1.0f, 1e-5f);
+  EXPECT_FLOAT_EQ(coatReflectance(0.7f, 0.5f), 0.7f * fresnelDielectric(0.5f, 1.0f / 1.5f));
 }
 
 }  // namespace

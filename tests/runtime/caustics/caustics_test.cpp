@@ -13,6 +13,7 @@
 #include "caustic_harness.h"
 #include "shared/interface.h"
 #include "shared/optics.h"
+#include "shared/spectral.h"
 #include "vk_test_env.h"
 
 namespace caustics::test {
@@ -191,6 +192,123 @@ TEST_P(MirrorTest, ReflectionEqualsMirroredLight) {
 }
 INSTANTIATE_TEST_SUITE_P(Accumulation, MirrorTest, ::testing::Values(false, true),
                          [](const auto& p) { return p.param ? "FixedPoint" : "Float"; });
+
+// --- KHR_materials_dispersion ---------------------------------------------------------------
+// A glass wedge (IOR 1.5, dispersion 5: V_d = 4, twelve times a crown glass's) extruded along z:
+// its top face y = kTop is horizontal, its inclined face rises at kWedge from (0, kTop - w tan)
+// to (w, kTop). White light straight down enters the top at normal incidence, meets the inclined
+// face at incidence kWedge inside the glass and leaves at theta_t(lambda) = asin(n(lambda) sin):
+// it turns toward -x by delta = theta_t - kWedge and lands on the floor y = 0 at
+// x - y_exit(x) tan(delta). Each RGB channel is a band of wavelengths (shared/spectral.h
+// rgbWeights), so its caustic's centroid is the rgbWeights x Fresnel-weighted mean landing point:
+// blue lands farther than red, by Snell's law at their IORs. The channels' flux is that mean
+// weight times the beam's: the spectrum sums back to the white flux.
+constexpr float kTop = 0.8f, kWedgeWidth = 0.4f, kWedge = 0.5235988f;  // 30 degrees
+
+TestMesh makeWedge(uint32_t material) {
+  const float h = kWedgeWidth * std::tan(kWedge), z0 = -0.3f, z1 = 0.3f;
+  // Cross-section (x, y), counter-clockwise seen from +z.
+  const glm::vec2 a(0.0f, kTop - h), b(kWedgeWidth, kTop), c(0.0f, kTop);
+  TestMesh m;
+  m.material = material;
+  const auto face = [&](std::vector<glm::vec3> q) {  // a planar polygon, CCW seen from outside
+    const glm::vec3 n = glm::normalize(glm::cross(q[1] - q[0], q[2] - q[0]));
+    const uint32_t base = uint32_t(m.positions.size());
+    for (const glm::vec3& v : q) {
+      m.positions.push_back(v);
+      m.normals.push_back(n);
+    }
+    for (uint32_t i = 1; i + 1 < q.size(); ++i)
+      m.indices.insert(m.indices.end(), {base, base + i, base + i + 1});
+  };
+  const auto P = [](glm::vec2 p, float z) { return glm::vec3(p.x, p.y, z); };
+  face({P(a, z1), P(b, z1), P(c, z1)});                  // front cap (+z)
+  face({P(a, z0), P(c, z0), P(b, z0)});                  // back cap (-z)
+  face({P(a, z0), P(b, z0), P(b, z1), P(a, z1)});        // inclined face (outward: down, +x)
+  face({P(b, z0), P(c, z0), P(c, z1), P(b, z1)});        // top
+  face({P(c, z0), P(a, z0), P(a, z1), P(c, z1)});        // vertical face x = 0
+  return m;
+}
+
+TEST_F(CausticsTest, ADispersivePrismSeparatesRedAndBlueBySnellsLaw) {
+  const auto dir = tempDir("dispersion");
+  const float kIor = 1.5f, kDispersion = 5.0f;
+  const auto render = [&](float dispersion) {
+    TestMaterial glass(glm::vec4(1.0f), 0.0f, 0.0f);
+    glass.extra = {{"extensions",
+                    {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+                     {"KHR_materials_volume", {{"thicknessFactor", 0.3}}},
+                     {"KHR_materials_ior", {{"ior", kIor}}},
+                     {"KHR_materials_dispersion", {{"dispersion", dispersion}}}}}};
+    const std::vector<TestMesh> meshes = {
+        makeQuad({-2, 0, -2}, {4, 0, 0}, {0, 0, 4}, {0, 1, 0}, 0), makeWedge(1)};
+    const auto gltf =
+        writeGltf(dir, dispersion > 0.0f ? "prism" : "prism_plain", meshes,
+                  {{{kAlbedo, kAlbedo, kAlbedo, 1.0f}, 0.0f, 1.0f}, glass}, {},
+                  {TestDirectionalLight{{0, -1, 0}, 1.0f}});
+    // Straight down from below the wedge (it never hides the floor): the floor is parallel to
+    // the image plane, so every pixel covers the same floor area.
+    const auto cam = makeCamera({-0.05f, 0.4f, 0.0f}, {-0.05f, 0.0f, 0.0f}, {0, 0, -1}, 1.2f, kW, kH);
+    auto settings = baseSettings();
+    settings.raysPerTexel = 16.0f;
+    settings.maxDepth = 4;
+    CausticHarness h(device(), bake(gltf), gltf, cam, settings);
+    std::vector<glm::vec3> img = h.accumulate(settings, 8);
+    return std::make_pair(img, h.positions());
+  };
+  const auto [plainImg, pos] = render(0.0f);
+  const auto [img, pos2] = render(kDispersion);
+  ASSERT_TRUE(allFinite(img));
+  writePng(dir / "prism.png", kW, kH, img, 4.0f);
+  writePng(dir / "prism_plain.png", kW, kH, plainImg, 4.0f);
+  // Measured: per channel the flux (sum over the floor: equal areas) and the centroid in x.
+  glm::dvec3 flux(0.0), plainFlux(0.0), moment(0.0);
+  for (size_t i = 0; i < img.size(); ++i) {
+    if (!isFloor(pos[i])) continue;
+    flux += glm::dvec3(img[i]);
+    plainFlux += glm::dvec3(plainImg[i]);
+    moment += glm::dvec3(img[i]) * double(pos[i].x);
+  }
+  const glm::dvec3 centroid = moment / flux;
+  // Expected: the weight of wavelength lambda in channel c is rgbWeights(lambda)_c times the
+  // Fresnel transmittance of the two faces at n(lambda), its mean landing point over the beam
+  // x in [0, w]: w / 2 - y_exit tan(delta) with the mean exit height y_exit = kTop - w tan / 2.
+  const auto transmit = [&](float n, float cosInside) {
+    return (1.0f - shader::fresnelDielectric(1.0f, 1.0f / n)) *
+           (1.0f - shader::fresnelDielectric(cosInside, n));
+  };
+  const double wedge = double(kWedge), width = double(kWedgeWidth);
+  const double yExit = double(kTop) - 0.5 * width * std::tan(wedge);
+  glm::dvec3 weight(0.0), landing(0.0);
+  const int steps = 4000;
+  for (int k = 0; k < steps; ++k) {
+    const float lambda = shader::sampleWavelength((float(k) + 0.5f) / steps);
+    const float n = shader::dispersionIor(kIor, kDispersion, lambda);
+    const double thetaT = std::asin(double(n) * std::sin(wedge));
+    const double x = 0.5 * width - yExit * std::tan(thetaT - wedge);
+    const glm::dvec3 w = glm::dvec3(shader::rgbWeights(lambda)) *
+                         double(transmit(n, std::cos(kWedge))) / double(steps);
+    weight += w;
+    landing += w * x;
+  }
+  const glm::dvec3 expected = landing / weight;
+  const double plainT = double(transmit(kIor, std::cos(kWedge)));
+  std::cout << "prism: centroid x (R, G, B) measured " << centroid.x << ", " << centroid.y << ", "
+            << centroid.z << " vs Snell " << expected.x << ", " << expected.y << ", " << expected.z
+            << "; flux / no-dispersion flux " << flux.x / plainFlux.x << ", "
+            << flux.y / plainFlux.y << ", " << flux.z / plainFlux.z << " vs "
+            << weight.x / plainT << ", " << weight.y / plainT << ", " << weight.z / plainT << "\n";
+  ASSERT_GT(plainFlux.x, 0.0);
+  ASSERT_LT(expected.z, expected.x - 0.03) << "the test must separate blue from red visibly";
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(centroid[c], expected[c], 0.006) << "channel " << c;
+    // The spectrum sums back: each channel's flux over the no-dispersion flux is the mean of its
+    // weight times the Fresnel change with n(lambda) (within 1 % of 1 per channel).
+    EXPECT_NEAR(flux[c] / plainFlux[c], weight[c] / plainT, 0.01) << "channel " << c;
+  }
+  EXPECT_NEAR((centroid.x - centroid.z) / (expected.x - expected.z), 1.0, 0.1)
+      << "red-blue separation";
+}
 
 // KHR_materials_clearcoat: the mirror scene with the mirror replaced by a rough diffuse plane under
 // a smooth coat of clearcoatFactor 0.6 (the baker makes it Mixed: kReasonClearcoat). The coat
