@@ -193,6 +193,58 @@ TEST_P(MirrorTest, ReflectionEqualsMirroredLight) {
 INSTANTIATE_TEST_SUITE_P(Accumulation, MirrorTest, ::testing::Values(false, true),
                          [](const auto& p) { return p.param ? "FixedPoint" : "Float"; });
 
+// The reflectance of one surface on the light paths (with RenderFeaturesTest.ObservationReflects
+// TheExactFresnelShareAtEveryAngle for observation): a smooth dielectric plane y = 0 (IOR 1.5,
+// black base) under a point light at height 0.1 reflects onto a diffuse ceiling y = 1; a ceiling
+// point q gets the mirror image's light (image at y = -0.1) times F(theta), theta the incidence
+// angle of the path at the plane, cos(theta) = 1.1 / |q - image|. Three cameras look straight up
+// at the ceiling where theta is 0, 45 and 80 degrees (rho = 1.1 tan(theta) from the axis).
+TEST_F(CausticsTest, ADielectricPlaneReflectsTheExactFresnelShareAtEveryAngle) {
+  const auto dir = tempDir("fresnel_plane");
+  const glm::vec3 light(0.0f, 0.1f, 0.0f), image(0.0f, -0.1f, 0.0f);
+  const float intensity = 1.0f, ceiling = 1.0f;
+  const std::vector<TestMaterial> materials = {{{kAlbedo, kAlbedo, kAlbedo, 1.0f}, 0.0f, 1.0f},
+                                               {{0.0f, 0.0f, 0.0f, 1.0f}, 0.0f, 0.0f}};
+  const std::vector<TestMesh> meshes = {
+      makeQuad({-1, ceiling, -1.5f}, {0, 0, 3}, {9, 0, 0}, {0, -1, 0}, 0),  // facing down
+      makeQuad({-1, 0, -1.5f}, {3, 0, 0}, {0, 0, 3}, {0, 1, 0}, 1)};         // the dielectric
+  const auto gltf = writeGltf(dir, "fresnel_plane", meshes, materials, {{light, intensity}});
+  const formats::Package pkg = bake(gltf);
+  ASSERT_NE(pkg.materials.at(1).cls, formats::MaterialClass::Diffuse);
+  auto settings = baseSettings();
+  settings.raysPerTexel = 32.0f;
+  settings.mapResolution = 128;
+  for (float thetaDeg : {0.0f, 45.0f, 80.0f}) {
+    SCOPED_TRACE("theta " + std::to_string(int(thetaDeg)) + " degrees");
+    const float rho = (ceiling - image.y) * std::tan(glm::radians(thetaDeg));
+    // Straight up from 0.5 below the ceiling: the receiver seen head-on (no grazing footprint).
+    const auto cam = makeCamera({rho, ceiling - 0.5f, 0.0f}, {rho, ceiling, 0.0f}, {1, 0, 0},
+                                1.2f, kW, kH);
+    CausticHarness h(device(), pkg, gltf, cam, settings);
+    const std::vector<glm::vec3> img = h.accumulate(settings, 8);
+    ASSERT_TRUE(allFinite(img));
+    writePng(dir / ("caustics_" + std::to_string(int(thetaDeg)) + ".png"), kW, kH, img, 40.0f);
+    const auto& pos = h.positions();
+    double sum = 0.0, ref = 0.0;
+    int count = 0;
+    for (size_t i = 0; i < img.size(); ++i) {
+      const glm::vec3 q(pos[i]);
+      if (pos[i].w <= 0.0f || std::abs(q.y - ceiling) > 1e-3f) continue;
+      const glm::vec3 v = q - image;
+      const float d = glm::length(v), cosTheta = v.y / d;
+      sum += double(img[i].x);
+      ref += double(kAlbedo * CAUSTICS_INV_PI * intensity * cosTheta / (d * d) *
+                    shader::fresnelDielectric(cosTheta, 1.0f / 1.5f));
+      ++count;
+    }
+    ASSERT_GT(count, 4000);
+    std::cout << "dielectric plane, theta " << thetaDeg
+              << ": caustic / (F(theta) x mirrored direct) = " << sum / ref << " (F = "
+              << shader::fresnelDielectric(std::cos(glm::radians(thetaDeg)), 1.0f / 1.5f) << ")\n";
+    EXPECT_NEAR(sum / ref, 1.0, 0.03);
+  }
+}
+
 // --- KHR_materials_dispersion ---------------------------------------------------------------
 // A glass wedge (IOR 1.5, dispersion 5: V_d = 4, twelve times a crown glass's) extruded along z:
 // its top face y = kTop is horizontal, its inclined face rises at kWedge from (0, kTop - w tan)

@@ -16,8 +16,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
+#include "caustics/formats/package.h"
 #include "caustics/image/image.h"
 #include "caustics/passes/renderer.h"
 #include "caustics/scene/gpu_scene.h"
@@ -602,6 +604,67 @@ TEST_F(RenderFeaturesTest, TextureTransformEqualsPreTransformedUvs) {
     }
   EXPECT_GT(checked, 700);
   EXPECT_GT(varied, checked / 4) << "the texture must vary over the floor";
+}
+
+// The reflectance of one surface in the observation pass (issue "One glTF material model", with
+// CausticsTest.ADielectricPlaneReflectsTheExactFresnelShareAtEveryAngle on the caustic side): a
+// smooth dielectric plane (IOR 1.5, black base: only its specular layer) under a white sky of
+// radiance 1 reflects F(theta) exactly, pixel by pixel, at every view angle from 0 to 85 degrees
+// (two cameras: straight down, and grazing).
+TEST_F(RenderFeaturesTest, ObservationReflectsTheExactFresnelShareAtEveryAngle) {
+  const fs::path dir = s_dir / "fresnel_plane";
+  fs::create_directories(dir);
+  Mesh plane;
+  plane.name = "plane";
+  addQuad(plane, {-20, 0, 20}, {40, 0, 0}, {0, 0, -40}, 4);
+  const nlohmann::json materials = {{{"name", "dielectric"},
+                                     {"pbrMetallicRoughness",
+                                      {{"baseColorFactor", {0, 0, 0, 1}},
+                                       {"metallicFactor", 0.0},
+                                       {"roughnessFactor", 0.0}}}}};
+  const fs::path gltf = writeGltf(dir, "fresnel_plane", {plane}, materials, {});
+  const fs::path pkg = dir / "fresnel_plane.cbk";
+  bakePackage(gltf, pkg);
+  formats::Package p = scene::loadPackage(gltf, pkg);
+  ASSERT_NE(p.materials.at(0).cls, formats::MaterialClass::Diffuse);
+  p.environment.color = {1.0f, 1.0f, 1.0f};
+  scene::GpuScene sc(device(), std::move(p), gltf);
+  passes::FrameSettings settings;
+  settings.width = settings.height = 64;
+  settings.caustics = false;
+  passes::Renderer r(device(), sc, settings);
+  double worst = 0.0;
+  float lo = 90.0f, hi = 0.0f;
+  int near0 = 0, near45 = 0, near80 = 0, checked = 0;
+  for (const auto& [eye, target, fov] :
+       {std::tuple{glm::vec3(0, 1, 0), glm::vec3(0.001f, 0, 0), 1.6f},
+        std::tuple{glm::vec3(0, 1, 0), glm::vec3(8, 0, 0), 0.8f}}) {
+    const shader::GpuCamera cam =
+        passes::makeCamera(passes::lookAtCameraToWorld(eye, target, {1, 0, 0}), fov, 64, 64,
+                           0.01f, 100.0f);
+    r.renderFrame(cam, 0);
+    const std::vector<float> pos = r.readImage(passes::res::kPosition),
+                             obs = r.readImage(passes::res::kObservation);
+    for (size_t i = 0; i < obs.size(); i += 4) {
+      if (pos[i + 3] <= 0.0f) continue;
+      const glm::vec3 toEye = glm::normalize(eye - glm::vec3(pos[i], pos[i + 1], pos[i + 2]));
+      const float theta = glm::degrees(std::acos(toEye.y));
+      if (theta > 85.0f) continue;
+      const float f = shader::fresnelDielectric(toEye.y, 1.0f / 1.5f);
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(obs[i + size_t(c)], f, 1e-4f + 1e-3f * f) << "theta " << theta;
+        worst = std::max(worst, double(std::abs(obs[i + size_t(c)] - f) / f));
+      }
+      lo = std::min(lo, theta), hi = std::max(hi, theta);
+      near0 += theta < 3.0f, near45 += std::abs(theta - 45.0f) < 2.0f;
+      near80 += std::abs(theta - 80.0f) < 2.0f, ++checked;
+    }
+  }
+  std::cout << "observation vs exact Fresnel: " << checked << " pixels, theta " << lo << " to "
+            << hi << " degrees, largest relative error " << worst << "\n";
+  EXPECT_GT(near0, 5);
+  EXPECT_GT(near45, 20);
+  EXPECT_GT(near80, 20);
 }
 
 // --- caustics-render --deterministic ----------------------------------------------------------
