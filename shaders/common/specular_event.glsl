@@ -33,79 +33,104 @@ vec3 sampleMicroNormal(vec3 nf, vec3 d, float roughness) {
   return toWorld(b, sampleGgxVndf(ve, roughness * roughness, rnd(), rnd()));
 }
 
-// lambda: the path's wavelength (nm), 0 until it meets a dispersive volume
-// (KHR_materials_dispersion, shared/spectral.h): there it draws one, its weight rgbWeights(lambda)
-// multiplies the path, and every dispersive interface after refracts by n(lambda).
-uint specularEvent(GpuMaterial m, MaterialSample s, uint mat, vec3 nf, bool front,
-                   float specularRoughness, uint events, vec3 weight0, inout vec3 d,
-                   inout vec3 weight, inout uint medium, inout float lambda, out float eta) {
-  eta = 1.0;
+// One lobe of a specular event: where the path goes and the factor its weight takes.
+struct SpecularLobe {
+  vec3 d;          // unit direction
+  vec3 weight;     // the path's weight is multiplied by it (the lobe's reflectance/transmittance)
+  float eta;       // n_i / n_t: 1 for reflections and thin walls
+  uint refracted;  // 1: through the surface (into or out of the material's volume unless thin)
+  uint thin;       // 1: a thin wall (the direction and the medium are kept)
+};
+const uint kMaxSpecularLobes = 3u;
+
+// The lobes of one specular event (the interface rule, shared/interface.h), each with its weight:
+// the clear coat's reflection (KHR_materials_clearcoat) when the coat's roughness <= cutoff, and
+// the base's reflection and transmission when the base's roughness <= cutoff; rougher lobes are
+// not traced (their light is the diffuse base's or lost, docs/materials.md). The coat passes
+// 1 - coatReflectance to the base whatever its roughness. A rough lobe gets one GGX micro normal
+// (the coat's and the base's are drawn separately; none for a smooth one); a lobe whose direction
+// leaves through the wrong side of the macro surface, or a refraction past the critical angle,
+// has weight 0 and is left out. lambda: the path's wavelength (nm), 0 until it meets a dispersive
+// volume (KHR_materials_dispersion, shared/spectral.h): there it draws one and rgbWeights(lambda)
+// multiplies pathWeight; every dispersive interface after refracts by n(lambda).
+uint specularLobes(GpuMaterial m, MaterialSample s, vec3 nf, bool front, float cutoff, vec3 d,
+                   inout float lambda, inout vec3 pathWeight,
+                   out SpecularLobe lobes[kMaxSpecularLobes]) {
+  uint count = 0u;
   float cosN = dot(-d, nf);
-  if (cosN <= 0.0) return kSpecularAbsorbed;
+  if (cosN <= 0.0) return 0u;
   // Dispersion applies to volumes only (never thin walls, as the extension says).
   if (m.dispersion > 0.0 && m.thickness > 0.0) {
     if (lambda == 0.0) {
       lambda = sampleWavelength(rnd());
-      weight *= rgbWeights(lambda);
-      weight0 *= rgbWeights(lambda);  // the roulette's scale follows the path's new weight
+      pathWeight *= rgbWeights(lambda);
     }
     m.ior = dispersionIor(m.ior, m.dispersion, lambda);
   }
-  // The traced lobes: the clear coat's reflection (KHR_materials_clearcoat) when the coat is
-  // smooth enough, and the base's reflection and transmission (shared/interface.h) when the base
-  // is; rougher lobes are not traced (their light is the diffuse base's or lost, docs/materials.md).
-  // The coat passes 1 - coatReflectance to the base whatever its roughness. One of {coat, base}
-  // is chosen by its luminance at the macro normal nf; the chosen lobe's micro normal is then
-  // sampled and its weight taken there, divided by the choice's probability (unbiased).
   float coatAll = coatReflectance(s.clearcoat, cosN);
-  float wCoat = s.clearcoatRoughness <= specularRoughness ? coatAll : 0.0;
-  float wBase = 0.0;
-  if (s.roughness <= specularRoughness) {
-    InterfaceLobes l0 = interfaceLobes(s.baseColor, s.metallic, s.transmission, m.ior,
-                                       m.specularFactor, m.specularColor, m.thickness, front, cosN);
-    wBase = (1.0 - coatAll) * (luminance709(l0.reflect) + luminance709(l0.transmit));
-  }
-  if (wCoat + wBase <= 0.0) return kSpecularAbsorbed;
-  float pCoat = wCoat / (wCoat + wBase);
-  uint lobe = kSpecularReflected;
-  if (pCoat > 0.0 && rnd() < pCoat) {  // no draw without a coat: the stream stays as it was
+  if (coatAll > 0.0 && s.clearcoatRoughness <= cutoff) {
     vec3 mn = sampleMicroNormal(nf, d, s.clearcoatRoughness);
     float cosI = dot(-d, mn);
-    if (cosI <= 0.0) return kSpecularAbsorbed;
-    weight *= coatReflectance(s.clearcoat, cosI) / pCoat;
-    d = reflectDirection(d, mn);
-  } else {
+    vec3 r = reflectDirection(d, mn);
+    if (cosI > 0.0 && dot(r, nf) > 0.0) {
+      lobes[count] = SpecularLobe(r, vec3(coatReflectance(s.clearcoat, cosI)), 1.0, 0u, 0u);
+      count++;
+    }
+  }
+  if (s.roughness <= cutoff && coatAll < 1.0) {
     vec3 mn = sampleMicroNormal(nf, d, s.roughness);
     float cosI = dot(-d, mn);
-    if (cosI <= 0.0) return kSpecularAbsorbed;
-    // The interface rule (shared/interface.h): reflection and transmission weights; one lobe is
-    // chosen with probability proportional to its luminance and the weight divided by that
-    // probability (what neither lobe takes, the diffuse base, is deposited by the caller).
-    InterfaceLobes l = interfaceLobes(s.baseColor, s.metallic, s.transmission, m.ior,
-                                      m.specularFactor, m.specularColor, m.thickness, front, cosI);
-    float lr = luminance709(l.reflect), lt = luminance709(l.transmit);
-    if (lr + lt <= 0.0) return kSpecularAbsorbed;
-    vec3 t = l.thin != 0u ? d : refractDirection(d, mn, l.eta);
-    if (t == vec3(0.0)) lt = 0.0;  // total internal reflection: F = 1 already; guard rounding
-    float pReflect = lr / (lr + lt);
-    float pBase = 1.0 - pCoat;
-    if (rnd() < pReflect) {
-      weight *= l.reflect * ((1.0 - coatAll) / (pReflect * pBase));
-      d = reflectDirection(d, mn);
-    } else {
-      weight *= l.transmit * ((1.0 - coatAll) / ((1.0 - pReflect) * pBase));
-      eta = l.eta;
-      lobe = kSpecularRefracted;
-      if (l.thin == 0u) {
-        d = normalize(t);
-        medium = front ? mat : kNoMedium;
+    if (cosI > 0.0) {
+      InterfaceLobes l = interfaceLobes(s.baseColor, s.metallic, s.transmission, m.ior,
+                                        m.specularFactor, m.specularColor, m.thickness, front,
+                                        cosI);
+      vec3 r = reflectDirection(d, mn);
+      if (luminance709(l.reflect) > 0.0 && dot(r, nf) > 0.0) {
+        lobes[count] = SpecularLobe(r, l.reflect * (1.0 - coatAll), 1.0, 0u, 0u);
+        count++;
+      }
+      vec3 t = l.thin != 0u ? d : refractDirection(d, mn, l.eta);
+      // t = 0: total internal reflection (F = 1 already; this guards rounding).
+      if (luminance709(l.transmit) > 0.0 && t != vec3(0.0) && dot(t, nf) < 0.0) {
+        lobes[count] = SpecularLobe(normalize(t), l.transmit * (1.0 - coatAll),
+                                    l.thin != 0u ? 1.0 : l.eta, 1u, l.thin);
+        count++;
       }
     }
   }
-  if (dot(d, d) < 0.5) return kSpecularAbsorbed;
-  // A rough lobe's micro normal can send the path through the macro surface: absorbed (the
-  // masking term's share; smooth lobes never do).
-  if ((dot(d, nf) > 0.0) != (lobe == kSpecularReflected)) return kSpecularAbsorbed;
+  return count;
+}
+
+// One specular event with one lobe chosen (light and photon paths; observation past its split
+// budget): lobe k with probability lum(w_k) / sum lum(w), the weight divided by it (unbiased),
+// then Russian roulette after the first bounce. Updates d, weight and medium (the volume the path
+// is in: entered through a non-thin refraction from the front, left from the back).
+uint specularEvent(GpuMaterial m, MaterialSample s, uint mat, vec3 nf, bool front,
+                   float specularRoughness, uint events, vec3 weight0, inout vec3 d,
+                   inout vec3 weight, inout uint medium, inout float lambda, out float eta) {
+  eta = 1.0;
+  SpecularLobe lobes[kMaxSpecularLobes];
+  uint n = specularLobes(m, s, nf, front, specularRoughness, d, lambda, weight, lobes);
+  float total = 0.0;
+  for (uint k = 0u; k < n; ++k)
+    total += luminance709(lobes[k].weight);
+  if (total <= 0.0) return kSpecularAbsorbed;
+  float u = rnd() * total;
+  uint k = 0u;
+  for (; k + 1u < n; ++k) {
+    float w = luminance709(lobes[k].weight);
+    if (u < w) break;
+    u -= w;
+  }
+  SpecularLobe l = lobes[k];
+  weight *= l.weight * (total / luminance709(l.weight));
+  d = l.d;
+  uint lobe = kSpecularReflected;
+  if (l.refracted != 0u) {
+    lobe = kSpecularRefracted;
+    eta = l.eta;
+    if (l.thin == 0u) medium = front ? mat : kNoMedium;
+  }
   // Russian roulette after the first bounce (an absorption event, method.md).
   if (events >= 1u) {
     float q = min(1.0, maxComponent(weight) / max(maxComponent(weight0), 1e-30));
