@@ -57,10 +57,17 @@ struct GbufferPush {
 };
 CAUSTICS_ASSERT_SIZE(GbufferPush, 8);
 
+// The observation pass's deterministic splitting (observation.rgen.glsl): branches pending at
+// once, segments per pixel, and the throughput (luminance) below which a branch is not split but
+// continues by Russian roulette.
+CAUSTICS_CONST(uint, kObservationMaxBranches, 8u);
+CAUSTICS_CONST(uint, kObservationRayBudget, 24u);
+CAUSTICS_CONST(float, kObservationSplitThroughput, 0.02f);
+
 struct TracePush {
   uint seed;
   uint frame;
-  uint maxDepth;  // specular events of an observation path
+  uint maxDepth;  // specular events of an observation path (FrameSettings::observationDepth)
   uint lightCount;
 };
 CAUSTICS_ASSERT_SIZE(TracePush, 16);

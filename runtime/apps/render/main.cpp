@@ -45,6 +45,7 @@ struct Options {
   std::string command;  // the command line, for --timings
   float raysPerTexel = 1.0f;
   uint32_t maxDepth = 3;
+  uint32_t observationDepth = 8;
   bool reference = false;        // reference mode (docs/runtime.md, "Reference")
   uint32_t referenceDepth = 16;  // its max specular depth
   uint32_t mapRes = 0;
@@ -343,6 +344,9 @@ int run(const Options& o) {
     throw UsageError("--width/--height must be in [1, 16384]");
   }
   if (o.maxDepth == 0 || o.maxDepth > 16) throw UsageError("--max-depth must be in [1, 16]");
+  if (o.observationDepth == 0 || o.observationDepth > 32) {
+    throw UsageError("--observation-depth must be in [1, 32]");
+  }
   if (o.referenceDepth == 0 || o.referenceDepth > 64) {
     throw UsageError("--reference-depth must be in [1, 64]");
   }
@@ -400,6 +404,7 @@ int run(const Options& o) {
   settings.height = o.height;
   settings.raysPerTexel = o.raysPerTexel;
   settings.maxDepth = o.maxDepth;
+  settings.observationDepth = o.observationDepth;
   settings.reference = o.reference;
   settings.referenceMaxDepth = o.referenceDepth;
   settings.mapResolution = o.mapRes;
@@ -584,6 +589,7 @@ int run(const Options& o) {
       j["settings"] = {{"map_res", o.mapRes},
                        {"rays_per_texel", o.raysPerTexel},
                        {"max_depth", o.maxDepth},
+                       {"observation_depth", o.observationDepth},
                        {"reference", o.reference},
                        {"reference_depth", o.referenceDepth},
                        {"caustics", !o.noCaustics},
@@ -693,7 +699,9 @@ int main(int argc, char** argv) {
   app.add_flag("--trace-only-baseline", o.traceOnlyBaseline,
                "also run caustic_trace_only (caustic_trace's first-segment rays, trace only)");
   app.add_option("--rays-per-texel", o.raysPerTexel, "caustic rays per light-map texel");
-  app.add_option("--max-depth", o.maxDepth, "specular events per path");
+  app.add_option("--max-depth", o.maxDepth, "specular events of a caustic (light/photon) path");
+  app.add_option("--observation-depth", o.observationDepth,
+                 "specular events of an observation (camera) path, default 8");
   app.add_flag("--reference", o.reference,
                "reference caustics: light tracing with exact camera visibility, progressive "
                "photon mapping (converges as --frames grows)");

@@ -36,21 +36,26 @@ void CameraController::setLookAt(const glm::vec3& eye, const glm::vec3& target) 
   m_distance = len;
   m_pitch = std::clamp(std::asin(std::clamp(d.y, -1.0f, 1.0f)), -kMaxPitch, kMaxPitch);
   m_yaw = std::atan2(-d.x, -d.z);
+  m_exact = false;
 }
 
 void CameraController::setCameraToWorld(const glm::mat4& cameraToWorld, float distance) {
   const glm::vec3 eye(cameraToWorld[3]);
   const glm::vec3 fwd = -glm::normalize(glm::vec3(cameraToWorld[2]));
   setLookAt(eye, eye + std::max(distance, 1e-3f) * fwd);
+  m_exact = true;
+  m_exactToWorld = cameraToWorld;
 }
 
 void CameraController::orbit(float dxPixels, float dyPixels) {
+  m_exact = false;
   // The scene follows the mouse: dragging down lifts the eye (looks more from above).
   m_yaw -= dxPixels * kRadiansPerPixel;
   m_pitch = std::clamp(m_pitch - dyPixels * kRadiansPerPixel, -kMaxPitch, kMaxPitch);
 }
 
 void CameraController::look(float dxPixels, float dyPixels) {
+  m_exact = false;
   const glm::vec3 e = eye();
   m_yaw -= dxPixels * kRadiansPerPixel;
   m_pitch = std::clamp(m_pitch - dyPixels * kRadiansPerPixel, -kMaxPitch, kMaxPitch);
@@ -58,20 +63,24 @@ void CameraController::look(float dxPixels, float dyPixels) {
 }
 
 void CameraController::zoom(float steps, float minDistance) {
+  m_exact = false;
   m_distance = std::max(m_distance * std::pow(0.9f, steps), minDistance);
 }
 
 void CameraController::move(float fwdAxis, float rightAxis, float upAxis, float amount) {
+  m_exact = false;
   const glm::vec3 delta =
       amount * (fwdAxis * forward() + rightAxis * right() + upAxis * glm::vec3(0, 1, 0));
   m_target += delta;
 }
 
 void CameraController::pan(float dxPixels, float dyPixels, float tanHalfFovY, float heightPixels) {
+  m_exact = false;
   m_target = dragInViewPlane(m_target, *this, -dxPixels, -dyPixels, tanHalfFovY, heightPixels);
 }
 
 glm::mat4 CameraController::cameraToWorld() const {
+  if (m_exact) return m_exactToWorld;
   return passes::lookAtCameraToWorld(eye(), m_target, up());
 }
 

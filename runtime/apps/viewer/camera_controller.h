@@ -18,6 +18,9 @@ class CameraController {
 
   void setLookAt(const glm::vec3& eye, const glm::vec3& target);
   // From a camera -> world transform (looking down local -z); `distance` to the orbit target.
+  // Until the camera moves, cameraToWorld() returns this transform bit for bit (the viewer then
+  // renders the very camera caustics-render does: rebuilding it from yaw and pitch rounds
+  // differently, which a chaotic path, many bounces inside glass, turns into a different pixel).
   void setCameraToWorld(const glm::mat4& cameraToWorld, float distance);
 
   // Orbit: the eye moves on the sphere around the target.
@@ -44,6 +47,8 @@ class CameraController {
 
  private:
   glm::vec3 m_target{0.0f};
+  bool m_exact = false;           // cameraToWorld() is m_exactToWorld (no move since it was set)
+  glm::mat4 m_exactToWorld{1.0f};
   float m_distance = 1.0f;
   float m_yaw = 0.0f;    // around +y; 0 looks down -z
   float m_pitch = 0.0f;  // positive looks up

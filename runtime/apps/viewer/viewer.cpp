@@ -245,7 +245,7 @@ void Viewer::resetCamera() {
     }
     m_yfov = 0.8f;
     const glm::mat4 toWorld = passes::framingCameraToWorld(lo, hi, m_yfov);
-    m_camera.setLookAt(glm::vec3(toWorld[3]), centre);
+    m_camera.setCameraToWorld(toWorld, glm::length(glm::vec3(toWorld[3]) - centre));
   }
   m_frame = 0;
   if (m_renderer) m_renderer->resetHistory();  // a camera cut: no reprojection from the old view

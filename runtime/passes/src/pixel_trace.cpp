@@ -105,7 +105,7 @@ void PixelTracePass::setScene(scene::GpuScene& scene, FrameResources& resources,
 }
 
 void PixelTracePass::execute(FrameContext& ctx) {
-  const shader::TracePush push{ctx.settings.seed, ctx.settings.frame, ctx.settings.maxDepth,
+  const shader::TracePush push{ctx.settings.seed, ctx.settings.frame, ctx.settings.observationDepth,
                                static_cast<uint32_t>(ctx.scene.package().lights.size())};
   ctx.cmd.bindPipeline(m_pipeline.pipeline());
   ctx.cmd.bindDescriptorSet(m_pipeline.pipeline(), 0, m_sceneSet.set());
@@ -116,7 +116,7 @@ void PixelTracePass::execute(FrameContext& ctx) {
   const double pixels = double(ctx.settings.width) * ctx.settings.height;
   const double lights = double(push.lightCount);
   m_stats["rays_traced_max"] =
-      m_observation ? pixels * ctx.settings.maxDepth * (1.0 + lights) : pixels * lights;
+      m_observation ? pixels * shader::kObservationRayBudget * (1.0 + lights) : pixels * lights;
 }
 
 std::unique_ptr<Pass> makeShadingPass() {

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -176,6 +177,68 @@ TEST_F(RenderTest, GlassSphereUploadsAndGbufferHoldsTheSphere) {
   EXPECT_NEAR(f.position[i + 3],
               glm::dot(p - f.camera.position, -glm::vec3(f.camera.viewInverse[2])), 1e-3f)
       << "linear view depth";
+}
+
+// Smooth glass is deterministic in the observation pass (it follows both lobes): one frame of
+// glass_sphere's observation layer equals the mean of 32 (relMSE <= 1e-3; the sky's light at the
+// floor hits is the only Monte Carlo part), and no pixel inside the sphere's silhouette is black
+// (a clear sphere over a lit floor under a sky: every path sees the floor, its light or the
+// sky).
+TEST_F(RenderTest, ObservationOfSmoothGlassIsDeterministicAndNeverBlack) {
+  // Under a dim sky: with black surroundings a ray that the sphere refracts up into the sky sees
+  // black, which is right; the claim is about paths lost, not about a black sky.
+  formats::Package pkg = scene::loadPackage(kGlassGltf, s_glassPkg);
+  scene::LightOverrides sky;
+  sky.environment = "0.05";
+  scene::applyLightOverrides(pkg.environment, sky);
+  scene::GpuScene s(device(), std::move(pkg), kGlassGltf);
+  uint32_t glass = ~0u;
+  for (uint32_t i = 0; i < s.package().materials.size(); ++i)
+    if (s.package().materials[i].name == "glass") glass = i;
+  ASSERT_NE(glass, ~0u);
+  passes::FrameSettings settings;
+  settings.width = 96;
+  settings.height = 72;
+  // With the caustic passes: the floor in the sphere's shadow, seen through it, is lit by its
+  // caustic only (the mixed layer).
+  passes::Renderer r(device(), s, settings);
+  const auto& c = s.package().cameras.at(0);
+  shader::GpuCamera cam =
+      passes::makeCamera(glm::make_mat4(c.transform.data()), c.yfov, 96, 72, c.znear, 100.0f);
+  std::vector<float> one, mean, direct, normal;  // direct: the frame-0 composite (hdr)
+  constexpr uint32_t kFrames = 32;
+  for (uint32_t f = 0; f < kFrames; ++f) {
+    cam.frame = f;
+    r.renderFrame(cam, f);
+    const std::vector<float> o = r.readImage(passes::res::kObservation);
+    if (f == 0) {
+      one = o;
+      mean.assign(o.size(), 0.0f);
+      direct = r.readImage(passes::res::kHdr);
+      normal = r.readImage(passes::res::kNormal);
+    }
+    for (size_t i = 0; i < o.size(); ++i)
+      mean[i] += o[i] / float(kFrames);
+  }
+  double rel = 0.0;
+  int sphere = 0, black = 0;
+  for (size_t p = 0; p < one.size() / 4; ++p) {
+    for (int k = 0; k < 3; ++k) {
+      const double a = double(one[4 * p + size_t(k)]), b = double(mean[4 * p + size_t(k)]);
+      rel += (a - b) * (a - b) / (b * b + 0.01);
+    }
+    if (uint32_t(normal[4 * p + 3] + 0.5f) == glass && normal[4 * p + 3] >= 0.0f) {
+      ++sphere;
+      const float l = direct[4 * p] + direct[4 * p + 1] + direct[4 * p + 2];  // the composite
+      if (!(l > 0.0f)) ++black;
+    }
+  }
+  rel /= double(one.size() / 4 * 3);
+  std::cout << "[ observation ] one frame vs 32: relMSE " << rel << "; " << black << " black of "
+            << sphere << " sphere pixels\n";
+  EXPECT_LE(rel, 1e-3);
+  EXPECT_GT(sphere, 200);
+  EXPECT_EQ(black, 0);
 }
 
 TEST_F(RenderTest, GlassSphereShadowsTheFloorThroughTheTlas) {

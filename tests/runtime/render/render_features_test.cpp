@@ -174,6 +174,7 @@ class RenderFeaturesTest : public VulkanTest {
     settings.width = settings.height = size;
     settings.caustics = false;
     settings.maxDepth = maxDepth;
+    settings.observationDepth = maxDepth;
     passes::Renderer r(device(), s, settings);
     Frame f;
     f.width = f.height = size;
@@ -262,10 +263,11 @@ TEST_F(RenderFeaturesTest, NormalMapTiltsTheGbufferNormalAndTheShading) {
 // The camera at the centre of a closed glass box (|x|, |y|, |z| <= 0.5, ior 1.5, a volume) looks
 // along -z through the face z = -0.5 at a diffuse wall z = -3 lit by a point light at (0, 0, -1.5).
 // The G-buffer sees the face's back side, so the path leaves the glass (eta = ior): each ray
-// refracts by Snell's law (none at normal incidence) and, with one specular event, either
-// transmits (weight 1 by importance sampling) and sees the wall's radiance times ior^2 (method.md
-// (1): the camera's medium is glass) or reflects back into the box (0). The transmitted share
-// over the image is the mean Fresnel transmittance 1 - F(cos, 1.5) (0.96 at normal incidence).
+// refracts by Snell's law (none at normal incidence); with one specular event the pass follows
+// both lobes: the transmitted one sees the wall's radiance times ior^2 (method.md (1): the
+// camera's medium is glass) times the Fresnel transmittance 1 - F(cos, 1.5) (0.96 at normal
+// incidence), the reflected one goes back into the box and ends (0): every pixel reads
+// (1 - F) ior^2 L_wall.
 TEST_F(RenderFeaturesTest, CameraInsideGlassSeesTheOutsideThroughTheFresnelTransmittance) {
   const fs::path dir = s_dir / "inside_glass";
   fs::create_directories(dir);
@@ -308,7 +310,7 @@ TEST_F(RenderFeaturesTest, CameraInsideGlassSeesTheOutsideThroughTheFresnelTrans
   const Frame f = render(gltf, pkg, passes::lookAtCameraToWorld({0, 0, 0}, {0, 0, -1}),
                          glm::radians(40.0f), size, /*maxDepth=*/1);
   const glm::vec3 eye = f.camera.position;
-  int transmitted = 0, reflected = 0;
+  int transmitted = 0;
   double meanTransmittance = 0.0;
   for (uint32_t y = 0; y < size; ++y) {
     for (uint32_t x = 0; x < size; ++x) {
@@ -329,13 +331,13 @@ TEST_F(RenderFeaturesTest, CameraInsideGlassSeesTheOutsideThroughTheFresnelTrans
       const float dist = glm::length(l);
       const float wallL =
           shader::lambertPointLight(glm::vec3(albedo), glm::vec3(intensity), l.z / dist, dist).x;
+      // Smooth glass is followed both ways (observation.rgen.glsl): the transmitted branch
+      // carries 1 - F of the outside's n^2-scaled radiance; the reflected one (back into the box)
+      // ends at the depth limit of 1.
       const float obs = f.observation[i];
-      if (obs == 0.0f) {
-        ++reflected;
-        continue;
-      }
+      const float expected = (1.0f - fresnel) * ior * ior * wallL;
+      EXPECT_NEAR(obs, expected, 0.02f * expected);
       ++transmitted;
-      EXPECT_NEAR(obs, ior * ior * wallL, 0.02f * ior * ior * wallL);
       EXPECT_EQ(f.direct[i], 0.0f) << "clear glass has no diffuse part";
       if (x == size / 2 && y == size / 2) {
         // Near normal incidence the outside is seen where the straight ray meets the wall.
@@ -346,14 +348,10 @@ TEST_F(RenderFeaturesTest, CameraInsideGlassSeesTheOutsideThroughTheFresnelTrans
   }
   const double pixels = double(size) * size;
   meanTransmittance /= pixels;
-  const double share = transmitted / pixels;
-  const double sigma = std::sqrt(meanTransmittance * (1.0 - meanTransmittance) / pixels);
-  std::printf("inside glass: transmitted share %.4f, mean 1 - F %.4f (sigma %.4f)\n", share,
-              meanTransmittance, sigma);
+  std::printf("inside glass: mean 1 - F %.4f over %d pixels\n", meanTransmittance, transmitted);
   EXPECT_NEAR(shader::fresnelDielectric(1.0f, ior), 0.04f, 1e-4f) << "F = ((n-1)/(n+1))^2";
   EXPECT_GT(meanTransmittance, 0.9);
-  EXPECT_NEAR(share, meanTransmittance, 4.0 * sigma + 1e-3);
-  EXPECT_GT(reflected, 0) << "Fresnel reflection back into the box must occur";
+  EXPECT_EQ(transmitted, size * size);
 }
 
 // --- alpha (glTF 2.0 §3.9.4) and KHR_texture_transform --------------------------------------------

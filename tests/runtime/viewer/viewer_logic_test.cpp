@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "camera_controller.h"
+#include "caustics/passes/renderer.h"
 #include "caustics/formats/package_io.h"
 #include "scene_source.h"
 
@@ -37,6 +38,21 @@ TEST(CameraController, LookAtRoundTrip) {
   expectNear(-glm::vec3(m[2]), glm::normalize(target - eye), 1e-5f);
   EXPECT_NEAR(glm::dot(glm::vec3(m[0]), glm::vec3(m[1])), 0.0f, 1e-5f);
   EXPECT_GT(m[1][1], 0.0f);
+}
+
+// The starting camera is the given transform bit for bit (the viewer renders caustics-render's
+// camera exactly) until the first move, after which it is rebuilt from yaw and pitch.
+TEST(CameraController, SetCameraToWorldIsExactUntilTheFirstMove) {
+  CameraController c;
+  const glm::mat4 m = caustics::passes::lookAtCameraToWorld({0.3f, 1.7f, 2.9f}, {0.1f, 0.2f, 0.0f});
+  c.setCameraToWorld(m, 3.0f);
+  const glm::mat4 got = c.cameraToWorld();
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      EXPECT_EQ(got[i][j], m[i][j]) << i << "," << j;
+  c.orbit(10.0f, 0.0f);
+  const glm::mat4 moved = c.cameraToWorld();
+  EXPECT_GT(glm::length(glm::vec3(moved[3]) - glm::vec3(m[3])), 1e-3f) << "the orbit moved the eye";
 }
 
 TEST(CameraController, OrbitKeepsTargetAndDistance) {

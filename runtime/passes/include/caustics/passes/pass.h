@@ -119,8 +119,10 @@ inline constexpr uint32_t kCompositeAllLayers = 15u;
 struct FrameSettings {
   uint32_t width = 0;
   uint32_t height = 0;
-  float raysPerTexel = 1.0f;   // fractional: a stratified subset of texels
-  uint32_t maxDepth = 3;       // specular events
+  float raysPerTexel = 1.0f;  // fractional: a stratified subset of texels
+  uint32_t maxDepth = 3;      // specular events of a caustic (light or photon) path
+  // Specular events of an observation (camera) path: a glass's two walls both ways need 4-5.
+  uint32_t observationDepth = 8;
   uint32_t mapResolution = 0;  // 0: the package's resolutions
   bool caustics = true;
   uint32_t seed = 0;
