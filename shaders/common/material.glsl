@@ -35,34 +35,6 @@ vec4 sampleSlot(GpuMaterial m, int index, uint slot, vec2 uv) {
   return sampleTexture(index, transformUv(m.uvRow0[slot], m.uvRow1[slot], uv));
 }
 
-MaterialSample evalMaterial(uint materialIndex, vec2 uv) {
-  GpuMaterial m = materials[materialIndex];
-  MaterialSample s;
-  vec4 base = m.baseColor;
-  if (m.baseColorTexture >= 0) base *= sampleSlot(m, m.baseColorTexture, kSlotBaseColor, uv);
-  s.baseColor = base.rgb;
-  s.alpha = base.a;
-  s.metallic = m.metallic;
-  s.roughness = m.roughness;
-  if (m.metallicRoughnessTexture >= 0) {
-    vec4 mr = sampleSlot(m, m.metallicRoughnessTexture, kSlotMetallicRoughness, uv);
-    s.roughness *= mr.g;
-    s.metallic *= mr.b;
-  }
-  s.transmission = m.transmission;
-  if (m.transmissionTexture >= 0)
-    s.transmission *= sampleSlot(m, m.transmissionTexture, kSlotTransmission, uv).r;
-  s.clearcoat = m.clearcoat;
-  if (m.clearcoatTexture >= 0 && s.clearcoat > 0.0)
-    s.clearcoat *= sampleSlot(m, m.clearcoatTexture, kSlotClearcoat, uv).r;
-  s.clearcoatRoughness = m.clearcoatRoughness;
-  if (m.clearcoatRoughnessTexture >= 0 && s.clearcoat > 0.0)
-    s.clearcoatRoughness *=
-        sampleSlot(m, m.clearcoatRoughnessTexture, kSlotClearcoatRoughness, uv).g;
-  s.materialClass = m.materialClass;
-  return s;
-}
-
 // The material's factors alone (no texture): where a pass has no uv (photon_map's G-buffer
 // point).
 MaterialSample materialFactors(uint materialIndex) {
@@ -76,6 +48,29 @@ MaterialSample materialFactors(uint materialIndex) {
   s.clearcoat = m.clearcoat;
   s.clearcoatRoughness = m.clearcoatRoughness;
   s.materialClass = m.materialClass;
+  return s;
+}
+
+MaterialSample evalMaterial(uint materialIndex, vec2 uv) {
+  GpuMaterial m = materials[materialIndex];
+  MaterialSample s = materialFactors(materialIndex);
+  if (m.baseColorTexture >= 0) {
+    vec4 t = sampleSlot(m, m.baseColorTexture, kSlotBaseColor, uv);
+    s.baseColor *= t.rgb;
+    s.alpha *= t.a;
+  }
+  if (m.metallicRoughnessTexture >= 0) {
+    vec4 mr = sampleSlot(m, m.metallicRoughnessTexture, kSlotMetallicRoughness, uv);
+    s.roughness *= mr.g;
+    s.metallic *= mr.b;
+  }
+  if (m.transmissionTexture >= 0)
+    s.transmission *= sampleSlot(m, m.transmissionTexture, kSlotTransmission, uv).r;
+  if (m.clearcoatTexture >= 0 && s.clearcoat > 0.0)
+    s.clearcoat *= sampleSlot(m, m.clearcoatTexture, kSlotClearcoat, uv).r;
+  if (m.clearcoatRoughnessTexture >= 0 && s.clearcoat > 0.0)
+    s.clearcoatRoughness *=
+        sampleSlot(m, m.clearcoatRoughnessTexture, kSlotClearcoatRoughness, uv).g;
   return s;
 }
 

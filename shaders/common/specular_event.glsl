@@ -101,6 +101,26 @@ uint specularLobes(GpuMaterial m, MaterialSample s, vec3 nf, bool front, float c
   return count;
 }
 
+// The summed luminance of the lobes (their choice probabilities' normalizer).
+float lobesLuminance(SpecularLobe lobes[kMaxSpecularLobes], uint count) {
+  float total = 0.0;
+  for (uint k = 0u; k < count; ++k)
+    total += luminance709(lobes[k].weight);
+  return total;
+}
+
+// The lobe that u in [0, 1) picks with probability lum(w_k) / total (total > 0).
+uint chooseLobe(SpecularLobe lobes[kMaxSpecularLobes], uint count, float total, float u) {
+  u *= total;
+  uint k = 0u;
+  for (; k + 1u < count; ++k) {
+    float w = luminance709(lobes[k].weight);
+    if (u < w) break;
+    u -= w;
+  }
+  return k;
+}
+
 // One specular event with one lobe chosen (light and photon paths; observation past its split
 // budget): lobe k with probability lum(w_k) / sum lum(w), the weight divided by it (unbiased),
 // then Russian roulette after the first bounce. Updates d, weight and medium (the volume the path
@@ -111,18 +131,9 @@ uint specularEvent(GpuMaterial m, MaterialSample s, uint mat, vec3 nf, bool fron
   eta = 1.0;
   SpecularLobe lobes[kMaxSpecularLobes];
   uint n = specularLobes(m, s, nf, front, specularRoughness, d, lambda, weight, lobes);
-  float total = 0.0;
-  for (uint k = 0u; k < n; ++k)
-    total += luminance709(lobes[k].weight);
+  float total = lobesLuminance(lobes, n);
   if (total <= 0.0) return kSpecularAbsorbed;
-  float u = rnd() * total;
-  uint k = 0u;
-  for (; k + 1u < n; ++k) {
-    float w = luminance709(lobes[k].weight);
-    if (u < w) break;
-    u -= w;
-  }
-  SpecularLobe l = lobes[k];
+  SpecularLobe l = lobes[chooseLobe(lobes, n, total, rnd())];
   weight *= l.weight * (total / luminance709(l.weight));
   d = l.d;
   uint lobe = kSpecularReflected;

@@ -83,19 +83,9 @@ void scatter(Branch b, vec3 p, vec3 n, uint matIndex, MaterialSample m, bool ent
   bool split = count > 1u && !rough && sp + count <= kObservationMaxBranches &&
                rays + sp + count <= kObservationRayBudget &&
                luminance709(b.throughput) >= kObservationSplitThroughput;
-  float total = 0.0;
-  for (uint k = 0u; k < count; ++k)
-    total += luminance709(lobes[k].weight);
+  float total = lobesLuminance(lobes, count);
   if (total <= 0.0) return;
-  uint chosen = 0u;
-  if (!split) {
-    float u = nextRandom() * total;
-    for (; chosen + 1u < count; ++chosen) {
-      float w = luminance709(lobes[chosen].weight);
-      if (u < w) break;
-      u -= w;
-    }
-  }
+  uint chosen = split ? 0u : chooseLobe(lobes, count, total, nextRandom());
   for (uint k = 0u; k < count; ++k) {
     if (!split && k != chosen) continue;
     SpecularLobe l = lobes[k];

@@ -391,22 +391,29 @@ struct Bench {
   // are from s.timingFrames frames rendered back to back before the read-back ones: reading a
   // 1080p frame back between frames idles the GPU long enough for its clock to fall (docs/bench/
   // README.md), so timings taken between read-backs mix clock states.
-  RunResult run(scene::GpuScene& scene, const passes::FrameSettings& fs_,
-                const shader::GpuCamera& camera, uint32_t frames, uint32_t warmup,
-                bool keepPrefix = false, bool images = true) {
-    passes::Renderer renderer(*device, scene, fs_);
-    // Warm-up: `warmup` frames, and on a GPU at least kWarmupSeconds of back-to-back frames: after
-    // the seconds of host work of the previous setting (read-backs, metrics) the clock has fallen
-    // and a few frames do not bring it back (docs/bench/h100-2026-12-22-c/NOTES.md).
-    const auto warmStart = std::chrono::steady_clock::now();
+  // Warm-up: `warmup` frames at frame index 0, and when warmup > 0 at least kWarmupSeconds of
+  // back-to-back frames: after the seconds of host work of the previous setting (read-backs,
+  // metrics) the clock has fallen and a few frames do not bring it back
+  // (docs/bench/h100-2026-12-22-c/NOTES.md). resetHistory: the denoiser starts from no history.
+  static void warmUp(passes::Renderer& renderer, const shader::GpuCamera& camera, uint32_t warmup,
+                     bool resetHistory) {
+    const auto start = std::chrono::steady_clock::now();
     for (uint32_t f = 0;; ++f) {
       const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - warmStart).count();
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (f >= warmup && (warmup == 0 || seconds >= kWarmupSeconds)) break;
       shader::GpuCamera c = camera;
       c.frame = 0;
       renderer.renderFrame(c, 0);
+      if (resetHistory) renderer.resetHistory();
     }
+  }
+
+  RunResult run(scene::GpuScene& scene, const passes::FrameSettings& fs_,
+                const shader::GpuCamera& camera, uint32_t frames, uint32_t warmup,
+                bool keepPrefix = false, bool images = true) {
+    passes::Renderer renderer(*device, scene, fs_);
+    warmUp(renderer, camera, warmup, false);
     RunResult r;
     const uint32_t timed = std::max(1u, images ? s.timingFrames : frames);
     for (uint32_t f = 0; f < timed; ++f) {
@@ -466,16 +473,7 @@ struct Bench {
     f.denoise = true;
     passes::Renderer renderer(*device, scene, f);
     requireDenoiser(renderer);
-    const auto warmStart = std::chrono::steady_clock::now();  // as run(): frames and time
-    for (uint32_t k = 0;; ++k) {
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - warmStart).count();
-      if (k >= warmup && (warmup == 0 || seconds >= kWarmupSeconds)) break;
-      shader::GpuCamera c = camera;
-      c.frame = 0;
-      renderer.renderFrame(c, 0);
-      renderer.resetHistory();
-    }
+    warmUp(renderer, camera, warmup, true);
     DenoiseRun d;
     for (uint32_t k = 0; k < frames; ++k) {
       shader::GpuCamera c = camera;

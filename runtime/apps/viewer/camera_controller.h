@@ -47,7 +47,7 @@ class CameraController {
 
  private:
   glm::vec3 m_target{0.0f};
-  bool m_exact = false;           // cameraToWorld() is m_exactToWorld (no move since it was set)
+  bool m_exact = false;  // cameraToWorld() is m_exactToWorld (no move since it was set)
   glm::mat4 m_exactToWorld{1.0f};
   float m_distance = 1.0f;
   float m_yaw = 0.0f;    // around +y; 0 looks down -z

@@ -88,9 +88,7 @@ void CausticTracePass::execute(FrameContext& ctx) {
     ctx.cmd.bindDescriptorSet(m_state->tracePipeline.pipeline(), 0, a.set);
     ctx.cmd.bindDescriptorSet(m_state->tracePipeline.pipeline(), shader::kPhotonSet,
                               m_state->photonSet);
-    ctx.cmd.pushConstants(m_state->layout(),
-                          CausticState::kStages,
-                          m_state->push(a, ctx.settings));
+    ctx.cmd.pushConstants(m_state->layout(), CausticState::kStages, m_state->push(a, ctx.settings));
     m_state->traceSbt.cmdTraceRays(ctx.cmd, a.resolution, a.resolution, a.layers);
   }
   m_ran = true;

@@ -60,9 +60,7 @@ void CausticTraceOnlyPass::execute(FrameContext& ctx) {
     if (!a.anyBudget && !ctx.settings.reference) continue;
     ctx.cmd.bindPipeline(m_pipeline.pipeline());
     ctx.cmd.bindDescriptorSet(m_pipeline.pipeline(), 0, a.set);
-    ctx.cmd.pushConstants(m_state->layout(),
-                          CausticState::kStages,
-                          m_state->push(a, ctx.settings));
+    ctx.cmd.pushConstants(m_state->layout(), CausticState::kStages, m_state->push(a, ctx.settings));
     m_sbt.cmdTraceRays(ctx.cmd, a.resolution, a.resolution, a.layers);
   }
   m_ran = true;

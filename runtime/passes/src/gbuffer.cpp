@@ -67,9 +67,11 @@ void GbufferPass::setScene(scene::GpuScene& scene, FrameResources& resources,
   // Alpha-tested geometries (MASK, BLEND) draw with the discarding variant (constant_id 0).
   m_alphaPipeline = vk::Pipeline();
   const formats::Package& p = scene.package();
-  if (std::any_of(p.materials.begin(), p.materials.end(), [](const formats::MaterialRecord& m) {
-        return m.params.alphaMode != formats::AlphaMode::Opaque;
-      })) {
+  const bool anyAlpha = std::any_of(p.meshes.begin(), p.meshes.end(), [&](const auto& m) {
+    return std::any_of(m.geometries.begin(), m.geometries.end(),
+                       [&](const auto& g) { return formats::alphaTested(p, g); });
+  });
+  if (anyAlpha) {
     vk::SpecializationConstants alpha;
     alpha.set(0, uint32_t(1));
     desc.fragmentConstants = &alpha;
@@ -101,25 +103,24 @@ void GbufferPass::execute(FrameContext& ctx) {
     meshFirstGeometry.push_back(firstGeometry);
     firstGeometry += static_cast<uint32_t>(m.geometries.size());
   }
-  // Opaque geometries first (pass 0), then the alpha-tested ones with their pipeline (pass 1).
-  for (int pass = 0; pass < (m_alphaPipeline.handle() ? 2 : 1); ++pass) {
-  if (pass == 1) {
+  // Opaque geometries first, then the alpha-tested ones with their discarding pipeline.
+  const auto draw = [&](bool alphaTested) {
+    for (uint32_t i = 0; i < p.instances.size(); ++i) {
+      const uint32_t mesh = p.instances[i].mesh;
+      for (uint32_t g = 0; g < p.meshes[mesh].geometries.size(); ++g) {
+        if (formats::alphaTested(p, p.meshes[mesh].geometries[g]) != alphaTested) continue;
+        const shader::GbufferPush push{i, meshFirstGeometry[mesh] + g};
+        ctx.cmd.pushConstants(m_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+                              push);
+        vk::cmdDraw(ctx.cmd, p.meshes[mesh].geometries[g].indexCount);
+      }
+    }
+  };
+  draw(false);
+  if (m_alphaPipeline.handle()) {
     ctx.cmd.bindPipeline(m_alphaPipeline);
     ctx.cmd.bindDescriptorSet(m_alphaPipeline, 0, m_sceneSet.set());
-  }
-  for (uint32_t i = 0; i < p.instances.size(); ++i) {
-    const uint32_t mesh = p.instances[i].mesh;
-    for (uint32_t g = 0; g < p.meshes[mesh].geometries.size(); ++g) {
-      const uint32_t material = p.meshes[mesh].geometries[g].material;
-      const bool alpha = material < p.materials.size() &&
-                         p.materials[material].params.alphaMode != formats::AlphaMode::Opaque;
-      if (alpha != (pass == 1)) continue;
-      const shader::GbufferPush push{i, meshFirstGeometry[mesh] + g};
-      ctx.cmd.pushConstants(m_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
-                            push);
-      vk::cmdDraw(ctx.cmd, p.meshes[mesh].geometries[g].indexCount);
-    }
-  }
+    draw(true);
   }
   vk::cmdEndRendering(ctx.cmd);
 }

@@ -326,9 +326,7 @@ void PhotonState::cmdMap(FrameContext& ctx) {
   cmd.bindPipeline(m_mapPipeline.pipeline());
   cmd.bindDescriptorSet(m_mapPipeline.pipeline(), 0, a.set);
   cmd.bindDescriptorSet(m_mapPipeline.pipeline(), shader::kPhotonSet, m_set);
-  cmd.pushConstants(m_caustics->layout(),
-                    CausticState::kStages,
-                    m_caustics->push(a, ctx.settings));
+  cmd.pushConstants(m_caustics->layout(), CausticState::kStages, m_caustics->push(a, ctx.settings));
   m_mapSbt.cmdTraceRays(cmd, ctx.settings.width, ctx.settings.height, 1);
   cmd.transition(m_counters, vk::state::kHostRead);
 }

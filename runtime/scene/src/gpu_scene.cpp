@@ -419,8 +419,7 @@ GpuScene::GpuScene(vk::Device& device, formats::Package package,
       t.firstVertex = g.firstVertex;
       // Alpha-tested (MASK) and blended (BLEND) materials run the any-hit alpha test
       // (common/alpha_test.glsl); every other geometry stays opaque: no any-hit invocation.
-      t.opaque = g.material >= p.materials.size() ||
-                 p.materials[g.material].params.alphaMode == formats::AlphaMode::Opaque;
+      t.opaque = !formats::alphaTested(p, g);
       d.triangles.push_back(t);
     }
     descs.push_back(std::move(d));

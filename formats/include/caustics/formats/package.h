@@ -367,4 +367,12 @@ struct Package {
   friend bool operator==(const Package&, const Package&) = default;
 };
 
+// Whether a geometry's material is alpha-tested (MASK or BLEND; an out-of-range material is not):
+// the runtime builds it non-opaque (any-hit alpha test) and draws it with the G-buffer's
+// discarding pipeline.
+inline bool alphaTested(const Package& p, const GeometryRecord& g) {
+  return g.material < p.materials.size() &&
+         p.materials[g.material].params.alphaMode != AlphaMode::Opaque;
+}
+
 }  // namespace caustics::formats
