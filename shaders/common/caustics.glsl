@@ -8,7 +8,8 @@
 //   (host: 1 when !caps().bufferFloat32AtomicAdd, i.e. when caustic_trace_fixed.rgen.spv is used).
 // Writers (caustic_trace): #define CAUSTICS_ACCUM_WRITE and CAUSTICS_FIXED_POINT (0/1) before
 //   including; addCaustic(pixel, radiance, u) adds atomically (u: uniform [0,1) for stochastic
-//   rounding in fixed point). Returns 1 when a fixed-point word saturated. The float variant
+//   rounding in fixed point) and counts the deposit (word kCausticCountWord). Returns 1 when a
+//   fixed-point word saturated. The float variant
 //   needs `#extension GL_EXT_shader_atomic_float : require` at the top of the shader.
 // Include shared/caustics.h first.
 #ifndef CAUSTICS_SHADERS_COMMON_CAUSTICS_GLSL
@@ -60,11 +61,13 @@ uint addCausticWord(uint index, float v, float u) {
 }
 #endif
 
+// One deposit: its radiance and +1 on the pixel's deposit count (shared/caustics.h).
 uint addCaustic(uint pixel, vec3 radiance, float u) {
   uint base = pixel * kCausticWordsPerPixel;
   uint sat = addCausticWord(base, radiance.r, u);
   sat |= addCausticWord(base + 1u, radiance.g, u);
   sat |= addCausticWord(base + 2u, radiance.b, u);
+  atomicAdd(causticWords[base + kCausticCountWord], 1u);
   return sat;
 }
 #endif

@@ -3,7 +3,8 @@
 // lights (directional lights with an angular size, area lights, the environment). The pipeline's
 // miss shader 0 must be passes/shadow.rmiss (sets the payload to 1). Any surface the alpha test
 // keeps (common/alpha_test.glsl) blocks, glass and mirrors included: light through specular
-// surfaces arrives as caustics (caustic_trace), never as direct light. Include after common/scene.glsl with CAUSTICS_SCENE_TLAS defined.
+// surfaces arrives as caustics (caustic_trace), never as direct light. Include after
+// common/scene.glsl with CAUSTICS_SCENE_TLAS defined.
 #ifndef CAUSTICS_COMMON_LIGHTING_GLSL
 #define CAUSTICS_COMMON_LIGHTING_GLSL
 
@@ -16,10 +17,8 @@ layout(location = 1) rayPayloadEXT uint shadowVisible;
 
 float traceShadow(vec3 origin, vec3 dir, float tMax) {
   shadowVisible = 0u;
-  traceRayEXT(
-      tlas,
-      gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT,
-      0xFF, 0, 0, 0, origin, 0.0, dir, tMax, 1);
+  traceRayEXT(tlas, gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT, 0xFF, 0,
+              0, 0, origin, 0.0, dir, tMax, 1);
   return float(shadowVisible);
 }
 
@@ -128,10 +127,18 @@ vec3 environmentLight(vec3 n, vec3 rho, vec3 origin, inout uint rng) {
   return sum;
 }
 
+// 1 for a light sample that brought light: the denoiser's count of this pixel's independent
+// contributions (shared/caustics.h, the count word; a pixel's variance ~ l^2 / count).
+uint countsAsSample(vec3 s) {
+  return any(greaterThan(s, vec3(0.0))) ? 1u : 0u;
+}
+
 // The Monte Carlo lights at a Lambertian point (one sample each: directional lights with an
 // angular size, the area lights, the environment). Noisy per frame, unbiased: the shading pass
-// writes it to its own image so the denoiser can filter it.
-vec3 sampledLight(vec3 p, vec3 n, vec3 rho, uint lightCount, float reach, inout uint rng) {
+// writes it to its own image so the denoiser can filter it. nonZero += the samples that brought
+// light (countsAsSample).
+vec3 sampledLight(vec3 p, vec3 n, vec3 rho, uint lightCount, float reach, inout uint rng,
+                  inout uint nonZero) {
   vec3 sum = vec3(0.0);
   if (max(rho.r, max(rho.g, rho.b)) <= 0.0) return sum;
   vec3 origin = offsetOrigin(p, n, n, reach);
@@ -145,11 +152,14 @@ vec3 sampledLight(vec3 p, vec3 n, vec3 rho, uint lightCount, float reach, inout 
                 sampleUniformCone(l.cosSourceRadius, lightRandom(rng), lightRandom(rng)));
     float c = dot(n, toLight);
     if (c <= 0.0) continue;
-    sum += rho * CAUSTICS_INV_PI * l.intensity * c * traceShadow(origin, toLight, 1e30);
+    vec3 s = rho * CAUSTICS_INV_PI * l.intensity * c * traceShadow(origin, toLight, 1e30);
+    nonZero += countsAsSample(s);
+    sum += s;
   }
-  sum += areaLightSample(p, n, rho, origin, rng);
-  sum += environmentLight(n, rho, origin, rng);
-  return sum;
+  vec3 area = areaLightSample(p, n, rho, origin, rng);
+  vec3 env = environmentLight(n, rho, origin, rng);
+  nonZero += countsAsSample(area) + countsAsSample(env);
+  return sum + area + env;
 }
 
 // The per-pixel stream of the Monte Carlo lights: (seed, frame, pixel), decorrelated from the

@@ -1,7 +1,7 @@
 #version 460
 // Composite: hdr = direct (+ direct_sampled, shading's Monte Carlo part) + observation +
 // caustics_illumination + caustics_mixed, each layer only where its bit of pc.layers is set. A
-// caustic layer comes from its raw buffer (kCompositeSourceBuffer; shared/caustics.h's format: 3
+// caustic layer comes from its raw buffer (kCompositeSourceBuffer; shared/caustics.h's format: 4
 // words per pixel, float bits or fixed point, specialization constant kCausticsFixedPointConstantId
 // = 1, scale kCausticFixedScale), from the denoiser's image (kCompositeSourceDenoised, rgb) or is
 // absent (kCompositeSourceNone: a dummy is bound and not read). Host: set 0 = {0: direct, 1:
@@ -50,7 +50,7 @@ void main() {
                                                      : imageLoad(sampled, ivec2(pixel)).rgb)
                   : vec3(0.0)) +
              ((pc.layers & 2u) != 0u ? imageLoad(observation, ivec2(pixel)).rgb : vec3(0.0));
-  uint i = 3u * (pixel.y * pc.size.x + pixel.x);
+  uint i = kCausticWordsPerPixel * (pixel.y * pc.size.x + pixel.x);
   if ((pc.layers & 4u) != 0u) {
     if (pc.hasIllumination == kCompositeSourceBuffer) {
       sum += vec3(decodeWord(illumination[i]), decodeWord(illumination[i + 1u]),

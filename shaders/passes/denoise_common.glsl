@@ -1,4 +1,4 @@
-// Helpers of the caustic denoiser's shaders (denoise_temporal, denoise_atrous).
+// Helpers of the caustic denoiser's shaders (denoise_temporal, denoise_weights, denoise_atrous).
 #ifndef CAUSTICS_DENOISE_COMMON_GLSL
 #define CAUSTICS_DENOISE_COMMON_GLSL
 
@@ -13,6 +13,42 @@ bool finite3(vec3 v) {
 
 bool insideImage(ivec2 q, uvec2 size) {
   return all(greaterThanEqual(q, ivec2(0))) && all(lessThan(q, ivec2(size)));
+}
+
+// The B3-spline taps h = (3/8, 1/4, 1/16) of |offset| 0, 1, 2 (Dammertz et al. 2010).
+const float kDenoiseB3[3] = float[3](3.0 / 8.0, 1.0 / 4.0, 1.0 / 16.0);
+
+// What the a-trous weight of a pair reads at one pixel: G-buffer and the iteration's input (its
+// luminance and the variance of that luminance). valid: a foreground pixel inside the image.
+struct DenoiseTap {
+  vec3 position;
+  float depth;  // linear view depth
+  vec3 normal;
+  float l;
+  float variance;
+  bool valid;
+  bool frozen;  // converged or noiseless (denoise_tap.glsl): it neither sends nor receives
+};
+
+// The edge-stopping weight of a pair (SVGF, Schied et al. 2017, eq. 3-5), symmetric in a and b
+// so that the scatter it defines can be normalised at the sender (denoise_weights):
+//   w_plane = exp(-max(|n_a.(x_b - x_a)| / z_a, |n_b.(x_a - x_b)| / z_b) / sigmaPlane),
+//   w_n     = max(0, n_a.n_b)^sigmaNormal,
+//   w_l     = exp(-(l_a - l_b)^2 / (2 sigmaLuminance^2 (var_a + var_b))):
+// a test of "same mean": l_a - l_b has variance var_a + var_b where both estimate one signal, so
+// luminances more than a couple of shot-noise standard deviations apart are different signals (a
+// focus and its dark flank) and exchange nothing, within them they are one and average.
+float denoisePairWeight(DenoiseTap a, DenoiseTap b, float sigmaPlane, float sigmaNormal,
+                        float sigmaLuminance) {
+  if (!a.valid || !b.valid || a.frozen || b.frozen) return 0.0;
+  vec3 ab = b.position - a.position;
+  float plane = max(abs(dot(a.normal, ab)) / a.depth, abs(dot(b.normal, ab)) / b.depth);
+  float wPlane = exp(-plane / sigmaPlane);
+  float wNormal = pow(max(dot(a.normal, b.normal), 0.0), sigmaNormal);
+  float dl = a.l - b.l;
+  float wLum =
+      exp(-dl * dl / (2.0 * sigmaLuminance * sigmaLuminance * (a.variance + b.variance) + 1e-30));
+  return wPlane * wNormal * wLum;
 }
 
 #endif

@@ -3,12 +3,19 @@
 // (a caustic layer or shading's Monte Carlo part, direct_sampled).
 // Reprojects last frame's history with gbuffer.motion (bilinear, each tap kept only where last
 // frame's surface lies on this pixel's tangent plane and has a similar normal: disocclusions get
-// no history), clamps it per channel to [min(mean, c) - k std, max(mean, c) + k std] of the
-// current frame's 3x3 (k = clampSigma, std at least the history's per-frame std), blends
+// no history), clamps its luminance to l_frame +- k std (k = clampSigma, std this frame's shot
+// noise at the pixel), blends
 //   c = mix(h_clamped, c_frame, alpha),  alpha = max(1 / (len + 1), 1 / maxHistory),
-// and accumulates the luminance moments E[l], E[l^2] the same way (SVGF, Schied et al. 2017,
-// sec. 4.2). The variance handed to the a-trous stage is that of the mean: (E[l^2] - E[l]^2) / len
-// (3x3 spatial variance while len < kDenoiseMinMomentsHistory).
+// and accumulates the moments E[l], E[l^2] (SVGF, Schied et al. 2017, sec. 4.2) and E[N], the
+// deposits per frame, the same way.
+// The noise estimate is the shot noise, from the first frame on: a pixel whose luminance l is a
+// sum of deposits of mean size s has var(l) = s E[l] (a compound Poisson sum), with s the 3x3's
+// luminance per deposit this frame and E[l] the larger of the pixel's and its 3x3's mean (an
+// empty pixel beside deposits is uncertain, one with none around is not); from
+// kDenoiseMinMomentsHistory frames on the temporal moments' variance may raise it. The variance
+// handed to the a-trous stages is that of the temporal mean: var(l) / len. (The 3x3 spatial
+// variance this replaces is the signal's contrast at a focus: it estimated a std of 10.9 where
+// the error was 0.031, and the filter flattened the focus.)
 // Host: set 0 = shared/denoise.h's kDenoiseTemporalBinding*; push DenoiseTemporalPush;
 // specialization constant kCausticsFixedPointConstantId (the caustic words' encoding);
 // dispatch ceil(size / 8).
@@ -53,11 +60,20 @@ float decodeWord(uint w) {
   return pc.floatWords != 0u ? uintBitsToFloat(w) : decodeCausticWord(w, kFixedPoint != 0u);
 }
 
-// This frame's caustic radiance at q; non-finite or negative words read as 0 (never propagate).
+uint wordIndex(ivec2 q) {
+  return kCausticWordsPerPixel * (uint(q.y) * pc.size.x + uint(q.x));
+}
+
+// This frame's radiance at q; non-finite or negative words read as 0 (never propagate).
 vec3 loadCaustic(ivec2 q) {
-  uint i = 3u * (uint(q.y) * pc.size.x + uint(q.x));
+  uint i = wordIndex(q);
   vec3 c = vec3(decodeWord(words[i]), decodeWord(words[i + 1u]), decodeWord(words[i + 2u]));
   return finite3(c) ? max(c, vec3(0.0)) : vec3(0.0);
+}
+
+// This frame's deposits (or light samples) at q (shared/caustics.h, the count word).
+float loadCount(ivec2 q) {
+  return float(words[wordIndex(q) + kCausticCountWord]);
 }
 
 void main() {
@@ -76,25 +92,21 @@ void main() {
     return;
   }
   vec3 c = loadCaustic(p);
+  float deposits = loadCount(p);
 
-  // The current frame's 3x3 statistics over foreground pixels (the clamp box, the early variance).
-  vec3 s1 = vec3(0.0), s2 = vec3(0.0);
-  float l1 = 0.0, l2 = 0.0, count = 0.0;
+  // The current frame's 3x3 over foreground pixels: luminance and deposits (the shot noise).
+  float l1 = 0.0, l2 = 0.0, n1 = 0.0, count = 0.0;
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
       ivec2 q = p + ivec2(dx, dy);
       if (!insideImage(q, pc.size) || imageLoad(position, q).w <= 0.0) continue;
-      vec3 v = loadCaustic(q);
-      float l = luminance(v);
-      s1 += v;
-      s2 += v * v;
+      float l = luminance(loadCaustic(q));
       l1 += l;
       l2 += l * l;
+      n1 += loadCount(q);
       count += 1.0;
     }
   }
-  vec3 mean = s1 / count;
-  vec3 sd = sqrt(max(s2 / count - mean * mean, vec3(0.0)));
 
   // Bilinear reprojection; a tap counts only on the same surface (plane distance, normal).
   vec2 prevPixel = vec2(p) + 0.5 - texelFetch(motion, p, 0).xy;
@@ -102,7 +114,7 @@ void main() {
   ivec2 base = ivec2(floor(f));
   vec2 fr = f - floor(f);
   vec3 hColor = vec3(0.0);
-  vec2 hMoments = vec2(0.0);
+  vec3 hMoments = vec3(0.0);
   float hLength = 0.0, hWeight = 0.0;
   if (pc.resetHistory == 0u) {
     for (int j = 0; j <= 1; ++j) {
@@ -117,7 +129,7 @@ void main() {
         vec4 hc = imageLoad(prevColor, q);
         hColor += w * hc.rgb;
         hLength += w * hc.a;
-        hMoments += w * imageLoad(prevMoments, q).xy;
+        hMoments += w * imageLoad(prevMoments, q).xyz;
         hWeight += w;
       }
     }
@@ -127,33 +139,51 @@ void main() {
     hColor /= hWeight;
     hMoments /= hWeight;
     len = hLength / hWeight;
-    if (!finite3(vec3(hColor)) || !finite3(vec3(hMoments, len))) len = 0.0;
+    if (!finite3(hColor) || !finite3(hMoments) || isnan(len) || isinf(len)) len = 0.0;
+  }
+  // This frame's shot noise at p (the header): deposit size s from the 3x3, or the history's
+  // where the 3x3 got none; var(l) = s E[l], E[l] at least the 3x3's mean.
+  float lum = luminance(c);
+  float size = n1 > 0.0 ? l1 / n1 : (len > 0.0 && hMoments.z > 0.0 ? hMoments.x / hMoments.z : 0.0);
+  float shotVariance = size * max(max(lum, l1 / count), len > 0.0 ? hMoments.x : 0.0);
+  // shading's Monte Carlo part is no sum of like deposits (one sample per light, of different
+  // sizes: a sun sample is exact where the disc is unoccluded): its frame variance is the 3x3's
+  // (SVGF's first-frame estimate), which is its noise where the image is smooth.
+  float spatialVariance = max(l2 / count - (l1 / count) * (l1 / count), 0.0);
+  float frameVariance = pc.floatWords != 0u ? spatialVariance : shotVariance;
+  // Clamp: history whose luminance this frame's value cannot explain, more than clampSigma shot-
+  // noise standard deviations away from it, is pulled to that bound (lag after motion, a
+  // reprojection's bilinear blur of a focus). Where the frame is precise (a focus: many deposits)
+  // the box is tight and the focus stays sharp under motion; where it is sparse the box is wide
+  // and the history is kept. The box is centred on the pixel's own value: a one-pixel focus line
+  // keeps its level (a box around the 3x3 mean caps it at mean + 2 std = 0.74 of the peak).
+  // History the clamp had to move is partly wrong: its length shrinks by the share of it the
+  // bound still explains ((k std / distance)^2), so this frame weighs more where the image moved.
+  if (len > 0.0) {
+    float hLum = luminance(hColor);
+    float halfWidth = pc.clampSigma * sqrt(frameVariance);
+    float lo = max(lum - halfWidth, 0.0), hi = lum + halfWidth;
+    float distance = abs(hLum - lum);
+    if (hLum > hi) {
+      hColor *= hi / hLum;
+    } else if (hLum < lo) {
+      // Too dark: this frame's colour at the bound (the history's own colour where it has one).
+      hColor = hLum > 0.0 ? hColor * (lo / hLum) : c * (lo / lum);
+    }
+    if (distance > halfWidth) len *= (halfWidth / distance) * (halfWidth / distance);
   }
   float maxHistory = float(pc.maxHistory);
   float alpha = len > 0.0 ? max(1.0 / (len + 1.0), 1.0 / maxHistory) : 1.0;
   float newLength = min(len + 1.0, maxHistory);
-  // Clamp: history that disagrees with what this frame sees nearby (lag after motion, a
-  // reprojection error) is pulled into the neighbourhood's range mean +- clampSigma * std. At low
-  // ray counts a frame's 3x3 is often empty (std 0) where the history holds a converged glow, so
-  // the std is at least the history's own per-frame std (its moments, per channel in proportion
-  // to its colour): a box that only rejects history the frame's noise cannot explain.
-  if (len > 0.0) {
-    float hLum = luminance(hColor);
-    float frameStd = sqrt(max(hMoments.y - hMoments.x * hMoments.x, 0.0));
-    vec3 temporalStd = hLum > 0.0 ? frameStd * hColor / hLum : vec3(0.0);
-    vec3 halfWidth = pc.clampSigma * max(sd, temporalStd);
-    // The box spans this pixel's own value too: a one-pixel focus line lies far above its 3x3
-    // mean + 2 std (a peak among 8 dark pixels: mean + 2 std = 0.74 peak), and a box around the
-    // mean alone would darken it every frame, whatever the ray count.
-    hColor = clamp(hColor, min(mean, c) - halfWidth, max(mean, c) + halfWidth);
-  }
   vec3 color = len > 0.0 ? mix(hColor, c, alpha) : c;
-  float lum = luminance(c);
-  vec2 moments = len > 0.0 ? mix(hMoments, vec2(lum, lum * lum), alpha) : vec2(lum, lum * lum);
-  float variance = newLength < float(kDenoiseMinMomentsHistory)
-                       ? max(l2 / count - (l1 / count) * (l1 / count), 0.0)
-                       : max(moments.y - moments.x * moments.x, 0.0);
+  vec3 frameMoments = vec3(lum, lum * lum, deposits);
+  vec3 moments = len > 0.0 ? mix(hMoments, frameMoments, alpha) : frameMoments;
+  // The variance of the frame's luminance at the blended mean, and from kDenoiseMinMomentsHistory
+  // frames on at least the temporal moments' (noise the deposit count does not see).
+  float variance = pc.floatWords != 0u ? spatialVariance : size * max(luminance(color), l1 / count);
+  if (newLength >= float(kDenoiseMinMomentsHistory))
+    variance = max(variance, moments.y - moments.x * moments.x);
   imageStore(curColor, p, vec4(color, newLength));
-  imageStore(curMoments, p, vec4(moments, 0.0, 0.0));
+  imageStore(curMoments, p, vec4(moments, 0.0));
   imageStore(outColor, p, vec4(color, variance / newLength));
 }

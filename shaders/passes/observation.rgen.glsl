@@ -161,8 +161,9 @@ void main() {
       // Diffuse or mixed: shade the diffuse base here (common/material.glsl baseAlbedo).
       vec3 ns = dot(h.normal, c.d) > 0.0 ? -h.normal : h.normal;
       vec3 rho = baseAlbedo(m, materials[h.material], abs(dot(ns, c.d)));
+      uint samples = 0u;  // observation's noise is not denoised: the count goes unused
       vec3 shaded = directLight(h.position, ns, rho, pc.lightCount, c.reach) +
-                    sampledLight(h.position, ns, rho, pc.lightCount, c.reach, rngState) +
+                    sampledLight(h.position, ns, rho, pc.lightCount, c.reach, rngState, samples) +
                     environment.ambient * rho + surfaceEmission(h.material, h.uv);
       radiance += c.throughput * shaded * (nRatio * nRatio);
     }

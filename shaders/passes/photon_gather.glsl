@@ -111,6 +111,7 @@ void gatherPhotonSpheres(vec3 x, vec3 n, vec3 d, vec3 phi) {
       uint sat = addMixedWord(base, radiance.r, u);
       sat |= addMixedWord(base + 1u, radiance.g, u);
       sat |= addMixedWord(base + 2u, radiance.b, u);
+      atomicAdd(mixedWords[base + kCausticCountWord], 1u);  // the deposit count (shared/caustics.h)
       atomicAdd(photonStats.sphereHits, 1u);
       if (sat != 0u) atomicAdd(photonStats.saturated, 1u);
     }

@@ -14,6 +14,7 @@
 
 #include "common/pixel_trace.glsl"
 #include "common/payload.glsl"
+#include "shared/caustics.h"
 
 layout(location = 0) rayPayloadEXT HitPayload payload;
 
@@ -23,13 +24,15 @@ layout(set = 1, binding = kPassBindingSampledWords, scalar) writeonly buffer Sam
 };
 
 // The Monte Carlo part twice: the image (composite, readback) and float-bit words, the
-// denoiser's input format (shared/caustics.h's layout, 3 words per pixel).
-void storeSampled(ivec2 pixel, vec3 c) {
+// denoiser's input format (shared/caustics.h's layout: RGB and the count of samples that brought
+// light, the shot noise the denoiser's variance comes from).
+void storeSampled(ivec2 pixel, vec3 c, uint samples) {
   imageStore(sampledImage, pixel, vec4(c, 1.0));
-  uint i = 3u * (uint(pixel.y) * gl_LaunchSizeEXT.x + uint(pixel.x));
+  uint i = kCausticWordsPerPixel * (uint(pixel.y) * gl_LaunchSizeEXT.x + uint(pixel.x));
   sampledWords[i] = floatBitsToUint(c.r);
   sampledWords[i + 1u] = floatBitsToUint(c.g);
   sampledWords[i + 2u] = floatBitsToUint(c.b);
+  sampledWords[i + kCausticCountWord] = samples;
 }
 
 // The camera ray through the centre of `pixel` (unit, world space).
@@ -44,7 +47,7 @@ void main() {
   GbufferTexel g = loadGbuffer(pixel);
   if (g.background) {
     imageStore(outImage, pixel, vec4(environmentRadiance(cameraRayDirection(pixel)), 1.0));
-    storeSampled(pixel, vec3(0.0));
+    storeSampled(pixel, vec3(0.0), 0u);
     return;
   }
   // The diffuse base as the camera sees it (common/material.glsl baseAlbedo: what the specular
@@ -66,7 +69,8 @@ void main() {
   vec3 radiance = directLight(g.position, g.normal, rho, pc.lightCount, reach) +
                   environment.ambient * rho + emission;
   uint rng = lightStream(pc.seed, pc.frame, uvec2(pixel), gl_LaunchSizeEXT.x, 0x68E31DA4u);
-  vec3 sampled = sampledLight(g.position, g.normal, rho, pc.lightCount, reach, rng);
+  uint samples = 0u;
+  vec3 sampled = sampledLight(g.position, g.normal, rho, pc.lightCount, reach, rng, samples);
   imageStore(outImage, pixel, vec4(radiance, 1.0));
-  storeSampled(pixel, sampled);
+  storeSampled(pixel, sampled, samples);
 }

@@ -2,8 +2,12 @@
 // "Caustic tracing"). Shared by the caustic_trace / light_maps shaders, the composite (through
 // common/caustics.glsl) and the C++ readback.
 //
-// Layout of `caustics_illumination` (and `caustics_mixed`, same layout): 3 words per camera pixel,
-// word 3 * (y * width + x) + c for channel c (R, G, B), radiance in W/(sr m^2). A word is either
+// Layout of `caustics_illumination` (and `caustics_mixed`, same layout): 4 words per camera pixel,
+// word 4 * (y * width + x) + c: c = 0, 1, 2 the channels R, G, B, radiance in W/(sr m^2); c = 3
+// (kCausticCountWord) the number of deposits that landed in the pixel this frame (uint, both
+// modes): the shot noise the denoiser's variance comes from (docs/runtime.md, "Denoising": a
+// pixel's sum of N deposits of mean size s has variance ~ N s^2, so from the first frame on
+// var(l) ~ l^2 / N, not the local contrast of the image). A colour word is either
 // - a float (device has shaderBufferFloat32AtomicAdd: atomicAdd on float), or
 // - fixed point (fallback): an unsigned 32-bit count of kCausticFixedScale W/(sr m^2).
 //   Scale 2^-12: resolution 2.4e-4 (0.05 % of a typical direct radiance ~0.5), range
@@ -11,6 +15,8 @@
 //   u uniform in [0, 1)), so splats smaller than one unit stay unbiased. An add that would wrap
 //   saturates the word at 0xFFFFFFFF (kCausticFixedSaturated), which decodes to +infinity-like
 //   1.05e6 and stays there ("sticky"), so an overflow is visible instead of wrapping to black.
+// shading's Monte Carlo part (direct_sampled.words) has the same layout with float colour words
+// and, as its count, the number of non-zero light samples in the pixel (0 or 1 per sampled light).
 // The mode is chosen by the host: the SPIR-V variant caustic_trace_fixed.rgen.spv is the
 // fixed-point one; readers use the specialization constant kCausticsFixedPointConstantId.
 #ifndef CAUSTICS_SHADERS_SHARED_CAUSTICS_H
@@ -20,7 +26,8 @@
 
 CAUSTICS_SHADER_BEGIN
 
-CAUSTICS_CONST(uint, kCausticWordsPerPixel, 3u);
+CAUSTICS_CONST(uint, kCausticWordsPerPixel, 4u);
+CAUSTICS_CONST(uint, kCausticCountWord, 3u);  // the deposit count (uint) within a pixel's words
 CAUSTICS_CONST(float, kCausticFixedScale, 1.0f / 4096.0f);  // W/(sr m^2) per unit
 CAUSTICS_CONST(uint, kCausticFixedSaturated, 0xFFFFFFFFu);
 // constant_id of the "accumulation is fixed point" specialization constant (uint 0 / 1) used by

@@ -17,23 +17,29 @@ CAUSTICS_CONST(uint, kDenoiseTemporalBindingPrevNormal, 5u);    // rgba32f, last
 CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurPosition, 6u);   // rgba32f, copy for next frame
 CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurNormal, 7u);     // rgba32f, copy for next frame
 CAUSTICS_CONST(uint, kDenoiseTemporalBindingPrevColor, 8u);     // rgba32f: rgb, history length
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingPrevMoments, 9u);   // rgba32f: E[l], E[l^2]
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingPrevMoments, 9u);   // rgba32f: E[l], E[l^2], E[N]
 CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurColor, 10u);
 CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurMoments, 11u);
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingOutput, 12u);  // rgba32f: rgb, variance of the mean
+// rgba32f: rgb, variance of the luminance of the temporal mean: the first a-trous input
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingOutput, 12u);
 
-// denoise_atrous (set 0): one dispatch per iteration and layer.
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingInput, 0u);   // rgba32f: rgb, variance
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutput, 1u);  // rgba32f: rgb, variance
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingPosition, 2u);
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingNormal, 3u);
+// denoise_weights and denoise_atrous (set 0): per iteration and layer, denoise_weights writes each
+// pixel's normalisation W_p = sum_q h w(p, q) (the weight it sends out), then denoise_atrous
+// gathers out_q = sum_p h w(p, q) c_p / W_p: a scatter written as a gather, so every pixel's
+// energy is redistributed, none created or lost (docs/runtime.md, "Denoising").
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingInput, 0u);     // rgba32f: rgb, variance of luminance
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutput, 1u);    // rgba32f: rgb, variance of luminance
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingPosition, 2u);  // rgba32f: world pos, linear depth
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingNormal, 3u);    // rgba16f: world normal
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingWeights, 4u);   // rgba32f: r = W_p (weights writes it)
 
 // Reprojected history is rejected where the previous surface is farther than this fraction of
 // the linear depth from the current pixel's tangent plane, or its normal turned more than
 // acos(kDenoiseNormalCos).
 CAUSTICS_CONST(float, kDenoisePlaneTolerance, 0.01f);
 CAUSTICS_CONST(float, kDenoiseNormalCos, 0.9f);
-// Below this history length the variance comes from the 3x3 neighbourhood (SVGF sec. 4.2).
+// From this history length on, the temporal moments' variance (SVGF sec. 4.2) may raise the shot
+// noise's estimate (it also sees noise the deposit count does not: deposits of unequal size).
 CAUSTICS_CONST(uint, kDenoiseMinMomentsHistory, 4u);
 
 struct DenoiseTemporalPush {
@@ -49,10 +55,11 @@ struct DenoiseTemporalPush {
 };
 CAUSTICS_ASSERT_SIZE(DenoiseTemporalPush, 32);
 
+// Both a-trous stages (denoise_weights, denoise_atrous) of one iteration.
 struct DenoiseAtrousPush {
   uvec2 size;
   uint stepSize;  // 1, 2, 4, ...: tap spacing of this iteration
-  uint copyOnly;  // 1: output = input (0 iterations)
+  uint copyOnly;  // 1: output = input (0 iterations; denoise_atrous only)
   float sigmaLuminance;
   float sigmaNormal;
   float sigmaPlane;

@@ -32,7 +32,7 @@ CAUSTICS_CONST(uint, kPassBindingOutput, 4u);  // rgba32f
 // shading only: its Monte Carlo part (environment, area lights, sources with an angular size),
 // rgba32f; `output` holds the deterministic part (delta lights, emission, ambient, background).
 CAUSTICS_CONST(uint, kPassBindingSampled, 5u);
-// shading only: the same as 3 float-bit words per pixel (the denoiser's input format).
+// shading only: the same as float-bit words, 4 per pixel with a sample count (the denoiser's input format).
 CAUSTICS_CONST(uint, kPassBindingSampledWords, 6u);
 
 // Composite (compute): set 0.

@@ -67,6 +67,9 @@ struct Options {
   // so the GPU is not left idle while the host copies every frame's layers (docs/bench/README.md:
   // an idle GPU drops its clock and the timings with it).
   bool lastFrameOnly = false;
+  // --denoise with --frames N: the output is the last frame (what a player sees after N - 1
+  // frames of history); --denoise-average averages the N denoised frames instead (flagged).
+  bool denoiseAverage = false;
   scene::LightOverrides light;  // --environment, --environment-intensity, --ambient
 };
 
@@ -334,7 +337,7 @@ image::Layer toLayer(const std::string& name, std::vector<std::string> channels,
   return l;
 }
 
-int run(const Options& o) {
+int run(Options o) {  // a copy: --denoise may imply --last-frame-only
   std::string ext = o.out.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
   if (ext != ".png" && ext != ".exr") {
@@ -370,6 +373,7 @@ int run(const Options& o) {
     throw UsageError("--denoise-clamp must be in [0, 64]");
   }
   if (o.denoise && o.noCaustics) throw UsageError("--denoise needs the caustic passes");
+  if (o.denoiseAverage && !o.denoise) throw UsageError("--denoise-average needs --denoise");
   if (!o.lookAt.empty()) parseLookAt(o.lookAt);
   if (!o.rig.empty()) {
     if (!fs::exists(o.rig)) throw std::runtime_error(o.rig.string() + ": rig file not found");
@@ -428,6 +432,20 @@ int run(const Options& o) {
         throw std::runtime_error("--denoise: the renderer registered no image '" +
                                  std::string(name) + "' (no denoise pass in this build?)");
       }
+    }
+    // What the image holds: a denoised frame is one frame of a sequence; averaging N of them
+    // keeps the first frames' (history-less) filtering in every result.
+    if (o.frames > 1 && !o.denoiseAverage) {
+      o.lastFrameOnly = true;
+      std::fprintf(stderr,
+                   "caustics-render: --denoise: writing frame %u of %u (the denoiser's output "
+                   "after %u frames of history; --denoise-average averages them)\n",
+                   o.frames, o.frames, o.frames - 1);
+    } else if (o.frames > 1) {
+      std::fprintf(stderr,
+                   "caustics-render: --denoise-average: the image is the AVERAGE of %u denoised "
+                   "frames, not a frame a player sees\n",
+                   o.frames);
     }
   }
 
@@ -578,6 +596,9 @@ int run(const Options& o) {
           illumSum / (double(w) * h * 3.0) /
           (o.lastFrameOnly ? double(poses.size()) : double(totalFrames));
       j["last_frame_only"] = o.lastFrameOnly;
+      j["output_is"] = o.lastFrameOnly || o.frames == 1
+                           ? "the last frame"
+                           : "the average of " + std::to_string(o.frames) + " frames";
       // Mixed caustics: inverse-photon-map records per frame (mean over the measured frames).
       j["photon_records"] =
           stats.count("photon_records") ? stats["photon_records"] / totalFrames : 0.0;
@@ -728,6 +749,9 @@ int main(int argc, char** argv) {
   app.add_option("--denoise-history", o.denoiser.maxHistory, "frames of history, 1..1024");
   app.add_option("--denoise-clamp", o.denoiser.clampSigma,
                  "history clamp: neighbourhood mean +- this many std, [0, 64]");
+  app.add_flag("--denoise-average", o.denoiseAverage,
+               "with --denoise and --frames N: average the N denoised frames (default: write the "
+               "last frame, the denoiser's output after N - 1 frames of history)");
   app.add_flag("--last-frame-only", o.lastFrameOnly,
                "write the last of --frames (no per-frame readback: benchmarks keep the GPU busy)");
   apps::addLightOptions(app, o.light);

@@ -122,7 +122,8 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
       {{kDenoiseAtrousBindingInput, img, 1, cs, false, false, "input"},
        {kDenoiseAtrousBindingOutput, img, 1, cs, false, false, "output"},
        {kDenoiseAtrousBindingPosition, img, 1, cs, false, false, "position"},
-       {kDenoiseAtrousBindingNormal, img, 1, cs, false, false, "normal"}},
+       {kDenoiseAtrousBindingNormal, img, 1, cs, false, false, "normal"},
+       {kDenoiseAtrousBindingWeights, img, 1, cs, false, false, "weights"}},
       "denoise_atrous");
   const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {
       {&s.temporalSetLayout, 2 * DenoiseState::kLayers},
@@ -144,6 +145,7 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
       L.scratch[i] = image(layer + " scratch " + std::to_string(i));
     }
     L.temporal = image(layer + " temporal");
+    L.weights = image(layer + " weights");
     L.output = makeFrameImage(device, settings.width, settings.height, kLayerOutputs[l]);
     resources.set(kLayerOutputs[l], L.output);
     resources.set(kLayerHistories[l], L.color[0]);
@@ -177,6 +179,7 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
           .image(kDenoiseAtrousBindingOutput, *chain[dst], general)
           .image(kDenoiseAtrousBindingPosition, position, general)
           .image(kDenoiseAtrousBindingNormal, normal, general)
+          .image(kDenoiseAtrousBindingWeights, L.weights, general)
           .update(device, set);
     }
   }
@@ -195,6 +198,11 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
       device, s.temporalLayout,
       vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_temporal.comp.spv"),
       "denoise_temporal", &constants);
+  // denoise_weights reads the same set layout (its subset: G-buffer, input, weights).
+  s.weightsPipeline = vk::createComputePipeline(
+      device, s.atrousLayout,
+      vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_weights.comp.spv"),
+      "denoise_weights");
   s.atrousPipeline = vk::createComputePipeline(
       device, s.atrousLayout,
       vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_atrous.comp.spv"),
@@ -269,7 +277,6 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
   vk::CommandBuffer& cmd = ctx.cmd;
   // 0 iterations: one copy dispatch, so the output always holds this frame's result.
   const uint32_t dispatches = std::max(d.atrousIterations, 1u);
-  cmd.bindPipeline(s.atrousPipeline);
   for (int l = 0; l < DenoiseState::kLayers; ++l) {
     if (!layerRuns(s, l)) continue;
     DenoiseState::Layer& L = s.layers[l];
@@ -277,14 +284,26 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
     int src = 0;
     for (uint32_t i = 0; i < dispatches; ++i) {
       const int dst = atrousTarget(i, dispatches);
-      cmd.transition(*chain[src], vk::state::kComputeRead);
-      cmd.transition(*chain[dst], vk::state::kComputeReadWrite);
-      cmd.flushBarriers();
+      const VkDescriptorSet set = L.atrousSets[atrousSetIndex(src, dst)];
       const shader::DenoiseAtrousPush push{
           {s.width, s.height}, 1u << i,       d.atrousIterations == 0 ? 1u : 0u,
           d.sigmaLuminance,    d.sigmaNormal, d.sigmaPlane,
           d.skipRelativeStd};
-      cmd.bindDescriptorSet(s.atrousPipeline, 0, L.atrousSets[atrousSetIndex(src, dst)]);
+      cmd.transition(*chain[src], vk::state::kComputeRead);
+      if (d.atrousIterations > 0) {
+        // W_p of this iteration's scatter, from its input.
+        cmd.transition(L.weights, vk::state::kComputeReadWrite);
+        cmd.flushBarriers();
+        cmd.bindPipeline(s.weightsPipeline);
+        cmd.bindDescriptorSet(s.weightsPipeline, 0, set);
+        cmd.pushConstants(s.atrousLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
+        cmd.dispatch((s.width + 7) / 8, (s.height + 7) / 8);
+      }
+      cmd.transition(L.weights, vk::state::kComputeRead);
+      cmd.transition(*chain[dst], vk::state::kComputeReadWrite);
+      cmd.flushBarriers();
+      cmd.bindPipeline(s.atrousPipeline);
+      cmd.bindDescriptorSet(s.atrousPipeline, 0, set);
       cmd.pushConstants(s.atrousLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
       cmd.dispatch((s.width + 7) / 8, (s.height + 7) / 8);
       src = dst;

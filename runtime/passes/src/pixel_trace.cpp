@@ -2,6 +2,7 @@
 #include "caustics/rt/rt_pipeline.h"
 #include "caustics/scene/gpu_scene.h"
 #include "caustics/vk/device.h"
+#include "shared/caustics.h"
 #include "shared/render_passes.h"
 
 namespace caustics::passes {
@@ -43,7 +44,8 @@ void PixelTracePass::setScene(scene::GpuScene& scene, FrameResources& resources,
     m_sampledImage = makeFrameImage(device, settings.width, settings.height, m_sampledOutput);
     resources.set(m_sampledOutput, m_sampledImage);
     vk::BufferDesc b;
-    b.size = VkDeviceSize(settings.width) * settings.height * 3 * sizeof(uint32_t);
+    b.size = VkDeviceSize(settings.width) * settings.height * shader::kCausticWordsPerPixel *
+             sizeof(uint32_t);
     b.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     b.name = res::kDirectSampledWords;
     m_sampledWords = vk::Buffer(device, b);

@@ -229,8 +229,10 @@ std::vector<float> Renderer::readCaustics(const std::string& name) {
   if (!m_causticsRan || !m_resources.has(name)) return out;
 #if CAUSTICS_WITH_CAUSTIC_PASSES
   const std::vector<uint32_t> words = readWords(name);
-  for (size_t i = 0; i < out.size() && i < words.size(); ++i) {
-    out[i] = shader::decodeCausticWord(words[i], m_fixedPoint);
+  for (size_t p = 0; p < pixels && shader::kCausticWordsPerPixel * (p + 1) <= words.size(); ++p) {
+    for (size_t c = 0; c < 3; ++c)
+      out[3 * p + c] = shader::decodeCausticWord(words[shader::kCausticWordsPerPixel * p + c],
+                                                 m_fixedPoint);
   }
 #endif
   return out;

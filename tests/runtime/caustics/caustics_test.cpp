@@ -441,7 +441,7 @@ TEST_F(CausticsTest, SameSeedIsBitIdenticalDifferentSeedsDiffer) {
   later.frame = 1;
   h.frame(later);
   const auto d = h.words();
-  ASSERT_EQ(a.size(), size_t(kW) * kH * 3);
+  ASSERT_EQ(a.size(), size_t(kW) * kH * shader::kCausticWordsPerPixel);  // RGB + deposit count
   EXPECT_TRUE(a == b) << "same seed and frame must give a bit-identical caustic buffer";
   EXPECT_FALSE(a == c) << "seeds 1 and 2 gave the same buffer";
   EXPECT_FALSE(a == d) << "frames 0 and 1 gave the same buffer";

@@ -9,4 +9,13 @@ if(TARGET caustics_bake_core AND CAUSTICS_CAUSTIC_PASSES)
   target_compile_definitions(runtime_denoise_test PRIVATE CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}")
   target_include_directories(runtime_denoise_test PRIVATE ${CMAKE_SOURCE_DIR}/shaders
                              ${CMAKE_SOURCE_DIR}/tests/runtime)
+  # The frame a player sees (issue 14 §2): the denoiser's rules on every shipped scene.
+  caustics_add_test(runtime_denoise_frame_rules_test
+    SOURCES ../vk_test_env.cpp frame_rules_test.cpp
+    LIBS caustics_passes caustics_scene caustics_bake_core caustics_metrics caustics_image)
+  add_dependencies(runtime_denoise_frame_rules_test caustics_pass_shaders)
+  target_compile_definitions(runtime_denoise_frame_rules_test
+                             PRIVATE CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}")
+  target_include_directories(runtime_denoise_frame_rules_test PRIVATE ${CMAKE_SOURCE_DIR}/shaders
+                             ${CMAKE_SOURCE_DIR}/tests/runtime)
 endif()

@@ -169,9 +169,11 @@ TEST_F(DenoiseTest, LowersErrorAgainstReference) {
   std::cout << "RMSE vs reference: raw frame " << eRaw << ", raw " << kFrames << "-frame mean "
             << eMean << ", temporal only " << rmse(temporal, reference) << ", denoised " << eDen
             << "\n";
-  // Measured (lavapipe, 64x64): raw 0.18, raw mean 0.062, denoised 0.034.
+  // Measured (lavapipe, 64x64): raw 0.18, raw mean 0.062, denoised 0.049 (the shot-noise
+  // variance and the energy-conserving scatter; the 3x3-variance gather had 0.034 here and lost
+  // the focus on a first frame: frame_rules_test.cpp).
   EXPECT_LT(eDen, 0.3 * eRaw) << "denoised " << eDen << " vs raw " << eRaw;
-  EXPECT_LT(eDen, 0.7 * eMean) << "denoised " << eDen << " vs the raw mean " << eMean;
+  EXPECT_LT(eDen, 0.9 * eMean) << "denoised " << eDen << " vs the raw mean " << eMean;
   // The focus survives: the reference's brightest value keeps its level (+-15 %) after the filter.
   const size_t focus =
       size_t(std::max_element(reference.begin(), reference.end()) - reference.begin());
@@ -337,9 +339,9 @@ TEST_F(DenoiseTest, NeverBrighterThanItsNeighbourhood) {
 }
 
 // (c) Disocclusion resets the history: after 6 frames at camera A, one frame at B (translated
-// 0.25 m sideways) keeps the history (length 7) where all four reprojected taps see the same
-// plane and resets it (length 1, colour = this frame's raw value) where none does; resetHistory()
-// resets every pixel.
+// 0.25 m sideways) keeps the history where all four reprojected taps see the same plane (length
+// 7, shorter only where the shot-noise clamp moved the history: never longer) and resets it
+// (length 1, colour = this frame's raw value) where none does; resetHistory() resets every pixel.
 TEST_F(DenoiseTest, DisocclusionResetsHistory) {
   const glm::vec3 shift(0.08f, 0.0f, 0.08f);  // perpendicular to the view's horizontal direction
   const shader::GpuCamera a = camera(kEye, kFocus);
@@ -364,7 +366,7 @@ TEST_F(DenoiseTest, DisocclusionResetsHistory) {
   const std::vector<float> motion = r.readImage(passes::res::kMotion);
   const std::vector<float> h = r.readImage(kCausticsIlluminationHistory);
   const std::vector<float> c = r.readCaustics(kCausticsIllumination);
-  size_t revealed = 0, kept = 0;
+  size_t revealed = 0, kept = 0, keptFull = 0;
   for (int y = 0; y < int(kH); ++y) {
     for (int x = 0; x < int(kW); ++x) {
       const size_t i = size_t(y) * kW + size_t(x);
@@ -405,11 +407,15 @@ TEST_F(DenoiseTest, DisocclusionResetsHistory) {
         }
       } else if (same == 4) {
         ++kept;
-        EXPECT_NEAR(h[4 * i + 3], float(kFramesA + 1), 1e-3f) << "pixel (" << x << ", " << y << ")";
+        EXPECT_LE(h[4 * i + 3], float(kFramesA + 1) + 1e-3f) << "pixel (" << x << ", " << y << ")";
+        EXPECT_GT(h[4 * i + 3], 1.0f) << "kept pixel (" << x << ", " << y << ") lost its history";
+        if (std::abs(h[4 * i + 3] - float(kFramesA + 1)) < 1e-3f) ++keptFull;
       }
     }
   }
-  std::cout << "camera move: " << revealed << " revealed pixels, " << kept << " kept\n";
+  std::cout << "camera move: " << revealed << " revealed pixels, " << kept << " kept, " << keptFull
+            << " of them at full length\n";
+  EXPECT_GT(keptFull, kept * 9 / 10) << "the clamp shortened most of the kept history";
   EXPECT_GT(revealed, 30u);  // the image edge and the floor behind the sphere
   EXPECT_GT(kept, size_t(kW) * kH / 4);
 

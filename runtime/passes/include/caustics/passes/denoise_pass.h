@@ -31,8 +31,9 @@ struct DenoiseState {
   uint32_t width = 0, height = 0;
   std::array<bool, kLayers> present{};
   struct Layer {
-    vk::Image color[2], moments[2];  // history: (rgb, length), (E[l], E[l^2])
-    vk::Image temporal;              // the temporal result (rgb, variance): a-trous input
+    vk::Image color[2], moments[2];  // history: (rgb, length), (E[l], E[l^2], E[N])
+    vk::Image temporal;  // the temporal result (rgb, variance): the a-trous input
+    vk::Image weights;   // an iteration's normalisation W_p (denoise_weights)
     vk::Image scratch[2];            // a-trous ping-pong
     vk::Image output;                // registered as the layer's .denoised resource
     VkDescriptorSet temporalSets[2] = {};
@@ -44,7 +45,7 @@ struct DenoiseState {
   vk::DescriptorSetLayout temporalSetLayout, atrousSetLayout;
   vk::DescriptorPool pool;
   vk::PipelineLayout temporalLayout, atrousLayout;
-  vk::Pipeline temporalPipeline, atrousPipeline;
+  vk::Pipeline temporalPipeline, weightsPipeline, atrousPipeline;
   uint32_t historyResets = 0;  // frames that started without history
 };
 

@@ -39,7 +39,7 @@ inline constexpr const char* kMotion = "gbuffer.motion";
 inline constexpr const char* kDirect = "direct";  // RGBA32F
 // RGBA32F: shading's Monte Carlo part (area lights, environment light, angular sources).
 inline constexpr const char* kDirectSampled = "direct_sampled";
-// The same as 3 float-bit words per pixel (buffer): the denoiser's input.
+// The same as float-bit words (buffer, shared/caustics.h: RGB + a sample count): the denoiser's input.
 inline constexpr const char* kDirectSampledWords = "direct_sampled.words";
 // The denoiser's image of it and its history (as the caustic layers' below).
 inline constexpr const char* kDirectSampledDenoised = "direct_sampled.denoised";
@@ -99,7 +99,7 @@ struct DenoiseSettings {
   float clampSigma = 2.0f;        // history clamped to the neighbourhood's mean +- sigma * std
   // Edge-stopping of the a-trous weights (SVGF eq. 3-5): luminance difference in units of the
   // filtered std of the mean, normal-cosine exponent, plane distance relative to depth.
-  float sigmaLuminance = 4.0f;
+  float sigmaLuminance = 1.5f;
   float sigmaNormal = 128.0f;
   float sigmaPlane = 0.02f;
   // A pixel whose std of the mean is below this fraction of its luminance stops filtering

@@ -1,0 +1,46 @@
+// The a-trous stages' reads of one pixel (denoise_weights, denoise_atrous): the G-buffer and the
+// iteration's input (rgb, variance of its luminance) as a DenoiseTap. The includer declares the
+// images `position`, `normals`, `src` and the push constants `pc` (DenoiseAtrousPush).
+#ifndef CAUSTICS_DENOISE_TAP_GLSL
+#define CAUSTICS_DENOISE_TAP_GLSL
+
+DenoiseTap loadTap(ivec2 q) {
+  DenoiseTap t;
+  t.valid = false;
+  t.frozen = false;
+  t.position = vec3(0.0);
+  t.depth = 0.0;
+  t.normal = vec3(0.0);
+  t.l = 0.0;
+  t.variance = 0.0;
+  if (!insideImage(q, pc.size)) return t;
+  vec4 pos = imageLoad(position, q);
+  if (pos.w <= 0.0) return t;
+  vec4 g = imageLoad(src, q);
+  t.valid = true;
+  t.position = pos.xyz;
+  t.depth = pos.w;
+  t.normal = imageLoad(normals, q).xyz;
+  t.l = luminance(g.rgb);
+  t.variance = g.a;
+  // Frozen: converged (std <= skipRelativeStd l), or no noise at all (var 0: no deposit in the
+  // pixel's 3x3 nor its history, a shadow stays black instead of receiving a flank's light).
+  t.frozen = t.variance <= pc.skipRelativeStd * pc.skipRelativeStd * t.l * t.l;
+  return t;
+}
+
+float pairWeight(DenoiseTap a, DenoiseTap b) {
+  return denoisePairWeight(a, b, pc.sigmaPlane, pc.sigmaNormal, pc.sigmaLuminance);
+}
+
+// The i-th of the 24 non-centre offsets of the 5x5 kernel, in taps (not pixels).
+ivec2 atrousOffset(int i) {
+  int k = i < 12 ? i : i + 1;  // skip the centre (k = 12)
+  return ivec2(k % 5 - 2, k / 5 - 2);
+}
+
+float atrousTapWeight(ivec2 d) {
+  return kDenoiseB3[abs(d.x)] * kDenoiseB3[abs(d.y)];
+}
+
+#endif

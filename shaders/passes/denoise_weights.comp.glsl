@@ -1,0 +1,37 @@
+#version 460
+// Denoiser stage 2a (docs/runtime.md, "Denoising"): the normalisation of one a-trous iteration.
+// Each foreground pixel p sends its value to its 5x5 footprint (B3-spline taps h spaced stepSize
+// px) in proportion to h w(p, q) (denoise_common.glsl's symmetric pair weight, read from this
+// iteration's input: luminance and its variance); this pass writes W_p = sum_q h w(p, q) (the
+// centre tap h_0^2 = 9/64 included, so W_p > 0), denoise_atrous divides by it. Host: set 0 =
+// kDenoiseAtrousBinding* (output unused), push DenoiseAtrousPush; dispatch ceil(size / 8).
+#extension GL_GOOGLE_include_directive : require
+
+#include "shared/denoise.h"
+#include "passes/denoise_common.glsl"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(push_constant, scalar) uniform Push {
+  DenoiseAtrousPush pc;
+};
+layout(set = 0, binding = kDenoiseAtrousBindingPosition, rgba32f) uniform readonly image2D position;
+layout(set = 0, binding = kDenoiseAtrousBindingNormal, rgba16f) uniform readonly image2D normals;
+layout(set = 0, binding = kDenoiseAtrousBindingInput, rgba32f) uniform readonly image2D src;
+layout(set = 0, binding = kDenoiseAtrousBindingWeights, rgba32f) uniform writeonly image2D weights;
+
+#include "passes/denoise_tap.glsl"
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  if (!insideImage(p, pc.size)) return;
+  DenoiseTap a = loadTap(p);
+  float sum = kDenoiseB3[0] * kDenoiseB3[0];
+  if (a.valid && !a.frozen) {
+    for (int i = 0; i < 24; ++i) {
+      ivec2 d = atrousOffset(i);
+      DenoiseTap b = loadTap(p + d * int(pc.stepSize));
+      sum += atrousTapWeight(d) * pairWeight(a, b);
+    }
+  }
+  imageStore(weights, p, vec4(sum, 0.0, 0.0, 0.0));
+}
