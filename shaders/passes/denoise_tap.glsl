@@ -23,9 +23,10 @@ DenoiseTap loadTap(ivec2 q) {
   t.normal = imageLoad(normals, q).xyz;
   t.l = luminance(g.rgb);
   t.variance = g.a;
-  // Frozen: converged (std <= skipRelativeStd l), or no noise at all (var 0: no deposit in the
-  // pixel's 3x3 nor its history, a shadow stays black instead of receiving a flank's light).
-  t.frozen = t.variance <= pc.skipRelativeStd * pc.skipRelativeStd * t.l * t.l;
+  // Frozen: converged (std <= skipRelativeStd l). An empty pixel (l = 0) is not: its 0 is one
+  // draw of an unknown density, and the same-mean weight lets a sparse neighbour (a deposit or
+  // two: (l / std)^2 = N small) spread into it while a dense flank (N large) does not.
+  t.frozen = t.l > 0.0 && t.variance <= pc.skipRelativeStd * pc.skipRelativeStd * t.l * t.l;
   return t;
 }
 

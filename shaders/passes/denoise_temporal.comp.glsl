@@ -9,16 +9,15 @@
 // and accumulates the moments E[l], E[l^2] (SVGF, Schied et al. 2017, sec. 4.2) and E[N], the
 // deposits per frame, the same way.
 // The noise estimate is the shot noise, from the first frame on: a pixel whose luminance l is a
-// sum of deposits of mean size s has var(l) = s E[l] (a compound Poisson sum), with s the 3x3's
-// luminance per deposit this frame and E[l] the larger of the pixel's and its 3x3's mean (an
-// empty pixel beside deposits is uncertain, one with none around is not); from
-// kDenoiseMinMomentsHistory frames on the temporal moments' variance may raise it. The variance
-// handed to the a-trous stages is that of the temporal mean: var(l) / len. (The 3x3 spatial
-// variance this replaces is the signal's contrast at a focus: it estimated a std of 10.9 where
-// the error was 0.031, and the filter flattened the focus.)
-// Host: set 0 = shared/denoise.h's kDenoiseTemporalBinding*; push DenoiseTemporalPush;
-// specialization constant kCausticsFixedPointConstantId (the caustic words' encoding);
-// dispatch ceil(size / 8).
+// sum of deposits of mean size s has var(l) = s E[l] (a compound Poisson sum), with s the larger
+// of the pixel's own, the 3x3's luminance per deposit this frame and the history's, and E[l] the
+// larger of the pixel's and its 3x3's mean (an empty pixel beside deposits is uncertain, one with
+// none around is not); from kDenoiseMinMomentsHistory frames on the temporal moments' variance may
+// raise it. The variance handed to the a-trous stages is that of the temporal mean: var(l) / len.
+// (The 3x3 spatial variance this replaces is the signal's contrast at a focus: it estimated a std
+// of 10.9 where the error was 0.031, and the filter flattened the focus.) Host: set 0 =
+// shared/denoise.h's kDenoiseTemporalBinding*; push DenoiseTemporalPush; specialization constant
+// kCausticsFixedPointConstantId (the caustic words' encoding); dispatch ceil(size / 8).
 #extension GL_GOOGLE_include_directive : require
 
 #include "shared/denoise.h"
@@ -71,9 +70,12 @@ vec3 loadCaustic(ivec2 q) {
   return finite3(c) ? max(c, vec3(0.0)) : vec3(0.0);
 }
 
-// This frame's deposits (or light samples) at q (shared/caustics.h, the count word).
-float loadCount(ivec2 q) {
-  return float(words[wordIndex(q) + kCausticCountWord]);
+// This frame's counts at q (shared/caustics.h, the count word): (deposits N, min(N, 1)). The
+// second is the mixed layer's count of independent samples: its deposits into one pixel all
+// come from the one photon sphere the pixel's camera path left (shared/denoise.h).
+vec2 loadCounts(ivec2 q) {
+  uint n = words[wordIndex(q) + kCausticCountWord];
+  return vec2(float(n), float(min(n, 1u)));
 }
 
 void main() {
@@ -92,10 +94,11 @@ void main() {
     return;
   }
   vec3 c = loadCaustic(p);
-  float deposits = loadCount(p);
+  vec2 counts = loadCounts(p);
 
   // The current frame's 3x3 over foreground pixels: luminance and deposits (the shot noise).
-  float l1 = 0.0, l2 = 0.0, n1 = 0.0, count = 0.0;
+  float l1 = 0.0, l2 = 0.0, count = 0.0;
+  vec2 n1 = vec2(0.0);
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
       ivec2 q = p + ivec2(dx, dy);
@@ -103,7 +106,7 @@ void main() {
       float l = luminance(loadCaustic(q));
       l1 += l;
       l2 += l * l;
-      n1 += loadCount(q);
+      n1 += loadCounts(q);
       count += 1.0;
     }
   }
@@ -114,7 +117,7 @@ void main() {
   ivec2 base = ivec2(floor(f));
   vec2 fr = f - floor(f);
   vec3 hColor = vec3(0.0);
-  vec3 hMoments = vec3(0.0);
+  vec4 hMoments = vec4(0.0);
   float hLength = 0.0, hWeight = 0.0;
   if (pc.resetHistory == 0u) {
     for (int j = 0; j <= 1; ++j) {
@@ -129,7 +132,7 @@ void main() {
         vec4 hc = imageLoad(prevColor, q);
         hColor += w * hc.rgb;
         hLength += w * hc.a;
-        hMoments += w * imageLoad(prevMoments, q).xyz;
+        hMoments += w * imageLoad(prevMoments, q);
         hWeight += w;
       }
     }
@@ -139,18 +142,29 @@ void main() {
     hColor /= hWeight;
     hMoments /= hWeight;
     len = hLength / hWeight;
-    if (!finite3(hColor) || !finite3(hMoments) || isnan(len) || isinf(len)) len = 0.0;
+    if (!finite3(hColor) || !finite3(hMoments.xyz) || isnan(hMoments.w) || isnan(len) || isinf(len))
+      len = 0.0;
   }
-  // This frame's shot noise at p (the header): deposit size s from the 3x3, or the history's
-  // where the 3x3 got none; var(l) = s E[l], E[l] at least the 3x3's mean.
+  // This frame's shot noise at p (the header): var(l) = s E[l], E[l] at least the 3x3's mean.
   float lum = luminance(c);
-  float size = n1 > 0.0 ? l1 / n1 : (len > 0.0 && hMoments.z > 0.0 ? hMoments.x / hMoments.z : 0.0);
-  float shotVariance = size * max(max(lum, l1 / count), len > 0.0 ? hMoments.x : 0.0);
-  // shading's Monte Carlo part is no sum of like deposits (one sample per light, of different
-  // sizes: a sun sample is exact where the disc is unoccluded): its frame variance is the 3x3's
-  // (SVGF's first-frame estimate), which is its noise where the image is smooth.
+  // Deposit sizes s (luminance per count), for both counts: the larger of the 3x3's and the
+  // history's; for the clamp also the pixel's own. A rare large deposit (a firefly) is no smaller
+  // for its neighbours' small ones, and a box sized by them alone would clamp it away in the
+  // history, or raise the history toward it in its own frame.
+  vec2 historySize = len > 0.0 ? vec2(hMoments.z > 0.0 ? hMoments.x / hMoments.z : 0.0,
+                                      hMoments.w > 0.0 ? hMoments.x / hMoments.w : 0.0)
+                               : vec2(0.0);
+  vec2 ownSize = vec2(counts.x > 0.0 ? lum / counts.x : 0.0, counts.y > 0.0 ? lum / counts.y : 0.0);
+  vec2 areaSize = vec2(n1.x > 0.0 ? l1 / n1.x : 0.0, n1.y > 0.0 ? l1 / n1.y : 0.0);
+  vec2 size = max(areaSize, historySize);  // the filter's (a pixel's own N=1 is no firefly)
+  vec2 clampSize = max(ownSize, size);
+  // The clamp's noise: the shot noise of the independent samples (deposits; the mixed layer's
+  // photons, so the photon map's own randomness does not read as lag), or the 3x3's for shading.
+  float expected = max(max(lum, l1 / count), len > 0.0 ? hMoments.x : 0.0);
   float spatialVariance = max(l2 / count - (l1 / count) * (l1 / count), 0.0);
-  float frameVariance = pc.floatWords != 0u ? spatialVariance : shotVariance;
+  float frameVariance = pc.noiseModel == kDenoiseNoiseSpatial   ? spatialVariance
+                        : pc.noiseModel == kDenoiseNoisePhotons ? clampSize.y * expected
+                                                                : clampSize.x * expected;
   // Clamp: history whose luminance this frame's value cannot explain, more than clampSigma shot-
   // noise standard deviations away from it, is pulled to that bound (lag after motion, a
   // reprojection's bilinear blur of a focus). Where the frame is precise (a focus: many deposits)
@@ -176,14 +190,22 @@ void main() {
   float alpha = len > 0.0 ? max(1.0 / (len + 1.0), 1.0 / maxHistory) : 1.0;
   float newLength = min(len + 1.0, maxHistory);
   vec3 color = len > 0.0 ? mix(hColor, c, alpha) : c;
-  vec3 frameMoments = vec3(lum, lum * lum, deposits);
-  vec3 moments = len > 0.0 ? mix(hMoments, frameMoments, alpha) : frameMoments;
-  // The variance of the frame's luminance at the blended mean, and from kDenoiseMinMomentsHistory
-  // frames on at least the temporal moments' (noise the deposit count does not see).
-  float variance = pc.floatWords != 0u ? spatialVariance : size * max(luminance(color), l1 / count);
+  vec4 frameMoments = vec4(lum, lum * lum, counts);
+  vec4 moments = len > 0.0 ? mix(hMoments, frameMoments, alpha) : frameMoments;
+  // The variance handed to the a-trous: the deposits' shot noise at the blended mean (the mixed
+  // layer's too: within a frame its photon spheres are what the filter smooths), shading's 3x3;
+  // from kDenoiseMinMomentsHistory frames on at least the temporal moments' (noise the counts
+  // do not see).
+  // shading's first frame after a reset passes through unfiltered (variance 0 freezes it): its
+  // 3x3 variance is the contrast of shadow edges as much as noise, and filtering with it made
+  // the atrium's first frame worse than the raw one (RMSE 1.29x); from the second frame on the
+  // history's moments join in.
+  float variance = pc.noiseModel == kDenoiseNoiseSpatial
+                       ? (newLength >= 2.0 ? spatialVariance : 0.0)
+                       : size.x * max(luminance(color), l1 / count);
   if (newLength >= float(kDenoiseMinMomentsHistory))
     variance = max(variance, moments.y - moments.x * moments.x);
   imageStore(curColor, p, vec4(color, newLength));
-  imageStore(curMoments, p, vec4(moments, 0.0));
+  imageStore(curMoments, p, moments);
   imageStore(outColor, p, vec4(color, variance / newLength));
 }

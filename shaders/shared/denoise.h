@@ -42,6 +42,18 @@ CAUSTICS_CONST(float, kDenoiseNormalCos, 0.9f);
 // noise's estimate (it also sees noise the deposit count does not: deposits of unequal size).
 CAUSTICS_CONST(uint, kDenoiseMinMomentsHistory, 4u);
 
+// The noise models of denoise_temporal (docs/runtime.md, "Denoising"):
+// - deposits (caustics_illumination): the count word counts independent deposits, the shot noise
+//   is var(l) = s E[l];
+// - photons (caustics_mixed): a pixel's deposits all come from the one photon sphere its camera
+//   path left this frame (the inverse photon map), so they are one sample, not N: the count is
+//   read as min(N, 1);
+// - spatial (direct_sampled): one sample per light of unlike sizes; the frame's variance is the
+//   3x3's (SVGF's first-frame estimate).
+CAUSTICS_CONST(uint, kDenoiseNoiseDeposits, 0u);
+CAUSTICS_CONST(uint, kDenoiseNoisePhotons, 1u);
+CAUSTICS_CONST(uint, kDenoiseNoiseSpatial, 2u);
+
 struct DenoiseTemporalPush {
   uvec2 size;
   uint maxHistory;
@@ -51,7 +63,7 @@ struct DenoiseTemporalPush {
   // 1: the layer's words are float bits (shading's direct_sampled.words), whatever the caustic
   // buffers' encoding (kCausticsFixedPointConstantId)
   uint floatWords;
-  uint _pad1;
+  uint noiseModel;  // kDenoiseNoise*: what the count word says about the layer's noise
 };
 CAUSTICS_ASSERT_SIZE(DenoiseTemporalPush, 32);
 

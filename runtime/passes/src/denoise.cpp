@@ -21,6 +21,9 @@ constexpr const char* kLayerHistories[DenoiseState::kLayers] = {
     res::kCausticsIlluminationHistory, res::kCausticsMixedHistory, res::kDirectSampledHistory};
 // The layer whose words are float bits (shading writes them), not the caustic encoding.
 constexpr int kSampledLayer = 2;
+// What each layer's count word means for its noise (shared/denoise.h, kDenoiseNoise*).
+constexpr uint32_t kLayerNoise[DenoiseState::kLayers] = {
+    shader::kDenoiseNoiseDeposits, shader::kDenoiseNoisePhotons, shader::kDenoiseNoiseSpatial};
 constexpr uint32_t kMaxAtrousIterations = 8;  // step 2^7 = 128 px
 
 void checkSettings(const DenoiseSettings& s) {
@@ -235,13 +238,10 @@ void DenoiseTemporalPass::execute(FrameContext& ctx) {
     cmd.transition(L.moments[cur], vk::state::kComputeReadWrite);
     cmd.transition(L.temporal, vk::state::kComputeReadWrite);
     cmd.flushBarriers();
-    const shader::DenoiseTemporalPush push{{s.width, s.height},
-                                           d.maxHistory,
-                                           d.clampSigma,
-                                           s.resetPending ? 1u : 0u,
-                                           first ? 1u : 0u,
-                                           l == kSampledLayer ? 1u : 0u,
-                                           0u};
+    const shader::DenoiseTemporalPush push{{s.width, s.height}, d.maxHistory,
+                                           d.clampSigma,        s.resetPending ? 1u : 0u,
+                                           first ? 1u : 0u,     l == kSampledLayer ? 1u : 0u,
+                                           kLayerNoise[l]};
     first = false;
     cmd.bindPipeline(s.temporalPipeline);
     cmd.bindDescriptorSet(s.temporalPipeline, 0, L.temporalSets[cur]);

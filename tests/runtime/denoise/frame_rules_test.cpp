@@ -260,8 +260,18 @@ TEST_P(FrameRulesTest, StillCamera) {
     c.frame = f;
     r.renderFrame(c, c.frame);
     ASSERT_TRUE(r.denoiseRan());
-    for (size_t i = 0; i < layers.size(); ++i)
+    for (size_t i = 0; i < layers.size(); ++i) {
       rawMeans[i] += mean(rawLayer(r, layers[i]));
+      if (std::getenv("CAUSTICS_FRAME_RULES_DUMP") && layers[i] == Layer::Mixed) {
+        const std::vector<float> h = r.readImage(res::kCausticsMixedHistory);
+        double hs = 0.0;
+        for (size_t k = 0; k < h.size(); k += 4)
+          hs += double(h[k]) + double(h[k + 1]) + double(h[k + 2]);
+        std::printf("  frame %u mixed: raw mean %.4e, running %.4e, history %.4e, denoised %.4e\n",
+                    f, mean(rawLayer(r, layers[i])), rawMeans[i] / f, hs / double(h.size() / 4 * 3),
+                    mean(denoisedLayer(r, layers[i])));
+      }
+    }
     if ((f & (f - 1)) != 0) continue;  // 1, 2, 4, 8
     for (size_t i = 0; i < layers.size(); ++i) {
       const std::vector<float> raw = rawLayer(r, layers[i]), den = denoisedLayer(r, layers[i]);
