@@ -15,6 +15,8 @@
 #   glass_sphere_env        glass_sphere_d3 + a constant environment (issue 12 §4)
 #   glass_sphere_area       glass_sphere_d3 with the point light as a 5 cm emissive disc
 #   denoise_atrium(_half)   atrium, depth 3, --denoise at 1 / 0.5 rays per texel (issue 6 §6)
+#   denoise_*_noskip        the same without the denoiser's tile skip (issue 14 §4; same image)
+#   denoise_glass_sphere, denoise_pool   the denoiser on scenes whose caustics cover little
 # Each run: WARMUP frames (neither timed nor averaged), then FRAMES timed frames; pass ms in the
 # JSON are the mean per timed frame, every frame's value in passes_per_frame.
 #
@@ -98,6 +100,13 @@ run atrium_d3 atrium atrium "${C[@]}" --max-depth 3 --trace-only-baseline
 # beside NRD's ~5 ms; at 1 and at 0.5 rays per texel (the paper's filtered setting).
 run denoise_atrium atrium atrium "${C[@]}" --max-depth 3 --denoise
 run denoise_atrium_half atrium atrium --map-res "$MAP" --rays-per-texel 0.5 --max-depth 3 --denoise
+# Issue 14 §4: the tile skip (same image): its ratio in one run, on a caustic layer that covers
+# much of the frame (atrium) and one that covers little (glass_sphere, pool).
+run denoise_atrium_noskip atrium atrium "${C[@]}" --max-depth 3 --denoise --denoise-no-tile-skip
+run denoise_glass_sphere glass_sphere glass_sphere "${C[@]}" --max-depth 3 --denoise
+run denoise_glass_sphere_noskip glass_sphere glass_sphere "${C[@]}" --max-depth 3 --denoise \
+  --denoise-no-tile-skip
+run denoise_pool pool pool "${C[@]}" --max-depth 3 --denoise
 for k in 4 8 12 16; do
   d="atrium_k$k"
   [ -d "$S/$d" ] || d=atrium  # device_bundle.sh: K = 4 is the shipped atrium

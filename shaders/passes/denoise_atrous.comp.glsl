@@ -28,21 +28,26 @@ layout(set = 0, binding = kDenoiseAtrousBindingOutput, rgba32f) uniform writeonl
 layout(set = 0, binding = kDenoiseAtrousBindingPosition, rgba32f) uniform readonly image2D position;
 layout(set = 0, binding = kDenoiseAtrousBindingNormal, rgba16f) uniform readonly image2D normals;
 layout(set = 0, binding = kDenoiseAtrousBindingWeights, rgba32f) uniform readonly image2D weights;
+layout(set = 0, binding = kDenoiseAtrousBindingInputTiles, scalar) readonly buffer InTiles {
+  uint inTiles[];
+};
+layout(set = 0, binding = kDenoiseAtrousBindingOutputTiles, scalar) writeonly buffer OutTiles {
+  uint outTiles[];
+};
 
 #include "passes/denoise_tap.glsl"
+#define DENOISE_TILES_INPUT
+#include "passes/denoise_tiles.glsl"
 
-void main() {
-  ivec2 q = ivec2(gl_GlobalInvocationID.xy);
-  if (!insideImage(q, pc.size)) return;
+// One pixel's result (rgb, variance of its luminance).
+vec4 filterPixel(ivec2 q) {
   DenoiseTap b = loadTap(q);
   vec4 c = imageLoad(src, q);
-  if (!b.valid || pc.copyOnly != 0u) {
-    imageStore(dst, q, b.valid ? c : vec4(0.0));
-    return;
-  }
+  if (!b.valid) return vec4(0.0);
+  if (pc.copyOnly != 0u) return c;
   // The centre keeps h_0^2 / W_q of its own value (all of it when frozen: W_q = h_0^2).
   const float h0 = kDenoiseB3[0] * kDenoiseB3[0];
-  float a0 = h0 / imageLoad(weights, q).r;
+  float a0 = b.l > 0.0 || c.a > 0.0 ? h0 / imageLoad(weights, q).r : 0.0;
   vec3 sum = c.rgb * a0;
   float variance = a0 * a0 * c.a;
   if (!b.frozen) {
@@ -50,6 +55,9 @@ void main() {
       ivec2 d = atrousOffset(i);
       ivec2 p = q + d * int(pc.stepSize);
       DenoiseTap a = loadTap(p);
+      // A sender with nothing (no colour, no variance) sends nothing; its W_p was not written
+      // (denoise_weights skips inactive tiles).
+      if (a.l <= 0.0 && a.variance <= 0.0) continue;
       float w = atrousTapWeight(d) * pairWeight(a, b);
       if (w <= 0.0) continue;
       vec4 cp = imageLoad(src, p);
@@ -58,5 +66,19 @@ void main() {
       variance += ap * ap * cp.a;
     }
   }
-  imageStore(dst, q, vec4(sum, variance));
+  return vec4(sum, variance);
+}
+
+void main() {
+  ivec2 q = ivec2(gl_GlobalInvocationID.xy);
+  bool inside = insideImage(q, pc.size);
+  // Nothing within reach (2 steps) of this tile in the input: zeros, no taps read.
+  if (pc.copyOnly == 0u && pc.skipInactiveTiles != 0u && !footprintActive(2u * pc.stepSize)) {
+    if (inside) imageStore(dst, q, vec4(0.0));
+    if (gl_LocalInvocationIndex == 0u) outTiles[tileIndex(ivec2(gl_WorkGroupID.xy))] = 0u;
+    return;
+  }
+  vec4 r = inside ? filterPixel(q) : vec4(0.0);
+  if (inside) imageStore(dst, q, r);
+  publishTileActivity(any(greaterThan(r, vec4(0.0))));
 }

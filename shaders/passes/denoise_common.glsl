@@ -51,4 +51,9 @@ float denoisePairWeight(DenoiseTap a, DenoiseTap b, float sigmaPlane, float sigm
   return wPlane * wNormal * wLum;
 }
 
+// The tile of pixel q (kDenoiseTile px a side) and the tile grid of an image.
+uvec2 denoiseTileCount(uvec2 size) {
+  return (size + uvec2(kDenoiseTile - 1u)) / kDenoiseTile;
+}
+
 #endif

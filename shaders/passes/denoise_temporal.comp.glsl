@@ -53,7 +53,12 @@ layout(set = 0, binding = kDenoiseTemporalBindingCurMoments,
        rgba32f) uniform writeonly image2D curMoments;
 layout(set = 0, binding = kDenoiseTemporalBindingOutput,
        rgba32f) uniform writeonly image2D outColor;
+layout(set = 0, binding = kDenoiseTemporalBindingTiles, scalar) writeonly buffer OutTiles {
+  uint outTiles[];
+};
 layout(constant_id = kCausticsFixedPointConstantId) const uint kFixedPoint = 0u;
+
+#include "passes/denoise_tiles.glsl"
 
 float decodeWord(uint w) {
   return pc.floatWords != 0u ? uintBitsToFloat(w) : decodeCausticWord(w, kFixedPoint != 0u);
@@ -78,9 +83,8 @@ vec2 loadCounts(ivec2 q) {
   return vec2(float(n), float(min(n, 1u)));
 }
 
-void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  if (!insideImage(p, pc.size)) return;
+// The temporal result at p; returns whether it is active (a colour or a variance).
+bool temporalPixel(ivec2 p) {
   vec4 pos = imageLoad(position, p);
   vec3 n = imageLoad(normals, p).xyz;
   if (pc.writeGeometry != 0u) {
@@ -91,7 +95,7 @@ void main() {
     imageStore(curColor, p, vec4(0.0));
     imageStore(curMoments, p, vec4(0.0));
     imageStore(outColor, p, vec4(0.0));
-    return;
+    return false;
   }
   vec3 c = loadCaustic(p);
   vec2 counts = loadCounts(p);
@@ -208,4 +212,11 @@ void main() {
   imageStore(curColor, p, vec4(color, newLength));
   imageStore(curMoments, p, moments);
   imageStore(outColor, p, vec4(color, variance / newLength));
+  return any(greaterThan(color, vec3(0.0))) || variance > 0.0;
+}
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  bool lit = insideImage(p, pc.size) && temporalPixel(p);
+  publishTileActivity(lit);  // the a-trous stages skip inactive tiles
 }

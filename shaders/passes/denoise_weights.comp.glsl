@@ -4,7 +4,8 @@
 // px) in proportion to h w(p, q) (denoise_common.glsl's symmetric pair weight, read from this
 // iteration's input: luminance and its variance); this pass writes W_p = sum_q h w(p, q) (the
 // centre tap h_0^2 = 9/64 included, so W_p > 0), denoise_atrous divides by it. Host: set 0 =
-// kDenoiseAtrousBinding* (output unused), push DenoiseAtrousPush; dispatch ceil(size / 8).
+// kDenoiseAtrousBinding* (output and output tiles unused), push DenoiseAtrousPush; dispatch
+// ceil(size / 8) (one workgroup per tile: inactive tiles write nothing).
 #extension GL_GOOGLE_include_directive : require
 
 #include "shared/denoise.h"
@@ -18,13 +19,22 @@ layout(set = 0, binding = kDenoiseAtrousBindingPosition, rgba32f) uniform readon
 layout(set = 0, binding = kDenoiseAtrousBindingNormal, rgba16f) uniform readonly image2D normals;
 layout(set = 0, binding = kDenoiseAtrousBindingInput, rgba32f) uniform readonly image2D src;
 layout(set = 0, binding = kDenoiseAtrousBindingWeights, rgba32f) uniform writeonly image2D weights;
+layout(set = 0, binding = kDenoiseAtrousBindingInputTiles, scalar) readonly buffer InTiles {
+  uint inTiles[];
+};
 
 #include "passes/denoise_tap.glsl"
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   if (!insideImage(p, pc.size)) return;
+  // An inactive tile (no colour, no variance) sends nothing: denoise_atrous never reads its W.
+  if (pc.skipInactiveTiles != 0u &&
+      inTiles[gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x] == 0u)
+    return;
   DenoiseTap a = loadTap(p);
+  // Nothing to send (l = 0, var = 0): denoise_atrous skips it as a sender and never reads W_p.
+  if (a.l <= 0.0 && a.variance <= 0.0) return;
   float sum = kDenoiseB3[0] * kDenoiseB3[0];
   if (a.valid && !a.frozen) {
     for (int i = 0; i < 24; ++i) {

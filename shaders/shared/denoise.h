@@ -22,6 +22,7 @@ CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurColor, 10u);
 CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurMoments, 11u);
 // rgba32f: rgb, variance of the luminance of the temporal mean: the first a-trous input
 CAUSTICS_CONST(uint, kDenoiseTemporalBindingOutput, 12u);
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingTiles, 13u);  // uint per 8x8 tile: the output's activity
 
 // denoise_weights and denoise_atrous (set 0): per iteration and layer, denoise_weights writes each
 // pixel's normalisation W_p = sum_q h w(p, q) (the weight it sends out), then denoise_atrous
@@ -32,6 +33,15 @@ CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutput, 1u);    // rgba32f: rgb, varia
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingPosition, 2u);  // rgba32f: world pos, linear depth
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingNormal, 3u);    // rgba16f: world normal
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingWeights, 4u);   // rgba32f: r = W_p (weights writes it)
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingInputTiles, 5u);   // uint per tile: the input's activity
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutputTiles, 6u);  // uint per tile: the output's
+
+// Tiles: every denoiser dispatch runs 8x8 workgroups, one per tile of kDenoiseTile px, and
+// writes for its output image one uint per tile, nonzero when a pixel of the tile has a colour
+// or a variance. An a-trous iteration of step S reads only what lies within 2 S px, so a tile
+// whose input tiles within that reach are all inactive writes zeros without reading a tap
+// (most of a caustic layer is black: "skip what a scene doesn't need").
+CAUSTICS_CONST(uint, kDenoiseTile, 8u);
 
 // Reprojected history is rejected where the previous surface is farther than this fraction of
 // the linear depth from the current pixel's tangent plane, or its normal turned more than
@@ -76,8 +86,10 @@ struct DenoiseAtrousPush {
   float sigmaNormal;
   float sigmaPlane;
   float skipRelativeStd;
+  uint skipInactiveTiles;  // 1: tiles with nothing within reach are skipped (same result, faster)
+  uint _pad0, _pad1, _pad2;
 };
-CAUSTICS_ASSERT_SIZE(DenoiseAtrousPush, 32);
+CAUSTICS_ASSERT_SIZE(DenoiseAtrousPush, 48);
 
 CAUSTICS_SHADER_END
 

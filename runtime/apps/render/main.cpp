@@ -749,6 +749,10 @@ int main(int argc, char** argv) {
   app.add_option("--denoise-history", o.denoiser.maxHistory, "frames of history, 1..1024");
   app.add_option("--denoise-clamp", o.denoiser.clampSigma,
                  "history clamp: neighbourhood mean +- this many std, [0, 64]");
+  bool noTileSkip = false;
+  app.add_flag("--denoise-no-tile-skip", noTileSkip,
+               "filter every tile, even those with nothing within reach (same image; measures "
+               "what the skip saves)");
   app.add_flag("--denoise-average", o.denoiseAverage,
                "with --denoise and --frames N: average the N denoised frames (default: write the "
                "last frame, the denoiser's output after N - 1 frames of history)");
@@ -769,6 +773,7 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;
   }
+  o.denoiser.skipInactiveTiles = !noTileSkip;
   try {
     return run(o);
   } catch (const UsageError& e) {

@@ -118,7 +118,9 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
        {kDenoiseTemporalBindingPrevMoments, img, 1, cs, false, false, "prev moments"},
        {kDenoiseTemporalBindingCurColor, img, 1, cs, false, false, "cur color"},
        {kDenoiseTemporalBindingCurMoments, img, 1, cs, false, false, "cur moments"},
-       {kDenoiseTemporalBindingOutput, img, 1, cs, false, false, "output"}},
+       {kDenoiseTemporalBindingOutput, img, 1, cs, false, false, "output"},
+       {kDenoiseTemporalBindingTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, false, false,
+        "tiles"}},
       "denoise_temporal");
   s.atrousSetLayout = vk::DescriptorSetLayout(
       device,
@@ -126,7 +128,11 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
        {kDenoiseAtrousBindingOutput, img, 1, cs, false, false, "output"},
        {kDenoiseAtrousBindingPosition, img, 1, cs, false, false, "position"},
        {kDenoiseAtrousBindingNormal, img, 1, cs, false, false, "normal"},
-       {kDenoiseAtrousBindingWeights, img, 1, cs, false, false, "weights"}},
+       {kDenoiseAtrousBindingWeights, img, 1, cs, false, false, "weights"},
+       {kDenoiseAtrousBindingInputTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, false, false,
+        "input tiles"},
+       {kDenoiseAtrousBindingOutputTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, false, false,
+        "output tiles"}},
       "denoise_atrous");
   const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {
       {&s.temporalSetLayout, 2 * DenoiseState::kLayers},
@@ -149,6 +155,15 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
     }
     L.temporal = image(layer + " temporal");
     L.weights = image(layer + " weights");
+    const uint32_t tilesX = (settings.width + kDenoiseTile - 1) / kDenoiseTile;
+    const uint32_t tilesY = (settings.height + kDenoiseTile - 1) / kDenoiseTile;
+    for (int t = 0; t < 4; ++t) {
+      vk::BufferDesc bd;
+      bd.size = VkDeviceSize(tilesX) * tilesY * sizeof(uint32_t);
+      bd.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+      bd.name = layer + " tiles " + std::to_string(t);
+      L.tiles[t] = vk::Buffer(device, bd);
+    }
     L.output = makeFrameImage(device, settings.width, settings.height, kLayerOutputs[l]);
     resources.set(kLayerOutputs[l], L.output);
     resources.set(kLayerHistories[l], L.color[0]);
@@ -170,6 +185,7 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
           .image(kDenoiseTemporalBindingCurColor, L.color[cur], general)
           .image(kDenoiseTemporalBindingCurMoments, L.moments[cur], general)
           .image(kDenoiseTemporalBindingOutput, L.temporal, general)
+          .buffer(kDenoiseTemporalBindingTiles, L.tiles[0])
           .update(device, L.temporalSets[cur]);
     }
     const vk::Image* chain[4] = {&L.temporal, &L.scratch[0], &L.scratch[1], &L.output};
@@ -183,6 +199,8 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
           .image(kDenoiseAtrousBindingPosition, position, general)
           .image(kDenoiseAtrousBindingNormal, normal, general)
           .image(kDenoiseAtrousBindingWeights, L.weights, general)
+          .buffer(kDenoiseAtrousBindingInputTiles, L.tiles[src])
+          .buffer(kDenoiseAtrousBindingOutputTiles, L.tiles[dst])
           .update(device, set);
     }
   }
@@ -237,6 +255,7 @@ void DenoiseTemporalPass::execute(FrameContext& ctx) {
     cmd.transition(L.color[cur], vk::state::kComputeReadWrite);
     cmd.transition(L.moments[cur], vk::state::kComputeReadWrite);
     cmd.transition(L.temporal, vk::state::kComputeReadWrite);
+    cmd.transition(L.tiles[0], vk::state::kComputeReadWrite);
     cmd.flushBarriers();
     const shader::DenoiseTemporalPush push{{s.width, s.height}, d.maxHistory,
                                            d.clampSigma,        s.resetPending ? 1u : 0u,
@@ -285,11 +304,19 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
     for (uint32_t i = 0; i < dispatches; ++i) {
       const int dst = atrousTarget(i, dispatches);
       const VkDescriptorSet set = L.atrousSets[atrousSetIndex(src, dst)];
-      const shader::DenoiseAtrousPush push{
-          {s.width, s.height}, 1u << i,       d.atrousIterations == 0 ? 1u : 0u,
-          d.sigmaLuminance,    d.sigmaNormal, d.sigmaPlane,
-          d.skipRelativeStd};
+      const shader::DenoiseAtrousPush push{{s.width, s.height},
+                                           1u << i,
+                                           d.atrousIterations == 0 ? 1u : 0u,
+                                           d.sigmaLuminance,
+                                           d.sigmaNormal,
+                                           d.sigmaPlane,
+                                           d.skipRelativeStd,
+                                           d.skipInactiveTiles ? 1u : 0u,
+                                           0u,
+                                           0u,
+                                           0u};
       cmd.transition(*chain[src], vk::state::kComputeRead);
+      cmd.transition(L.tiles[src], vk::state::kComputeRead);
       if (d.atrousIterations > 0) {
         // W_p of this iteration's scatter, from its input.
         cmd.transition(L.weights, vk::state::kComputeReadWrite);
@@ -301,6 +328,7 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
       }
       cmd.transition(L.weights, vk::state::kComputeRead);
       cmd.transition(*chain[dst], vk::state::kComputeReadWrite);
+      cmd.transition(L.tiles[dst], vk::state::kComputeReadWrite);
       cmd.flushBarriers();
       cmd.bindPipeline(s.atrousPipeline);
       cmd.bindDescriptorSet(s.atrousPipeline, 0, set);

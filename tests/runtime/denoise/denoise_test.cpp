@@ -477,6 +477,32 @@ TEST_F(DenoiseTest, FiniteAndZeroWithoutCaustics) {
   }
 }
 
+// The tile skip (shared/denoise.h kDenoiseTile) only skips work: with it and without it the
+// denoised layers agree, frame after frame, on a view where most tiles are black; skipped pixels
+// are exactly 0 in both. (Not bit for bit: the two shader paths may round a fused multiply-add
+// differently, seen as 1 ulp at frame 3 on lavapipe.)
+TEST_F(DenoiseTest, TileSkipChangesNothing) {
+  const shader::GpuCamera cam = camera(kEye, kFocus);
+  passes::FrameSettings on = settings(0.5f, true), off = on;
+  off.denoiser.skipInactiveTiles = false;
+  passes::Renderer a(device(), scene(), on), b(device(), scene(), off);
+  for (uint32_t f = 0; f < 4; ++f) {
+    a.renderFrame(cam, f);
+    b.renderFrame(cam, f);
+    const std::vector<float> da = a.readCausticLayer(kCausticsIllumination);
+    const std::vector<float> db = b.readCausticLayer(kCausticsIllumination);
+    ASSERT_EQ(da.size(), db.size());
+    size_t black = 0;
+    for (size_t i = 0; i < da.size(); ++i) {
+      ASSERT_NEAR(da[i], db[i], 1e-5f * std::max(std::abs(db[i]), 1e-3f))
+          << "frame " << f << ", pixel " << i / 3;
+      ASSERT_EQ(da[i] == 0.0f, db[i] == 0.0f) << "frame " << f << ", pixel " << i / 3;
+      black += da[i] == 0.0f;
+    }
+    EXPECT_GT(black, 0u) << "frame " << f << ": no black pixel, nothing to skip";
+  }
+}
+
 // (e) Motion vectors. Frame 1: zero everywhere (no previous camera). Frame 2, the camera moved by
 // d along its right axis: a point at linear depth z moved by -d f / z px horizontally
 // (f = H / (2 tan(yfov / 2)) px), 0 vertically; background 0.

@@ -34,6 +34,8 @@ struct DenoiseState {
     vk::Image color[2], moments[2];  // history: (rgb, length), (E[l], E[l^2], E[N])
     vk::Image temporal;  // the temporal result (rgb, variance): the a-trous input
     vk::Image weights;   // an iteration's normalisation W_p (denoise_weights)
+    // Tile activity (shared/denoise.h kDenoiseTile) of temporal, scratch[0], scratch[1], output.
+    vk::Buffer tiles[4];
     vk::Image scratch[2];            // a-trous ping-pong
     vk::Image output;                // registered as the layer's .denoised resource
     VkDescriptorSet temporalSets[2] = {};

@@ -105,6 +105,9 @@ struct DenoiseSettings {
   // A pixel whose std of the mean is below this fraction of its luminance stops filtering
   // (converged focus lines keep their sharpness).
   float skipRelativeStd = 0.1f;
+  // Tiles with nothing within an iteration's reach are skipped (bit-identical output; off only
+  // to measure what the skip saves: caustics-render --denoise-no-tile-skip).
+  bool skipInactiveTiles = true;
 };
 
 // Bits of FrameSettings::compositeLayers.
