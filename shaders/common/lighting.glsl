@@ -127,18 +127,15 @@ vec3 environmentLight(vec3 n, vec3 rho, vec3 origin, inout uint rng) {
   return sum;
 }
 
-// 1 for a light sample that brought light: the denoiser's count of this pixel's independent
-// contributions (shared/caustics.h, the count word; a pixel's variance ~ l^2 / count).
-uint countsAsSample(vec3 s) {
-  return any(greaterThan(s, vec3(0.0))) ? 1u : 0u;
-}
-
 // The Monte Carlo lights at a Lambertian point (one sample each: directional lights with an
 // angular size, the area lights, the environment). Noisy per frame, unbiased: the shading pass
-// writes it to its own image so the denoiser can filter it. nonZero += the samples that brought
-// light (countsAsSample).
+// writes it to its own image so the denoiser can filter it. noiseLuminance: the luminance of
+// the area-light and environment samples, whose value varies from sample to sample wherever
+// they land (the denoiser's noise estimate, shared/caustics.h's count word for direct_sampled);
+// an angular source's sample varies only in its penumbra (visible or not) and is left out.
 vec3 sampledLight(vec3 p, vec3 n, vec3 rho, uint lightCount, float reach, inout uint rng,
-                  inout uint nonZero) {
+                  out float noiseLuminance) {
+  noiseLuminance = 0.0;
   vec3 sum = vec3(0.0);
   if (max(rho.r, max(rho.g, rho.b)) <= 0.0) return sum;
   vec3 origin = offsetOrigin(p, n, n, reach);
@@ -152,14 +149,12 @@ vec3 sampledLight(vec3 p, vec3 n, vec3 rho, uint lightCount, float reach, inout 
                 sampleUniformCone(l.cosSourceRadius, lightRandom(rng), lightRandom(rng)));
     float c = dot(n, toLight);
     if (c <= 0.0) continue;
-    vec3 s = rho * CAUSTICS_INV_PI * l.intensity * c * traceShadow(origin, toLight, 1e30);
-    nonZero += countsAsSample(s);
-    sum += s;
+    sum += rho * CAUSTICS_INV_PI * l.intensity * c * traceShadow(origin, toLight, 1e30);
   }
-  vec3 area = areaLightSample(p, n, rho, origin, rng);
-  vec3 env = environmentLight(n, rho, origin, rng);
-  nonZero += countsAsSample(area) + countsAsSample(env);
-  return sum + area + env;
+  vec3 noisy = areaLightSample(p, n, rho, origin, rng);  // then the environment: stream order
+  noisy += environmentLight(n, rho, origin, rng);
+  noiseLuminance = dot(noisy, vec3(0.2126, 0.7152, 0.0722));
+  return sum + noisy;
 }
 
 // The per-pixel stream of the Monte Carlo lights: (seed, frame, pixel), decorrelated from the

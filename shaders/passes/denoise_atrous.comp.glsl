@@ -1,18 +1,21 @@
 #version 460
 // Denoiser stage 2b (docs/runtime.md, "Denoising"): one edge-aware a-trous iteration (SVGF,
-// Schied et al. 2017; Dammertz et al. 2010) in scatter form, on one layer:
-//   out_q = sum_p h(p - q) w(p, q) c_p / W_p,   W_p = sum_q h(p - q) w(p, q)   (denoise_weights)
+// Schied et al. 2017; Dammertz et al. 2010) with a symmetric, doubly stochastic kernel:
+//   out_q = (1 - sum_p a_pq) c_q + sum_p a_pq c_p,   a_pq = h(p - q) w(p, q) / max(W_p, W_q),
+//   W_p = sum_q h(p - q) w(p, q)   (denoise_weights)
 // over the 5x5 B3-spline taps spaced stepSize px, w the symmetric pair weight of
 // denoise_common.glsl read from this iteration's input (luminance and its variance; the first
 // input is the temporal result with the shot noise's variance), and the output's variance
-//   var(out_q) = sum_p (h w(p, q) / W_p)^2 var_p
-// so later, wider iterations compare smoother, surer values (SVGF eq. 2). Every sender's weights
-// sum to 1, so the iteration moves energy without creating or losing any: sum_q out_q = sum_p c_p
-// (a gather
-// normalised at the receiver, SVGF's form, is not: on glass_sphere its first frame lost 35 % of
-// the focus). A frozen pixel (converged: std below skipRelativeStd of its luminance) keeps its
-// value; a pixel whose neighbours' shot noise says they differ by many standard deviations (a
-// focus and its dark flank) exchanges nothing with them, so a focus stays a focus.
+//   var(out_q) = (1 - sum a_pq)^2 var_q + sum_p a_pq^2 var_p,
+// so later, wider iterations compare smoother, surer values (SVGF eq. 2). The matrix a is
+// symmetric with rows summing to 1, so its columns do too: the iteration conserves energy
+// (sum_q out_q = sum_p c_p) and keeps a constant constant. SVGF's gather normalised at the
+// receiver conserves no energy (on glass_sphere its first frame lost 35 % of the focus); a
+// scatter normalised at the sender (a_pq = h w / W_p) conserves energy but not constants: it
+// piled light up where a surface meets the background (pool's noise-free sunlit floor came out
+// 5x worse than raw). A frozen pixel (converged: std below skipRelativeStd of its luminance)
+// keeps its value; a pixel whose neighbours' shot noise says they differ by many standard
+// deviations (a focus and its dark flank) exchanges nothing with them, so a focus stays a focus.
 // Host: set 0 = kDenoiseAtrousBinding*; push DenoiseAtrousPush; dispatch ceil(size / 8).
 #extension GL_GOOGLE_include_directive : require
 
@@ -39,34 +42,30 @@ layout(set = 0, binding = kDenoiseAtrousBindingOutputTiles, scalar) writeonly bu
 #define DENOISE_TILES_INPUT
 #include "passes/denoise_tiles.glsl"
 
-// One pixel's result (rgb, variance of its luminance).
+// One pixel's result (rgb, variance of its luminance): q keeps 1 - sum_p a_pq of its own value
+// and receives a_pq c_p from each neighbour, a_pq = h w(p, q) / max(W_p, W_q) (symmetric).
 vec4 filterPixel(ivec2 q) {
   DenoiseTap b = loadTap(q);
   vec4 c = imageLoad(src, q);
   if (!b.valid) return vec4(0.0);
-  if (pc.copyOnly != 0u) return c;
-  // The centre keeps h_0^2 / W_q of its own value (all of it when frozen: W_q = h_0^2).
-  const float h0 = kDenoiseB3[0] * kDenoiseB3[0];
-  float a0 = b.l > 0.0 || c.a > 0.0 ? h0 / imageLoad(weights, q).r : 0.0;
-  vec3 sum = c.rgb * a0;
-  float variance = a0 * a0 * c.a;
-  if (!b.frozen) {
-    for (int i = 0; i < 24; ++i) {
-      ivec2 d = atrousOffset(i);
-      ivec2 p = q + d * int(pc.stepSize);
-      DenoiseTap a = loadTap(p);
-      // A sender with nothing (no colour, no variance) sends nothing; its W_p was not written
-      // (denoise_weights skips inactive tiles).
-      if (a.l <= 0.0 && a.variance <= 0.0) continue;
-      float w = atrousTapWeight(d) * pairWeight(a, b);
-      if (w <= 0.0) continue;
-      vec4 cp = imageLoad(src, p);
-      float ap = w / imageLoad(weights, p).r;
-      sum += cp.rgb * ap;
-      variance += ap * ap * cp.a;
-    }
+  if (pc.copyOnly != 0u || b.frozen) return c;
+  float wq = imageLoad(weights, q).r;
+  vec3 sum = vec3(0.0);
+  float keep = 1.0, variance = 0.0;
+  for (int i = 0; i < 24; ++i) {
+    ivec2 d = atrousOffset(i);
+    ivec2 p = q + d * int(pc.stepSize);
+    DenoiseTap a = loadTap(p);
+    float w = atrousTapWeight(d) * pairWeight(a, b);
+    if (w <= 0.0) continue;
+    float apq = w / max(imageLoad(weights, p).r, wq);
+    vec4 cp = imageLoad(src, p);
+    sum += cp.rgb * apq;
+    variance += apq * apq * cp.a;
+    keep -= apq;
   }
-  return vec4(sum, variance);
+  // keep >= h_0^2 / W_q > 0: a_pq <= h w(p, q) / W_q and sum_p h w(p, q) = W_q - h_0^2.
+  return vec4(c.rgb * keep + sum, keep * keep * c.a + variance);
 }
 
 void main() {

@@ -83,6 +83,13 @@ vec2 loadCounts(ivec2 q) {
   return vec2(float(n), float(min(n, 1u)));
 }
 
+// shading's layer: the squared luminance of the pixel's area-light and environment samples (its
+// count word, float bits: shared/denoise.h kDenoiseNoiseSamples), the variance of one sample.
+float loadSampleVariance(ivec2 q) {
+  float x = uintBitsToFloat(words[wordIndex(q) + kCausticCountWord]);
+  return isnan(x) || isinf(x) ? 0.0 : x * x;
+}
+
 // The temporal result at p; returns whether it is active (a colour or a variance).
 bool temporalPixel(ivec2 p) {
   vec4 pos = imageLoad(position, p);
@@ -98,19 +105,22 @@ bool temporalPixel(ivec2 p) {
     return false;
   }
   vec3 c = loadCaustic(p);
-  vec2 counts = loadCounts(p);
+  vec2 counts = pc.noiseModel == kDenoiseNoiseSamples ? vec2(0.0) : loadCounts(p);
 
   // The current frame's 3x3 over foreground pixels: luminance and deposits (the shot noise).
-  float l1 = 0.0, l2 = 0.0, count = 0.0;
+  float l1 = 0.0, count = 0.0;
   vec2 n1 = vec2(0.0);
+  float x2 = 0.0;  // the 3x3's sum of sample variances (kDenoiseNoiseSamples)
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
       ivec2 q = p + ivec2(dx, dy);
       if (!insideImage(q, pc.size) || imageLoad(position, q).w <= 0.0) continue;
-      float l = luminance(loadCaustic(q));
-      l1 += l;
-      l2 += l * l;
-      n1 += loadCounts(q);
+      l1 += luminance(loadCaustic(q));
+      if (pc.noiseModel == kDenoiseNoiseSamples) {
+        x2 += loadSampleVariance(q);
+      } else {
+        n1 += loadCounts(q);
+      }
       count += 1.0;
     }
   }
@@ -163,10 +173,13 @@ bool temporalPixel(ivec2 p) {
   vec2 size = max(areaSize, historySize);  // the filter's (a pixel's own N=1 is no firefly)
   vec2 clampSize = max(ownSize, size);
   // The clamp's noise: the shot noise of the independent samples (deposits; the mixed layer's
-  // photons, so the photon map's own randomness does not read as lag), or the 3x3's for shading.
+  // photons, so the photon map's own randomness does not read as lag), or shading's samples'.
   float expected = max(max(lum, l1 / count), len > 0.0 ? hMoments.x : 0.0);
-  float spatialVariance = max(l2 / count - (l1 / count) * (l1 / count), 0.0);
-  float frameVariance = pc.noiseModel == kDenoiseNoiseSpatial   ? spatialVariance
+  // shading's: the pixel's sample variance, its 3x3's mean and its history's (moments.z holds
+  // E[x^2] for this model), so a rare bright sample in the history is not clamped away.
+  float ownSampleVariance = pc.noiseModel == kDenoiseNoiseSamples ? loadSampleVariance(p) : 0.0;
+  float sampleVariance = max(max(ownSampleVariance, x2 / count), len > 0.0 ? hMoments.z : 0.0);
+  float frameVariance = pc.noiseModel == kDenoiseNoiseSamples   ? sampleVariance
                         : pc.noiseModel == kDenoiseNoisePhotons ? clampSize.y * expected
                                                                 : clampSize.x * expected;
   // Clamp: history whose luminance this frame's value cannot explain, more than clampSigma shot-
@@ -194,18 +207,16 @@ bool temporalPixel(ivec2 p) {
   float alpha = len > 0.0 ? max(1.0 / (len + 1.0), 1.0 / maxHistory) : 1.0;
   float newLength = min(len + 1.0, maxHistory);
   vec3 color = len > 0.0 ? mix(hColor, c, alpha) : c;
-  vec4 frameMoments = vec4(lum, lum * lum, counts);
+  vec4 frameMoments = pc.noiseModel == kDenoiseNoiseSamples
+                          ? vec4(lum, lum * lum, ownSampleVariance, 0.0)
+                          : vec4(lum, lum * lum, counts);
   vec4 moments = len > 0.0 ? mix(hMoments, frameMoments, alpha) : frameMoments;
   // The variance handed to the a-trous: the deposits' shot noise at the blended mean (the mixed
   // layer's too: within a frame its photon spheres are what the filter smooths), shading's 3x3;
   // from kDenoiseMinMomentsHistory frames on at least the temporal moments' (noise the counts
   // do not see).
-  // shading's first frame after a reset passes through unfiltered (variance 0 freezes it): its
-  // 3x3 variance is the contrast of shadow edges as much as noise, and filtering with it made
-  // the atrium's first frame worse than the raw one (RMSE 1.29x); from the second frame on the
-  // history's moments join in.
-  float variance = pc.noiseModel == kDenoiseNoiseSpatial
-                       ? (newLength >= 2.0 ? spatialVariance : 0.0)
+  float variance = pc.noiseModel == kDenoiseNoiseSamples
+                       ? sampleVariance
                        : size.x * max(luminance(color), l1 / count);
   if (newLength >= float(kDenoiseMinMomentsHistory))
     variance = max(variance, moments.y - moments.x * moments.x);

@@ -1,6 +1,6 @@
 #version 460
 // Denoiser stage 2a (docs/runtime.md, "Denoising"): the normalisation of one a-trous iteration.
-// Each foreground pixel p sends its value to its 5x5 footprint (B3-spline taps h spaced stepSize
+// Each foreground pixel p exchanges with its 5x5 footprint (B3-spline taps h spaced stepSize
 // px) in proportion to h w(p, q) (denoise_common.glsl's symmetric pair weight, read from this
 // iteration's input: luminance and its variance); this pass writes W_p = sum_q h w(p, q) (the
 // centre tap h_0^2 = 9/64 included, so W_p > 0), denoise_atrous divides by it. Host: set 0 =
@@ -22,19 +22,21 @@ layout(set = 0, binding = kDenoiseAtrousBindingWeights, rgba32f) uniform writeon
 layout(set = 0, binding = kDenoiseAtrousBindingInputTiles, scalar) readonly buffer InTiles {
   uint inTiles[];
 };
+layout(set = 0, binding = kDenoiseAtrousBindingOutputTiles, scalar) writeonly buffer OutTiles {
+  uint outTiles[];  // denoise_atrous writes them; declared for denoise_tiles.glsl
+};
 
 #include "passes/denoise_tap.glsl"
+#define DENOISE_TILES_INPUT
+#include "passes/denoise_tiles.glsl"
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  // denoise_atrous reads W_p of every pixel within reach (2 steps) of an active one: a tile with
+  // nothing within that reach is never read (the same test as denoise_atrous's).
+  if (pc.skipInactiveTiles != 0u && !footprintActive(2u * pc.stepSize)) return;
   if (!insideImage(p, pc.size)) return;
-  // An inactive tile (no colour, no variance) sends nothing: denoise_atrous never reads its W.
-  if (pc.skipInactiveTiles != 0u &&
-      inTiles[gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x] == 0u)
-    return;
   DenoiseTap a = loadTap(p);
-  // Nothing to send (l = 0, var = 0): denoise_atrous skips it as a sender and never reads W_p.
-  if (a.l <= 0.0 && a.variance <= 0.0) return;
   float sum = kDenoiseB3[0] * kDenoiseB3[0];
   if (a.valid && !a.frozen) {
     for (int i = 0; i < 24; ++i) {

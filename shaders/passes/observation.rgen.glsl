@@ -11,11 +11,11 @@
 // Inside glass, Beer-Lambert absorption (KHR_materials_volume): T = attenuationColor^(t / d).
 // A branch is shaded at every diffuse or mixed hit with direct light + shadow rays
 // (common/lighting), scaled by (n_camera / n_surface)^2 (method.md, (1)); a mixed hit adds its
-// diffuse part and continues, the delta lights deterministic, the Monte Carlo lights (area, environment, angular
-// sources) one sample per hit (common/lighting.glsl). A miss adds the environment's radiance
-// (0 without one). Each specular event is common/specular_event.glsl's, as the light and photon
-// paths take it (specularLobes: the clear coat, Fresnel-weighted reflection and refraction, GGX
-// micro normals for rough lobes at every roughness: no cutoff for the camera).
+// diffuse part and continues, the delta lights deterministic, the Monte Carlo lights (area,
+// environment, angular sources) one sample per hit (common/lighting.glsl). A miss adds the
+// environment's radiance (0 without one). Each specular event is common/specular_event.glsl's, as
+// the light and photon paths take it (specularLobes: the clear coat, Fresnel-weighted reflection
+// and refraction, GGX micro normals for rough lobes at every roughness: no cutoff for the camera).
 // The camera's medium: air, unless the G-buffer surface is the back side of a closed (non
 // thin-walled) transmissive mesh, i.e. the camera is inside it: then the path starts inside with
 // n_camera = ior and Beer-Lambert from the camera to the surface. Entering or leaving a volume is
@@ -52,10 +52,10 @@ struct Branch {
   vec3 origin;
   vec3 d;
   vec3 throughput;
-  uint medium;  // the volume it travels in (a material index), kNoMedium: air
-  uint depth;   // specular events so far
-  float reach;  // the length of the segment that ended at origin (common/ray_offset.glsl)
-  float lambda; // its wavelength once it met a dispersive volume (shared/spectral.h)
+  uint medium;   // the volume it travels in (a material index), kNoMedium: air
+  uint depth;    // specular events so far
+  float reach;   // the length of the segment that ended at origin (common/ray_offset.glsl)
+  float lambda;  // its wavelength once it met a dispersive volume (shared/spectral.h)
 };
 
 Branch stack[kObservationMaxBranches];
@@ -130,8 +130,8 @@ void main() {
   b.reach = distance(g.position, camera.position);
   b.lambda = 0.0;
   if (cameraInside && first.attenuationDistance > 0.0) {
-    b.throughput *= pow(max(first.attenuationColor, vec3(1e-6)),
-                        vec3(b.reach / first.attenuationDistance));
+    b.throughput *=
+        pow(max(first.attenuationColor, vec3(1e-6)), vec3(b.reach / first.attenuationDistance));
   }
   // The G-buffer surface is the first event (no ray to it).
   scatter(b, g.position, g.normal, g.material, g.m, !cameraInside);
@@ -161,10 +161,11 @@ void main() {
       // Diffuse or mixed: shade the diffuse base here (common/material.glsl baseAlbedo).
       vec3 ns = dot(h.normal, c.d) > 0.0 ? -h.normal : h.normal;
       vec3 rho = baseAlbedo(m, materials[h.material], abs(dot(ns, c.d)));
-      uint samples = 0u;  // observation's noise is not denoised: the count goes unused
-      vec3 shaded = directLight(h.position, ns, rho, pc.lightCount, c.reach) +
-                    sampledLight(h.position, ns, rho, pc.lightCount, c.reach, rngState, samples) +
-                    environment.ambient * rho + surfaceEmission(h.material, h.uv);
+      float noiseLuminance;  // observation's noise is not denoised: unused
+      vec3 shaded =
+          directLight(h.position, ns, rho, pc.lightCount, c.reach) +
+          sampledLight(h.position, ns, rho, pc.lightCount, c.reach, rngState, noiseLuminance) +
+          environment.ambient * rho + surfaceEmission(h.material, h.uv);
       radiance += c.throughput * shaded * (nRatio * nRatio);
     }
     if (!tracesCameraLobes(m) || c.depth >= pc.maxDepth) continue;

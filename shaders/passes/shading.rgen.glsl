@@ -24,15 +24,16 @@ layout(set = 1, binding = kPassBindingSampledWords, scalar) writeonly buffer Sam
 };
 
 // The Monte Carlo part twice: the image (composite, readback) and float-bit words, the
-// denoiser's input format (shared/caustics.h's layout: RGB and the count of samples that brought
-// light, the shot noise the denoiser's variance comes from).
-void storeSampled(ivec2 pixel, vec3 c, uint samples) {
+// denoiser's input format (shared/caustics.h's layout: RGB and, as the count word, the float
+// bits of the luminance of its area-light and environment samples, the part whose value is
+// noise: the denoiser's variance estimate).
+void storeSampled(ivec2 pixel, vec3 c, float noiseLuminance) {
   imageStore(sampledImage, pixel, vec4(c, 1.0));
   uint i = kCausticWordsPerPixel * (uint(pixel.y) * gl_LaunchSizeEXT.x + uint(pixel.x));
   sampledWords[i] = floatBitsToUint(c.r);
   sampledWords[i + 1u] = floatBitsToUint(c.g);
   sampledWords[i + 2u] = floatBitsToUint(c.b);
-  sampledWords[i + kCausticCountWord] = samples;
+  sampledWords[i + kCausticCountWord] = floatBitsToUint(noiseLuminance);
 }
 
 // The camera ray through the centre of `pixel` (unit, world space).
@@ -47,7 +48,7 @@ void main() {
   GbufferTexel g = loadGbuffer(pixel);
   if (g.background) {
     imageStore(outImage, pixel, vec4(environmentRadiance(cameraRayDirection(pixel)), 1.0));
-    storeSampled(pixel, vec3(0.0), 0u);
+    storeSampled(pixel, vec3(0.0), 0.0);
     return;
   }
   // The diffuse base as the camera sees it (common/material.glsl baseAlbedo: what the specular
@@ -69,8 +70,8 @@ void main() {
   vec3 radiance = directLight(g.position, g.normal, rho, pc.lightCount, reach) +
                   environment.ambient * rho + emission;
   uint rng = lightStream(pc.seed, pc.frame, uvec2(pixel), gl_LaunchSizeEXT.x, 0x68E31DA4u);
-  uint samples = 0u;
-  vec3 sampled = sampledLight(g.position, g.normal, rho, pc.lightCount, reach, rng, samples);
+  float noiseLuminance;
+  vec3 sampled = sampledLight(g.position, g.normal, rho, pc.lightCount, reach, rng, noiseLuminance);
   imageStore(outImage, pixel, vec4(radiance, 1.0));
-  storeSampled(pixel, sampled, samples);
+  storeSampled(pixel, sampled, noiseLuminance);
 }

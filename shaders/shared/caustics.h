@@ -16,7 +16,8 @@
 //   saturates the word at 0xFFFFFFFF (kCausticFixedSaturated), which decodes to +infinity-like
 //   1.05e6 and stays there ("sticky"), so an overflow is visible instead of wrapping to black.
 // shading's Monte Carlo part (direct_sampled.words) has the same layout with float colour words
-// and, as its count, the number of non-zero light samples in the pixel (0 or 1 per sampled light).
+// and, in the count word, the float bits of the luminance of its area-light and environment
+// samples (common/lighting.glsl sampledLight: the part whose value is noise).
 // The mode is chosen by the host: the SPIR-V variant caustic_trace_fixed.rgen.spv is the
 // fixed-point one; readers use the specialization constant kCausticsFixedPointConstantId.
 #ifndef CAUSTICS_SHADERS_SHARED_CAUSTICS_H

@@ -58,11 +58,13 @@ CAUSTICS_CONST(uint, kDenoiseMinMomentsHistory, 4u);
 // - photons (caustics_mixed): a pixel's deposits all come from the one photon sphere its camera
 //   path left this frame (the inverse photon map), so they are one sample, not N: the count is
 //   read as min(N, 1);
-// - spatial (direct_sampled): one sample per light of unlike sizes; the frame's variance is the
-//   3x3's (SVGF's first-frame estimate).
+// - samples (direct_sampled): the count word holds the luminance x of the pixel's area-light and
+//   environment samples (one each: shared/caustics.h); one sample of unknown mean has
+//   var ~ x^2, taken as the larger of x^2 and its 3x3 mean (an empty neighbour of a speckle is
+//   uncertain too). Angular sources (the sun's disc) vary only in their penumbra and count 0.
 CAUSTICS_CONST(uint, kDenoiseNoiseDeposits, 0u);
 CAUSTICS_CONST(uint, kDenoiseNoisePhotons, 1u);
-CAUSTICS_CONST(uint, kDenoiseNoiseSpatial, 2u);
+CAUSTICS_CONST(uint, kDenoiseNoiseSamples, 2u);
 
 struct DenoiseTemporalPush {
   uvec2 size;

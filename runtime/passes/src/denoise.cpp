@@ -23,7 +23,7 @@ constexpr const char* kLayerHistories[DenoiseState::kLayers] = {
 constexpr int kSampledLayer = 2;
 // What each layer's count word means for its noise (shared/denoise.h, kDenoiseNoise*).
 constexpr uint32_t kLayerNoise[DenoiseState::kLayers] = {
-    shader::kDenoiseNoiseDeposits, shader::kDenoiseNoisePhotons, shader::kDenoiseNoiseSpatial};
+    shader::kDenoiseNoiseDeposits, shader::kDenoiseNoisePhotons, shader::kDenoiseNoiseSamples};
 constexpr uint32_t kMaxAtrousIterations = 8;  // step 2^7 = 128 px
 
 void checkSettings(const DenoiseSettings& s) {
