@@ -303,9 +303,34 @@ struct RunResult {
 // A denoise run (FrameSettings::denoise, static camera): the raw and the denoised caustic layers
 // of the last frame, and the mean GPU ms per frame of the caustic passes without / of the
 // denoiser.
+// The 99th percentile of a caustic layer's luminance over the pixels where `reference` has light
+// (issue 14 §2's "foci kept": within 10 % of the converged image's); 0 when none has.
+double litPercentile99(const image::Layer& layer, const image::Layer& reference) {
+  std::vector<double> l;
+  for (size_t p = 0; p < reference.pixels.size() / 3; ++p) {
+    auto lum = [&](const image::Layer& x) {
+      return 0.2126 * double(x.pixels[3 * p]) + 0.7152 * double(x.pixels[3 * p + 1]) +
+             0.0722 * double(x.pixels[3 * p + 2]);
+    };
+    if (lum(reference) > 1e-6) l.push_back(lum(layer));
+  }
+  if (l.empty()) return 0.0;
+  const size_t k = std::min(l.size() - 1, size_t(0.99 * double(l.size())));
+  std::nth_element(l.begin(), l.begin() + std::ptrdiff_t(k), l.end());
+  return l[k];
+}
+
 struct DenoiseRun {
   double rawMs = 0.0, denoiseMs = 0.0, totalMs = 0.0;
   image::Image raw, denoised;  // layers caustics_illumination, caustics_mixed
+  // Frames 1, 2, 4, 8, ... (the frame a player sees, issue 14 §2): that frame's raw and denoised
+  // caustics and the mean caustic radiance of the raw frames so far (the history's own).
+  struct Snapshot {
+    uint32_t frame;
+    image::Image raw, denoised;
+    double rawRunningMean;
+  };
+  std::vector<Snapshot> snapshots;
 };
 
 // RGB of the first 3 of `stride` floats per pixel, not averaged.
@@ -468,13 +493,27 @@ struct Bench {
 
   // `frames` frames of a static camera with the denoiser on; the last frame's raw and denoised
   // caustics. Throws naming the image when the renderer has no denoise pass.
+  // snapshots: also keep frames 1, 2, 4, ... (DenoiseRun::snapshots; read back between frames).
   DenoiseRun runDenoise(scene::GpuScene& scene, passes::FrameSettings f,
-                        const shader::GpuCamera& camera, uint32_t frames, uint32_t warmup) {
+                        const shader::GpuCamera& camera, uint32_t frames, uint32_t warmup,
+                        bool snapshots = false) {
     f.denoise = true;
     passes::Renderer renderer(*device, scene, f);
     requireDenoiser(renderer);
     warmUp(renderer, camera, warmup, true);
     DenoiseRun d;
+    const uint32_t w = f.width, h = f.height;
+    auto rawNow = [&] {
+      return causticImage(
+          rgbOf("", renderer.readCaustics(passes::res::kCausticsIllumination), 3, w, h),
+          rgbOf("", renderer.readCaustics(passes::res::kCausticsMixed), 3, w, h), w, h);
+    };
+    auto denoisedNow = [&] {
+      return causticImage(
+          rgbOf("", renderer.readImage(passes::res::kCausticsIlluminationDenoised), 4, w, h),
+          rgbOf("", renderer.readImage(passes::res::kCausticsMixedDenoised), 4, w, h), w, h);
+    };
+    double rawMeanSum = 0.0;
     for (uint32_t k = 0; k < frames; ++k) {
       shader::GpuCamera c = camera;
       c.frame = k;
@@ -486,15 +525,29 @@ struct Bench {
           d.rawMs += t.ms / frames;
         }
       }
+      // The snapshots read back between frames (not timed: the passes' GPU ms are per frame).
+      const uint32_t n = k + 1;
+      if (snapshots && (n & (n - 1)) == 0 && n < frames) {
+        image::Image raw = rawNow();
+        rawMeanSum += meanValue(metrics::causticLayer(raw));
+        d.snapshots.push_back({n, raw, denoisedNow(), rawMeanSum / n});
+      } else if (snapshots) {
+        rawMeanSum += meanValue(metrics::causticLayer(rawNow()));
+      }
     }
-    const uint32_t w = f.width, h = f.height;
-    d.raw =
-        causticImage(rgbOf("", renderer.readCaustics(passes::res::kCausticsIllumination), 3, w, h),
-                     rgbOf("", renderer.readCaustics(passes::res::kCausticsMixed), 3, w, h), w, h);
-    d.denoised = causticImage(
-        rgbOf("", renderer.readImage(passes::res::kCausticsIlluminationDenoised), 4, w, h),
-        rgbOf("", renderer.readImage(passes::res::kCausticsMixedDenoised), 4, w, h), w, h);
+    d.raw = rawNow();
+    d.denoised = denoisedNow();
+    if (snapshots) {
+      d.snapshots.push_back({frames, d.raw, d.denoised, rawMeanSum / frames});
+    }
     return d;
+  }
+
+  static double meanValue(const image::Layer& l) {
+    double s = 0.0;
+    for (float v : l.pixels)
+      s += double(v);
+    return l.pixels.empty() ? 0.0 : s / double(l.pixels.size());
   }
 
   static void requireDenoiser(passes::Renderer& r) {
@@ -745,6 +798,12 @@ int runBench(Options& o) {
                          "device"});
   bench::Csv denoiseSummaryCsv({"scene", "comparison", "denoised_gpu_ms", "raw_rmse",
                                 "denoised_rmse", "denoised_over_raw", "extrapolated", "device"});
+  // The frame a player sees (issue 14 §2): frames 1, 2, 4, ... of the denoise run at 0.5 rays
+  // per texel against the reference; rules_hold: denoised RMSE and relMSE <= raw, flux within
+  // 2 % of the raw frames' mean, p99 within 10 % of the reference's.
+  bench::Csv framesCsv({"scene", "rays_per_texel", "frame", "raw_rmse", "denoised_rmse",
+                        "raw_rel_mse", "denoised_rel_mse", "flux_ratio", "peak_ratio", "rules_hold",
+                        "reference_mode", "device"});
   bench::Csv flickerCsv({"scene", "series", "poses", "degrees_per_pose", "frames_per_pose",
                          "rays_per_texel", "flicker_luminance", "flicker_rgb", "mean_luminance",
                          "relative_flicker", "valid_share", "over_reference", "ms_per_frame",
@@ -882,7 +941,43 @@ int runBench(Options& o) {
         passes::FrameSettings f = b.base();
         f.raysPerTexel = rpt;
         f.seed = 3000u + uint32_t(rows.size());
-        const DenoiseRun d = b.runDenoise(scene, f, cam, b.s.denoiseFrames, b.s.warmup);
+        // At 0.5 rays per texel (the paper's filtered setting) also frames 1, 2, 4, ...: the frame
+        // a player sees (issue 14 §2), in frames.csv.
+        const bool frameRows = rpt == 0.5f;
+        const DenoiseRun d = b.runDenoise(scene, f, cam, b.s.denoiseFrames, b.s.warmup, frameRows);
+        if (frameRows) {
+          const image::Layer refLayer = metrics::causticLayer(ref.image);
+          const double refP99 = litPercentile99(refLayer, refLayer);
+          bench::Plot pf{sceneName + ": caustic RMSE by frame (0.5 rays per texel, still camera)",
+                         "frame",
+                         "caustic RMSE",
+                         true,
+                         true,
+                         {}};
+          bench::Series sr{"raw frame", {}, {}, true, true, true}, sd{"denoised", {}, {}};
+          for (const DenoiseRun::Snapshot& snap : d.snapshots) {
+            const metrics::Metrics mr = metrics::compareCaustics(snap.raw, ref.image);
+            const metrics::Metrics md = metrics::compareCaustics(snap.denoised, ref.image);
+            const image::Layer den = metrics::causticLayer(snap.denoised);
+            const double flux =
+                snap.rawRunningMean > 0 ? Bench::meanValue(den) / snap.rawRunningMean : 1.0;
+            const double peak = refP99 > 0 ? litPercentile99(den, refLayer) / refP99 : 1.0;
+            framesCsv.add({sceneName, num(rpt), num(snap.frame), num(mr.rmse), num(md.rmse),
+                           num(mr.relMse), num(md.relMse), num(flux), num(peak),
+                           md.rmse <= mr.rmse && md.relMse <= mr.relMse &&
+                                   std::abs(flux - 1) <= 0.02 && std::abs(peak - 1) <= 0.1
+                               ? "1"
+                               : "0",
+                           mode, deviceName});
+            sr.x.push_back(snap.frame);
+            sr.y.push_back(mr.rmse);
+            sd.x.push_back(snap.frame);
+            sd.y.push_back(md.rmse);
+          }
+          pf.series = {sr, sd};
+          bench::writeText(o.out / ("frames_" + sceneName + ".svg"), bench::svgText(pf));
+          bench::writeText(o.out / "frames.csv", framesCsv.text());
+        }
         for (bool den : {false, true}) {
           const image::Image& img = den ? d.denoised : d.raw;
           rows.push_back({rpt, den, den ? d.rawMs + d.denoiseMs : d.rawMs, d.denoiseMs, d.totalMs,

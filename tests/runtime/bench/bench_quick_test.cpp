@@ -313,6 +313,21 @@ TEST_F(BenchQuick, DenoiserLowersTheErrorAndTheFlicker) {
   EXPECT_EQ(summary[0].at("comparison"), "at_0.5_rpt");
   EXPECT_EQ(num(summary[0], "denoised_rmse"), num(*den, "caustic_rmse"));
 
+  // The frame a player sees (issue 14 §2): frames 1, 2, 4, 8 of the 0.5-rays-per-texel run; the
+  // last is the denoise row's frame; the filter conserves the flux and lowers both errors.
+  const std::vector<Row> frames = readCsv(s_out / "frames.csv");
+  ASSERT_EQ(frames.size(), 4u);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const Row& r = frames[i];
+    EXPECT_EQ(num(r, "frame"), double(1u << i));
+    EXPECT_NEAR(num(r, "flux_ratio"), 1.0, 0.02) << "frame " << r.at("frame");
+    EXPECT_LE(num(r, "denoised_rmse"), num(r, "raw_rmse")) << "frame " << r.at("frame");
+    EXPECT_LE(num(r, "denoised_rel_mse"), num(r, "raw_rel_mse")) << "frame " << r.at("frame");
+    EXPECT_GT(num(r, "peak_ratio"), 0.0) << "frame " << r.at("frame");
+  }
+  EXPECT_EQ(num(frames.back(), "denoised_rmse"), num(*den, "caustic_rmse"));
+  EXPECT_TRUE(fs::exists(s_out / "frames_glass_sphere.svg"));
+
   // Flicker along the short orbit: raw and denoised frames of one run, the reference per pose.
   const std::vector<Row> flicker = readCsv(s_out / "flicker.csv");
   ASSERT_EQ(flicker.size(), 3u);
