@@ -30,7 +30,7 @@ layout(set = 0, binding = kDenoiseAtrousBindingInput, rgba32f) uniform readonly 
 layout(set = 0, binding = kDenoiseAtrousBindingOutput, rgba32f) uniform writeonly image2D dst;
 layout(set = 0, binding = kDenoiseAtrousBindingPosition, rgba32f) uniform readonly image2D position;
 layout(set = 0, binding = kDenoiseAtrousBindingNormal, rgba16f) uniform readonly image2D normals;
-layout(set = 0, binding = kDenoiseAtrousBindingWeights, rgba32f) uniform readonly image2D weights;
+layout(set = 0, binding = kDenoiseAtrousBindingWeights, r32f) uniform readonly image2D weights;
 layout(set = 0, binding = kDenoiseAtrousBindingInputTiles, scalar) readonly buffer InTiles {
   uint inTiles[];
 };

@@ -32,7 +32,7 @@ CAUSTICS_CONST(uint, kDenoiseAtrousBindingInput, 0u);     // rgba32f: rgb, varia
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutput, 1u);    // rgba32f: rgb, variance of luminance
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingPosition, 2u);  // rgba32f: world pos, linear depth
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingNormal, 3u);    // rgba16f: world normal
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingWeights, 4u);   // rgba32f: r = W_p (weights writes it)
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingWeights, 4u);   // r32f: W_p (weights writes it)
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingInputTiles, 5u);   // uint per tile: the input's activity
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutputTiles, 6u);  // uint per tile: the output's
 

@@ -154,7 +154,9 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
       L.scratch[i] = image(layer + " scratch " + std::to_string(i));
     }
     L.temporal = image(layer + " temporal");
-    L.weights = image(layer + " weights");
+    // One float a pixel: the gather reads W at all 25 taps, a quarter of the traffic of RGBA32F.
+    L.weights = makeFrameImage(device, settings.width, settings.height, layer + " weights",
+                               VK_FORMAT_R32_SFLOAT);
     const uint32_t tilesX = (settings.width + kDenoiseTile - 1) / kDenoiseTile;
     const uint32_t tilesY = (settings.height + kDenoiseTile - 1) / kDenoiseTile;
     for (int t = 0; t < 4; ++t) {

@@ -53,9 +53,9 @@ SceneSet::SceneSet(vk::Device& device, scene::GpuScene& scene, vk::Buffer& camer
 }
 
 vk::Image makeFrameImage(vk::Device& device, uint32_t width, uint32_t height,
-                         const std::string& name) {
+                         const std::string& name, VkFormat format) {
   vk::ImageDesc d;
-  d.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  d.format = format;
   d.width = width;
   d.height = height;
   d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;

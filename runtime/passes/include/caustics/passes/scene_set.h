@@ -28,10 +28,11 @@ class SceneSet {
   VkDescriptorSet m_set = VK_NULL_HANDLE;
 };
 
-// A full-resolution RGBA32F storage image (a per-pixel pass output, read back by the app), created
+// A full-resolution storage image (RGBA32F unless `format` says otherwise: a per-pixel pass
+// output, read back by the app), created
 // and registered in `resources` under `name`.
 vk::Image makeFrameImage(vk::Device& device, uint32_t width, uint32_t height,
-                         const std::string& name);
+                         const std::string& name, VkFormat format = VK_FORMAT_R32G32B32A32_SFLOAT);
 
 // Where the render passes' SPIR-V lives: $CAUSTICS_SPIRV_DIR, else the build's spirv/ folder.
 std::filesystem::path spirvDir();
