@@ -6,18 +6,22 @@
 // no history), clamps its luminance to l_frame +- k std (k = clampSigma, std this frame's shot
 // noise at the pixel), blends
 //   c = mix(h_clamped, c_frame, alpha),  alpha = max(1 / (len + 1), 1 / maxHistory),
-// and accumulates the moments E[l], E[l^2] (SVGF, Schied et al. 2017, sec. 4.2) and E[N], the
-// deposits per frame, the same way.
-// The noise estimate is the shot noise, from the first frame on: a pixel whose luminance l is a
-// sum of deposits of mean size s has var(l) = s E[l] (a compound Poisson sum), with s the larger
-// of the pixel's own, the 3x3's luminance per deposit this frame and the history's, and E[l] the
-// larger of the pixel's and its 3x3's mean (an empty pixel beside deposits is uncertain, one with
-// none around is not); from kDenoiseMinMomentsHistory frames on the temporal moments' variance may
-// raise it. The variance handed to the a-trous stages is that of the temporal mean: var(l) / len.
-// (The 3x3 spatial variance this replaces is the signal's contrast at a focus: it estimated a std
-// of 10.9 where the error was 0.031, and the filter flattened the focus.) Host: set 0 =
-// shared/denoise.h's kDenoiseTemporalBinding*; push DenoiseTemporalPush; specialization constant
-// kCausticsFixedPointConstantId (the caustic words' encoding); dispatch ceil(size / 8).
+// and accumulates the moments E[l], E[l^2] (SVGF, Schied et al. 2017, sec. 4.2) and the counts
+// per frame (E[N], E[min(N, 1)]; shading's layer: E[x^2]) the same way.
+// The noise estimate exists from the first frame on (shared/denoise.h's noise models): for the
+// caustic layers the shot noise, a pixel whose luminance l is a sum of deposits of mean size s
+// has var(l) = s E[l] (a compound Poisson sum), with s the larger of the 3x3's luminance per
+// deposit this frame and the history's (for the clamp also the pixel's own), and E[l] the larger
+// of the pixel's and its 3x3's mean (an empty pixel beside deposits is uncertain, one with none
+// around is not); for shading's layer its area-light and environment samples' squared
+// luminance. From kDenoiseMinMomentsHistory frames on the temporal moments' variance may raise
+// it. The variance handed to the a-trous stages is that of the temporal mean: var(l) / len. (The
+// 3x3 spatial variance this replaces is the signal's contrast at a focus: it estimated a std of
+// 10.9 where the error was 0.031, and the filter flattened the focus.) The pass also writes its
+// output's 8x8 tile activity (denoise_tiles.glsl). Host: set 0 = shared/denoise.h's
+// kDenoiseTemporalBinding*; push DenoiseTemporalPush; specialization constant
+// kCausticsFixedPointConstantId (the caustic words' encoding); dispatch ceil(size / 8), one
+// workgroup per tile.
 #extension GL_GOOGLE_include_directive : require
 
 #include "shared/denoise.h"
