@@ -21,32 +21,15 @@
 
 #include "shared/denoise.h"
 #include "passes/denoise_common.glsl"
-
-layout(local_size_x = 8, local_size_y = 8) in;
-layout(push_constant, scalar) uniform Push {
-  DenoiseAtrousPush pc;
-};
-layout(set = 0, binding = kDenoiseAtrousBindingInput, rgba32f) uniform readonly image2D src;
-layout(set = 0, binding = kDenoiseAtrousBindingOutput, rgba32f) uniform writeonly image2D dst;
-layout(set = 0, binding = kDenoiseAtrousBindingPosition, rgba32f) uniform readonly image2D position;
-layout(set = 0, binding = kDenoiseAtrousBindingNormal, rgba16f) uniform readonly image2D normals;
-layout(set = 0, binding = kDenoiseAtrousBindingWeights, r32f) uniform readonly image2D weights;
-layout(set = 0, binding = kDenoiseAtrousBindingInputTiles, scalar) readonly buffer InTiles {
-  uint inTiles[];
-};
-layout(set = 0, binding = kDenoiseAtrousBindingOutputTiles, scalar) writeonly buffer OutTiles {
-  uint outTiles[];
-};
-
 #include "passes/denoise_tap.glsl"
-#define DENOISE_TILES_INPUT
-#include "passes/denoise_tiles.glsl"
+
+layout(set = 0, binding = kDenoiseAtrousBindingOutput, rgba32f) uniform writeonly image2D dst;
 
 // One pixel's result (rgb, variance of its luminance): q keeps 1 - sum_p a_pq of its own value
 // and receives a_pq c_p from each neighbour, a_pq = h w(p, q) / max(W_p, W_q) (symmetric).
 vec4 filterPixel(ivec2 q) {
   DenoiseTap b = loadTap(q);
-  vec4 c = imageLoad(src, q);
+  vec4 c = b.value;
   if (!b.valid) return vec4(0.0);
   if (pc.copyOnly != 0u || b.frozen) return c;
   float wq = imageLoad(weights, q).r;
@@ -59,9 +42,8 @@ vec4 filterPixel(ivec2 q) {
     float w = atrousTapWeight(d) * pairWeight(a, b);
     if (w <= 0.0) continue;
     float apq = w / max(imageLoad(weights, p).r, wq);
-    vec4 cp = imageLoad(src, p);
-    sum += cp.rgb * apq;
-    variance += apq * apq * cp.a;
+    sum += a.value.rgb * apq;
+    variance += apq * apq * a.value.a;
     keep -= apq;
   }
   // keep >= h_0^2 / W_q > 0: a_pq <= h w(p, q) / W_q and sum_p h w(p, q) = W_q - h_0^2.

@@ -24,14 +24,15 @@ struct DenoiseTap {
   vec3 position;
   float depth;  // linear view depth
   vec3 normal;
-  float l;
+  vec4 value;  // the input: rgb, variance of its luminance
+  float l;     // luminance(value.rgb)
   float variance;
   bool valid;
-  bool frozen;  // converged or noiseless (denoise_tap.glsl): it neither sends nor receives
+  bool frozen;  // converged (denoise_tap.glsl): it neither sends nor receives
 };
 
 // The edge-stopping weight of a pair (SVGF, Schied et al. 2017, eq. 3-5), symmetric in a and b
-// so that the scatter it defines can be normalised at the sender (denoise_weights):
+// so that the kernel a_pq it defines is symmetric (denoise_atrous):
 //   w_plane = exp(-max(|n_a.(x_b - x_a)| / z_a, |n_b.(x_a - x_b)| / z_b) / sigmaPlane),
 //   w_n     = max(0, n_a.n_b)^sigmaNormal,
 //   w_l     = exp(-(l_a - l_b)^2 / (2 sigmaLuminance^2 (var_a + var_b))):

@@ -1,13 +1,36 @@
-// The a-trous stages' reads of one pixel (denoise_weights, denoise_atrous): the G-buffer and the
-// iteration's input (rgb, variance of its luminance) as a DenoiseTap. The includer declares the
-// images `position`, `normals`, `src` and the push constants `pc` (DenoiseAtrousPush).
+// The a-trous stages' shared interface (denoise_weights, denoise_atrous): their workgroup, push
+// constants and set 0 (shared/denoise.h kDenoiseAtrousBinding*; denoise_atrous adds its output
+// image), the tile activity (denoise_tiles.glsl), and their reads of one pixel: the G-buffer and
+// the iteration's input (rgb, variance of its luminance) as a DenoiseTap. Include after
+// shared/denoise.h and passes/denoise_common.glsl.
 #ifndef CAUSTICS_DENOISE_TAP_GLSL
 #define CAUSTICS_DENOISE_TAP_GLSL
+
+layout(local_size_x = 8, local_size_y = 8) in;  // one workgroup per tile (kDenoiseTile)
+layout(push_constant, scalar) uniform Push {
+  DenoiseAtrousPush pc;
+};
+layout(set = 0, binding = kDenoiseAtrousBindingInput, rgba32f) uniform readonly image2D src;
+layout(set = 0, binding = kDenoiseAtrousBindingPosition, rgba32f) uniform readonly image2D position;
+layout(set = 0, binding = kDenoiseAtrousBindingNormal, rgba16f) uniform readonly image2D normals;
+// W_p: denoise_weights writes it, denoise_atrous reads it.
+layout(set = 0, binding = kDenoiseAtrousBindingWeights, r32f) uniform image2D weights;
+layout(set = 0, binding = kDenoiseAtrousBindingInputTiles, scalar) readonly buffer InTiles {
+  uint inTiles[];
+};
+// Written by denoise_atrous (the output's tile activity).
+layout(set = 0, binding = kDenoiseAtrousBindingOutputTiles, scalar) writeonly buffer OutTiles {
+  uint outTiles[];
+};
+
+#define DENOISE_TILES_INPUT
+#include "passes/denoise_tiles.glsl"
 
 DenoiseTap loadTap(ivec2 q) {
   DenoiseTap t;
   t.valid = false;
   t.frozen = false;
+  t.value = vec4(0.0);
   t.position = vec3(0.0);
   t.depth = 0.0;
   t.normal = vec3(0.0);
@@ -17,6 +40,7 @@ DenoiseTap loadTap(ivec2 q) {
   vec4 pos = imageLoad(position, q);
   if (pos.w <= 0.0) return t;
   vec4 g = imageLoad(src, q);
+  t.value = g;
   t.valid = true;
   t.position = pos.xyz;
   t.depth = pos.w;

@@ -10,25 +10,7 @@
 
 #include "shared/denoise.h"
 #include "passes/denoise_common.glsl"
-
-layout(local_size_x = 8, local_size_y = 8) in;
-layout(push_constant, scalar) uniform Push {
-  DenoiseAtrousPush pc;
-};
-layout(set = 0, binding = kDenoiseAtrousBindingPosition, rgba32f) uniform readonly image2D position;
-layout(set = 0, binding = kDenoiseAtrousBindingNormal, rgba16f) uniform readonly image2D normals;
-layout(set = 0, binding = kDenoiseAtrousBindingInput, rgba32f) uniform readonly image2D src;
-layout(set = 0, binding = kDenoiseAtrousBindingWeights, r32f) uniform writeonly image2D weights;
-layout(set = 0, binding = kDenoiseAtrousBindingInputTiles, scalar) readonly buffer InTiles {
-  uint inTiles[];
-};
-layout(set = 0, binding = kDenoiseAtrousBindingOutputTiles, scalar) writeonly buffer OutTiles {
-  uint outTiles[];  // denoise_atrous writes them; declared for denoise_tiles.glsl
-};
-
 #include "passes/denoise_tap.glsl"
-#define DENOISE_TILES_INPUT
-#include "passes/denoise_tiles.glsl"
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);

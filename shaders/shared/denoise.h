@@ -22,17 +22,18 @@ CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurColor, 10u);
 CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurMoments, 11u);
 // rgba32f: rgb, variance of the luminance of the temporal mean: the first a-trous input
 CAUSTICS_CONST(uint, kDenoiseTemporalBindingOutput, 12u);
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingTiles, 13u);  // uint per 8x8 tile: the output's activity
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingTiles,
+               13u);  // uint per 8x8 tile: the output's activity
 
 // denoise_weights and denoise_atrous (set 0): per iteration and layer, denoise_weights writes each
 // pixel's normalisation W_p = sum_q h w(p, q) (the weight it sends out), then denoise_atrous
 // gathers out_q = sum_p h w(p, q) c_p / W_p: a scatter written as a gather, so every pixel's
 // energy is redistributed, none created or lost (docs/runtime.md, "Denoising").
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingInput, 0u);     // rgba32f: rgb, variance of luminance
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutput, 1u);    // rgba32f: rgb, variance of luminance
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingPosition, 2u);  // rgba32f: world pos, linear depth
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingNormal, 3u);    // rgba16f: world normal
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingWeights, 4u);   // r32f: W_p (weights writes it)
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingInput, 0u);        // rgba32f: rgb, variance of luminance
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutput, 1u);       // rgba32f: rgb, variance of luminance
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingPosition, 2u);     // rgba32f: world pos, linear depth
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingNormal, 3u);       // rgba16f: world normal
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingWeights, 4u);      // r32f: W_p (weights writes it)
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingInputTiles, 5u);   // uint per tile: the input's activity
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutputTiles, 6u);  // uint per tile: the output's
 
