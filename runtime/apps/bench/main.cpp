@@ -303,23 +303,6 @@ struct RunResult {
 // A denoise run (FrameSettings::denoise, static camera): the raw and the denoised caustic layers
 // of the last frame, and the mean GPU ms per frame of the caustic passes without / of the
 // denoiser.
-// The 99th percentile of a caustic layer's luminance over the pixels where `reference` has light
-// (issue 14 §2's "foci kept": within 10 % of the converged image's); 0 when none has.
-double litPercentile99(const image::Layer& layer, const image::Layer& reference) {
-  std::vector<double> l;
-  for (size_t p = 0; p < reference.pixels.size() / 3; ++p) {
-    auto lum = [&](const image::Layer& x) {
-      return 0.2126 * double(x.pixels[3 * p]) + 0.7152 * double(x.pixels[3 * p + 1]) +
-             0.0722 * double(x.pixels[3 * p + 2]);
-    };
-    if (lum(reference) > 1e-6) l.push_back(lum(layer));
-  }
-  if (l.empty()) return 0.0;
-  const size_t k = std::min(l.size() - 1, size_t(0.99 * double(l.size())));
-  std::nth_element(l.begin(), l.begin() + std::ptrdiff_t(k), l.end());
-  return l[k];
-}
-
 struct DenoiseRun {
   double rawMs = 0.0, denoiseMs = 0.0, totalMs = 0.0;
   image::Image raw, denoised;  // layers caustics_illumination, caustics_mixed
@@ -526,28 +509,21 @@ struct Bench {
         }
       }
       // The snapshots read back between frames (not timed: the passes' GPU ms are per frame).
+      // The last frame is read once, below.
       const uint32_t n = k + 1;
-      if (snapshots && (n & (n - 1)) == 0 && n < frames) {
-        image::Image raw = rawNow();
-        rawMeanSum += meanValue(metrics::causticLayer(raw));
-        d.snapshots.push_back({n, raw, denoisedNow(), rawMeanSum / n});
-      } else if (snapshots) {
-        rawMeanSum += meanValue(metrics::causticLayer(rawNow()));
-      }
+      if (!snapshots || n == frames) continue;
+      image::Image raw = rawNow();
+      rawMeanSum += metrics::meanValue(metrics::causticLayer(raw).pixels);
+      if ((n & (n - 1)) == 0)
+        d.snapshots.push_back({n, std::move(raw), denoisedNow(), rawMeanSum / n});
     }
     d.raw = rawNow();
     d.denoised = denoisedNow();
     if (snapshots) {
+      rawMeanSum += metrics::meanValue(metrics::causticLayer(d.raw).pixels);
       d.snapshots.push_back({frames, d.raw, d.denoised, rawMeanSum / frames});
     }
     return d;
-  }
-
-  static double meanValue(const image::Layer& l) {
-    double s = 0.0;
-    for (float v : l.pixels)
-      s += double(v);
-    return l.pixels.empty() ? 0.0 : s / double(l.pixels.size());
   }
 
   static void requireDenoiser(passes::Renderer& r) {
@@ -947,7 +923,8 @@ int runBench(Options& o) {
         const DenoiseRun d = b.runDenoise(scene, f, cam, b.s.denoiseFrames, b.s.warmup, frameRows);
         if (frameRows) {
           const image::Layer refLayer = metrics::causticLayer(ref.image);
-          const double refP99 = litPercentile99(refLayer, refLayer);
+          const double refP99 =
+              metrics::litLuminanceQuantile(refLayer.pixels, refLayer.pixels, 0.99);
           bench::Plot pf{sceneName + ": caustic RMSE by frame (0.5 rays per texel, still camera)",
                          "frame",
                          "caustic RMSE",
@@ -959,9 +936,13 @@ int runBench(Options& o) {
             const metrics::Metrics mr = metrics::compareCaustics(snap.raw, ref.image);
             const metrics::Metrics md = metrics::compareCaustics(snap.denoised, ref.image);
             const image::Layer den = metrics::causticLayer(snap.denoised);
-            const double flux =
-                snap.rawRunningMean > 0 ? Bench::meanValue(den) / snap.rawRunningMean : 1.0;
-            const double peak = refP99 > 0 ? litPercentile99(den, refLayer) / refP99 : 1.0;
+            const double flux = snap.rawRunningMean > 0
+                                    ? metrics::meanValue(den.pixels) / snap.rawRunningMean
+                                    : 1.0;
+            const double peak =
+                refP99 > 0
+                    ? metrics::litLuminanceQuantile(den.pixels, refLayer.pixels, 0.99) / refP99
+                    : 1.0;
             framesCsv.add({sceneName, num(rpt), num(snap.frame), num(mr.rmse), num(md.rmse),
                            num(mr.relMse), num(md.relMse), num(flux), num(peak),
                            md.rmse <= mr.rmse && md.relMse <= mr.relMse &&

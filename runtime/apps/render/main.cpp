@@ -748,7 +748,7 @@ int main(int argc, char** argv) {
                  "a-trous iterations (steps 1, 2, 4 ... px), 0..8");
   app.add_option("--denoise-history", o.denoiser.maxHistory, "frames of history, 1..1024");
   app.add_option("--denoise-clamp", o.denoiser.clampSigma,
-                 "history clamp: neighbourhood mean +- this many std, [0, 64]");
+                 "history clamp: this frame's value +- this many shot-noise std, [0, 64]");
   bool noTileSkip = false;
   app.add_flag("--denoise-no-tile-skip", noTileSkip,
                "filter every tile, even those with nothing within reach (same image; measures "

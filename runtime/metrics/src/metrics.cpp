@@ -153,6 +153,34 @@ std::vector<uint8_t> maskAbove(const image::Layer& layer, float threshold) {
   return mask;
 }
 
+double meanValue(std::span<const float> samples) {
+  double sum = 0.0;
+  for (float v : samples)
+    sum += double(v);
+  return samples.empty() ? 0.0 : sum / double(samples.size());
+}
+
+double litLuminanceQuantile(std::span<const float> test, std::span<const float> reference, double q,
+                            double threshold) {
+  if (test.size() != reference.size() || test.size() % 3 != 0) {
+    throw std::invalid_argument("litLuminanceQuantile: test has " + std::to_string(test.size()) +
+                                " floats, reference " + std::to_string(reference.size()) +
+                                " (need equal sizes of 3 floats per pixel)");
+  }
+  if (!(q >= 0.0 && q <= 1.0)) {
+    throw std::invalid_argument("litLuminanceQuantile: q " + std::to_string(q) +
+                                " is outside [0, 1]");
+  }
+  std::vector<double> lit;
+  for (size_t p = 0; p < reference.size(); p += 3) {
+    if (luminance(&reference[p]) > threshold) lit.push_back(luminance(&test[p]));
+  }
+  if (lit.empty()) return 0.0;
+  const size_t k = std::min(lit.size() - 1, size_t(q * double(lit.size())));
+  std::nth_element(lit.begin(), lit.begin() + std::ptrdiff_t(k), lit.end());
+  return lit[k];
+}
+
 image::Image loadReference(const std::filesystem::path& exr) {
   return image::readExr(exr);
 }

@@ -137,8 +137,8 @@ std::vector<glm::vec3> decodeCaustics(std::span<const uint32_t> words, bool fixe
   std::vector<glm::vec3> out(words.size() / shader::kCausticWordsPerPixel);
   for (size_t i = 0; i < out.size(); ++i) {
     for (int c = 0; c < 3; ++c) {
-      out[i][c] = shader::decodeCausticWord(
-          words[shader::kCausticWordsPerPixel * i + size_t(c)], fixedPoint);
+      out[i][c] = shader::decodeCausticWord(words[shader::kCausticWordsPerPixel * i + size_t(c)],
+                                            fixedPoint);
     }
   }
   return out;

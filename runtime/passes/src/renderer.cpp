@@ -231,8 +231,8 @@ std::vector<float> Renderer::readCaustics(const std::string& name) {
   const std::vector<uint32_t> words = readWords(name);
   for (size_t p = 0; p < pixels && shader::kCausticWordsPerPixel * (p + 1) <= words.size(); ++p) {
     for (size_t c = 0; c < 3; ++c)
-      out[3 * p + c] = shader::decodeCausticWord(words[shader::kCausticWordsPerPixel * p + c],
-                                                 m_fixedPoint);
+      out[3 * p + c] =
+          shader::decodeCausticWord(words[shader::kCausticWordsPerPixel * p + c], m_fixedPoint);
   }
 #endif
   return out;

@@ -27,6 +27,7 @@
 #include "caustics/passes/denoise_pass.h"
 #include "caustics/passes/renderer.h"
 #include "caustics/scene/gpu_scene.h"
+#include "upscaled_png.h"
 #include "vk_test_env.h"
 
 namespace caustics::test {
@@ -93,21 +94,8 @@ double rmse(const std::vector<float>& a, const std::vector<float>& b) {
 // RGB (3 floats per pixel) -> a tone-mapped PNG under the build's test folder (looked at by hand;
 // docs/images/denoise_* are copies).
 void writePng(const std::string& name, const std::vector<float>& rgb, float exposure) {
-  const fs::path dir = fs::path(CAUSTICS_BINARY_DIR) / "tests" / "denoise";
-  fs::create_directories(dir);
-  constexpr uint32_t kScale = 4;  // nearest-neighbour upscale: pixels stay visible
-  image::Layer layer = image::makeLayer("", {"R", "G", "B"}, kW * kScale, kH * kScale);
-  for (uint32_t y = 0; y < kH * kScale; ++y) {
-    for (uint32_t x = 0; x < kW * kScale; ++x) {
-      for (uint32_t c = 0; c < 3; ++c) {
-        layer.pixels[3 * (size_t(y) * kW * kScale + x) + c] =
-            rgb[3 * (size_t(y / kScale) * kW + x / kScale) + c];
-      }
-    }
-  }
-  image::ToneMap tm;
-  tm.exposure = exposure;
-  image::writePng(dir / name, kW * kScale, kH * kScale, layer, tm);
+  writeUpscaledPng(fs::path(CAUSTICS_BINARY_DIR) / "tests" / "denoise" / name, rgb, kW, kH,
+                   exposure);
 }
 
 class DenoiseTest : public VulkanTest {

@@ -29,6 +29,7 @@
 #include "caustics/metrics/metrics.h"
 #include "caustics/passes/renderer.h"
 #include "caustics/scene/gpu_scene.h"
+#include "upscaled_png.h"
 #include "vk_test_env.h"
 
 namespace caustics::test {
@@ -97,45 +98,22 @@ std::vector<float> denoisedLayer(passes::Renderer& r, Layer l) {
 }
 
 double mean(const std::vector<float>& v) {
-  double s = 0.0;
-  for (float x : v)
-    s += double(x);
-  return v.empty() ? 0.0 : s / double(v.size());
+  return metrics::meanValue(v);
 }
 
-double lum(const std::vector<float>& v, size_t p) {
+double lum(const std::vector<float>& v, size_t p) {  // the diagnosis dump's
   return 0.2126 * double(v[3 * p]) + 0.7152 * double(v[3 * p + 1]) + 0.0722 * double(v[3 * p + 2]);
 }
 
 // The 99th percentile of the luminance over the pixels the converged layer lights.
 double p99(const std::vector<float>& v, const std::vector<float>& converged) {
-  std::vector<double> l;
-  for (size_t p = 0; p < v.size() / 3; ++p) {
-    if (lum(converged, p) > 1e-6) l.push_back(lum(v, p));
-  }
-  if (l.empty()) return 0.0;
-  const size_t k = std::min(l.size() - 1, size_t(0.99 * double(l.size())));
-  std::nth_element(l.begin(), l.begin() + std::ptrdiff_t(k), l.end());
-  return l[k];
+  return metrics::litLuminanceQuantile(v, converged, 0.99);
 }
 
 // A layer as a PNG under the build's test folder, 4x nearest-neighbour (looked at by hand).
 void writePng(const std::string& name, const std::vector<float>& rgb, float exposure) {
-  const fs::path dir = fs::path(CAUSTICS_BINARY_DIR) / "tests" / "denoise_frames";
-  fs::create_directories(dir);
-  constexpr uint32_t kScale = 4;
-  image::Layer layer = image::makeLayer("", {"R", "G", "B"}, kW * kScale, kH * kScale);
-  for (uint32_t y = 0; y < kH * kScale; ++y) {
-    for (uint32_t x = 0; x < kW * kScale; ++x) {
-      for (uint32_t c = 0; c < 3; ++c) {
-        layer.pixels[3 * (size_t(y) * kW * kScale + x) + c] =
-            rgb[3 * (size_t(y / kScale) * kW + x / kScale) + c];
-      }
-    }
-  }
-  image::ToneMap tm;
-  tm.exposure = exposure;
-  image::writePng(dir / (name + ".png"), kW * kScale, kH * kScale, layer, tm);
+  writeUpscaledPng(fs::path(CAUSTICS_BINARY_DIR) / "tests" / "denoise_frames" / (name + ".png"),
+                   rgb, kW, kH, exposure);
 }
 
 struct Row {

@@ -163,5 +163,29 @@ TEST(Metrics, ReadsExrReference) {
   fs::remove_all(dir);
 }
 
+// The quantile of a test layer's luminance over the reference's lit pixels (issue 14's "foci
+// kept"): only lit pixels count, grey values give their luminance, bad inputs throw.
+TEST(Metrics, LitLuminanceQuantileCountsOnlyLitPixels) {
+  // Reference: 100 pixels, the first 10 dark. Test: pixel i has grey value i.
+  std::vector<float> ref(300, 1.0f), test(300);
+  for (size_t p = 0; p < 100; ++p) {
+    for (size_t c = 0; c < 3; ++c) {
+      test[3 * p + c] = float(p);
+      if (p < 10) ref[3 * p + c] = 0.0f;
+    }
+  }
+  // 90 lit pixels with luminance 10..99: the k-th smallest, k = floor(q * 90).
+  EXPECT_NEAR(litLuminanceQuantile(test, ref, 0.0), 10.0, 1e-9);
+  EXPECT_NEAR(litLuminanceQuantile(test, ref, 0.5), 55.0, 1e-9);
+  EXPECT_NEAR(litLuminanceQuantile(test, ref, 0.99), 99.0, 1e-9);
+  EXPECT_NEAR(litLuminanceQuantile(test, ref, 1.0), 99.0, 1e-9);
+  EXPECT_EQ(litLuminanceQuantile(test, std::vector<float>(300, 0.0f), 0.99), 0.0);
+  EXPECT_THROW(litLuminanceQuantile(test, std::vector<float>(297, 1.0f), 0.99),
+               std::invalid_argument);
+  EXPECT_THROW(litLuminanceQuantile(test, ref, 1.5), std::invalid_argument);
+  EXPECT_NEAR(meanValue(test), 49.5, 1e-9);
+  EXPECT_EQ(meanValue(std::vector<float>{}), 0.0);
+}
+
 }  // namespace
 }  // namespace caustics::metrics

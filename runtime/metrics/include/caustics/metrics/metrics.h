@@ -70,6 +70,17 @@ Metrics compareCaustics(const image::Image& test, const image::Image& reference,
 // reference has caustic light).
 std::vector<uint8_t> maskAbove(const image::Layer& layer, float threshold);
 
+// The mean of every sample (every channel of every pixel); 0 for no sample.
+double meanValue(std::span<const float> samples);
+
+// The q-quantile (0 <= q <= 1; e.g. 0.99) of the Rec. 709 luminance of `test` (RGB, 3 floats per
+// pixel) over the pixels where `reference`'s luminance exceeds `threshold`: issue 14's "foci
+// kept" (a denoised caustic layer's 99th percentile against the converged image's). 0 when no
+// pixel qualifies. Throws std::invalid_argument naming both sizes when they differ or are not
+// whole RGB pixels, and naming q when it lies outside [0, 1].
+double litLuminanceQuantile(std::span<const float> test, std::span<const float> reference, double q,
+                            double threshold = 1e-6);
+
 // The reference: an EXR written by caustics-render (image::readExr; throws naming the file).
 image::Image loadReference(const std::filesystem::path& exr);
 

@@ -31,13 +31,14 @@ struct DenoiseState {
   uint32_t width = 0, height = 0;
   std::array<bool, kLayers> present{};
   struct Layer {
-    vk::Image color[2], moments[2];  // history: (rgb, length), (E[l], E[l^2], E[N])
+    // history: (rgb, length), (E[l], E[l^2], E[N], E[min(N, 1)]; shading's: E[x^2] for E[N])
+    vk::Image color[2], moments[2];
     vk::Image temporal;  // the temporal result (rgb, variance): the a-trous input
     vk::Image weights;   // an iteration's normalisation W_p (denoise_weights)
     // Tile activity (shared/denoise.h kDenoiseTile) of temporal, scratch[0], scratch[1], output.
     vk::Buffer tiles[4];
-    vk::Image scratch[2];            // a-trous ping-pong
-    vk::Image output;                // registered as the layer's .denoised resource
+    vk::Image scratch[2];  // a-trous ping-pong
+    vk::Image output;      // registered as the layer's .denoised resource
     VkDescriptorSet temporalSets[2] = {};
     VkDescriptorSet atrousSets[6] = {};  // (src, dst) pairs, atrousSetIndex()
   };

@@ -39,7 +39,8 @@ inline constexpr const char* kMotion = "gbuffer.motion";
 inline constexpr const char* kDirect = "direct";  // RGBA32F
 // RGBA32F: shading's Monte Carlo part (area lights, environment light, angular sources).
 inline constexpr const char* kDirectSampled = "direct_sampled";
-// The same as float-bit words (buffer, shared/caustics.h: RGB + a sample count): the denoiser's input.
+// The same as float-bit words (buffer, shared/caustics.h: RGB + a sample count): the denoiser's
+// input.
 inline constexpr const char* kDirectSampledWords = "direct_sampled.words";
 // The denoiser's image of it and its history (as the caustic layers' below).
 inline constexpr const char* kDirectSampledDenoised = "direct_sampled.denoised";
@@ -96,17 +97,18 @@ enum class PhotonTest { SecondTrace, SameTraversal };
 struct DenoiseSettings {
   uint32_t atrousIterations = 4;  // a-trous steps 1, 2, 4, 8 px
   uint32_t maxHistory = 32;       // frames of history (NRD's 32)
-  float clampSigma = 2.0f;        // history clamped to the neighbourhood's mean +- sigma * std
-  // Edge-stopping of the a-trous weights (SVGF eq. 3-5): luminance difference in units of the
-  // filtered std of the mean, normal-cosine exponent, plane distance relative to depth.
+  // The history's luminance clamped to this frame's value +- clampSigma shot-noise std.
+  float clampSigma = 2.0f;
+  // Edge-stopping of the a-trous weights (SVGF eq. 3-5): the same-mean test's width in std of
+  // the luminance difference, normal-cosine exponent, plane distance relative to depth.
   float sigmaLuminance = 1.5f;
   float sigmaNormal = 128.0f;
   float sigmaPlane = 0.02f;
   // A pixel whose std of the mean is below this fraction of its luminance stops filtering
   // (converged focus lines keep their sharpness).
   float skipRelativeStd = 0.1f;
-  // Tiles with nothing within an iteration's reach are skipped (bit-identical output; off only
-  // to measure what the skip saves: caustics-render --denoise-no-tile-skip).
+  // Tiles with nothing within an iteration's reach are skipped (the same output to float
+  // rounding; off only to measure what the skip saves: caustics-render --denoise-no-tile-skip).
   bool skipInactiveTiles = true;
 };
 
