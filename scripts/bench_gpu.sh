@@ -14,6 +14,7 @@
 #   glass_sphere_d1, _d3    glass_sphere, depth 1 / 3, with the trace-only baseline (issue 15 §1)
 #   glass_sphere_env        glass_sphere_d3 + a constant environment (issue 12 §4)
 #   glass_sphere_area       glass_sphere_d3 with the point light as a 5 cm emissive disc
+#   gbuffer_ray_*           atrium_d3, pool_d3, glass_sphere_d3, oov_k4 with --gbuffer ray
 #   denoise_atrium(_half)   atrium, depth 3, --denoise at 1 / 0.5 rays per texel (issue 6 §6)
 #   denoise_*_noskip        the same without the denoiser's tile skip (issue 14 §4; same image)
 #   denoise_glass_sphere, denoise_pool   the denoiser on scenes whose caustics cover little
@@ -119,6 +120,12 @@ run atrium_nocaustics atrium atrium --no-caustics
 run pool_d3 pool pool "${C[@]}" --max-depth 3 --trace-only-baseline
 run glass_sphere_d1 glass_sphere glass_sphere "${C[@]}" --max-depth 1 --trace-only-baseline
 run glass_sphere_d3 glass_sphere glass_sphere "${C[@]}" --max-depth 3 --trace-only-baseline
+# Issue 15 §3: the ray-traced G-buffer (--gbuffer ray) against the raster one of the rows above
+# (atrium_d3, pool_d3, glass_sphere_d3, atrium_nocaustics): the same texels, another pass.
+run gbuffer_ray_atrium_d3 atrium atrium "${C[@]}" --max-depth 3 --gbuffer ray
+run gbuffer_ray_pool_d3 pool pool "${C[@]}" --max-depth 3 --gbuffer ray
+run gbuffer_ray_glass_sphere_d3 glass_sphere glass_sphere "${C[@]}" --max-depth 3 --gbuffer ray
+run gbuffer_ray_oov_k4 atrium atrium "${C[@]}" --max-depth 1 --look-at "$OOV" --gbuffer ray
 # Issue 12 §4: what the environment and an area light cost (ratios to glass_sphere_d3).
 run glass_sphere_env glass_sphere glass_sphere "${C[@]}" --max-depth 3 --environment 0.3
 run glass_sphere_area glass_sphere_area glass_sphere "${C[@]}" --max-depth 3

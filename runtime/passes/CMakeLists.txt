@@ -6,6 +6,8 @@ option(CAUSTICS_CAUSTIC_PASSES "Build the caustic passes (light maps, caustic tr
 set(CAUSTICS_PASS_SHADERS
   ${CMAKE_SOURCE_DIR}/shaders/passes/gbuffer.vert.glsl
   ${CMAKE_SOURCE_DIR}/shaders/passes/gbuffer.frag.glsl
+  ${CMAKE_SOURCE_DIR}/shaders/passes/gbuffer_coat.frag.glsl
+  ${CMAKE_SOURCE_DIR}/shaders/passes/gbuffer.rgen.glsl
   ${CMAKE_SOURCE_DIR}/shaders/passes/shading.rgen.glsl
   ${CMAKE_SOURCE_DIR}/shaders/passes/shadow.rmiss.glsl
   ${CMAKE_SOURCE_DIR}/shaders/passes/observation.rgen.glsl

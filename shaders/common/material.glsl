@@ -11,6 +11,7 @@
 
 #include "shared/material.h"
 #include "shared/interface.h"
+#include "shared/spectral.h"
 
 // Material parameters at a surface point (textures applied; glTF 2.0 §3.9.2: metallic in B,
 // roughness in G of the metallicRoughness texture; transmission in R; alpha: baseColor's A).
@@ -35,9 +36,7 @@ vec4 sampleSlot(GpuMaterial m, int index, uint slot, vec2 uv) {
   return sampleTexture(index, transformUv(m.uvRow0[slot], m.uvRow1[slot], uv));
 }
 
-// The material's factors alone (no texture): where a pass has no uv (photon_map's G-buffer
-// point).
-MaterialSample materialFactors(uint materialIndex) {
+MaterialSample evalMaterial(uint materialIndex, vec2 uv) {
   GpuMaterial m = materials[materialIndex];
   MaterialSample s;
   s.baseColor = m.baseColor.rgb;
@@ -48,12 +47,6 @@ MaterialSample materialFactors(uint materialIndex) {
   s.clearcoat = m.clearcoat;
   s.clearcoatRoughness = m.clearcoatRoughness;
   s.materialClass = m.materialClass;
-  return s;
-}
-
-MaterialSample evalMaterial(uint materialIndex, vec2 uv) {
-  GpuMaterial m = materials[materialIndex];
-  MaterialSample s = materialFactors(materialIndex);
   if (m.baseColorTexture >= 0) {
     vec4 t = sampleSlot(m, m.baseColorTexture, kSlotBaseColor, uv);
     s.baseColor *= t.rgb;
@@ -100,6 +93,19 @@ vec3 surfaceEmission(uint materialIndex, vec2 uv) {
   return e;
 }
 
+// KHR_materials_dispersion applies to volumes only (never thin walls, as the extension says).
+bool isDispersive(GpuMaterial m) {
+  return m.dispersion > 0.0 && m.thickness > 0.0;
+}
+
+// The refractive index of material m's volume for a path of wavelength lambda (nm; 0: the path
+// has drawn none): n(lambda) from the dispersion formula (shared/spectral.h) in a dispersive
+// volume, else n_d (the glTF ior). One rule for the refractions (specularLobes) and the radiance's
+// n^2 scaling (observation, photon records: method.md (1)).
+float volumeIor(GpuMaterial m, float lambda) {
+  return isDispersive(m) && lambda > 0.0 ? dispersionIor(m.ior, m.dispersion, lambda) : m.ior;
+}
+
 // Albedo of the Lambertian part: baseColor * (1 - metallic) * (1 - transmission).
 vec3 diffuseAlbedo(MaterialSample s) {
   return s.baseColor * (1.0 - s.metallic) * (1.0 - s.transmission);
@@ -119,9 +125,11 @@ bool tracesCameraLobes(MaterialSample s) {
 // and Specular) the base gets what the interface rule leaves, baseColor * interfaceDiffuse
 // (1 - F at the IOR, metallic and transmission removed); a Diffuse-class surface keeps
 // diffuseAlbedo (its rough specular layer is not rendered at all). A clear coat passes
-// 1 - coatReflectance to both. The light side's (1 - F) is not applied (docs/materials.md).
-vec3 baseAlbedo(MaterialSample s, GpuMaterial m, float cosV) {
-  float coat = 1.0 - coatReflectance(s.clearcoat, cosV);
+// 1 - coatReflectance to both, at cosCoat, the viewer's cosine to the coat's own normal (the
+// G-buffer's coat normal at the camera's first surface, common/gbuffer.glsl; cosV at ray hits).
+// The light side's (1 - F) is not applied (docs/materials.md).
+vec3 baseAlbedo(MaterialSample s, GpuMaterial m, float cosV, float cosCoat) {
+  float coat = 1.0 - coatReflectance(s.clearcoat, cosCoat);
   if (s.materialClass == kMaterialDiffuse) return diffuseAlbedo(s) * coat;
   return s.baseColor *
          (interfaceDiffuse(s.metallic, s.transmission, m.ior, m.thickness, true, cosV) * coat);

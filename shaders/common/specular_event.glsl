@@ -19,8 +19,9 @@ const uint kSpecularRefracted = 2u;  // d is the refracted direction, eta = n_i 
 
 // m / mat: the surface's material and its index; s: the material at the hit (common/material.glsl
 // evalMaterial: base colour, metallic, roughness and transmission with their textures); nf:
-// shading normal
-// on the incoming side; front: entering by the geometric normal (closed glass, outward oriented);
+// shading normal on the incoming side; coatNf: the clear coat's normal on the incoming side (its
+// own normal map at the G-buffer point, common/gbuffer.glsl; nf at ray hits, where no normal map
+// applies: docs/materials.md); front: entering by the geometric normal (closed glass, outward oriented);
 // events: specular events before this one; weight0: the path's starting weight (roulette scale).
 // Updates d (unit direction), weight (flux or importance) and medium (the glass the path is in).
 // A micro normal for a lobe of GGX roughness `roughness` around nf seen from -d (VNDF sampling,
@@ -53,25 +54,27 @@ const uint kMaxSpecularLobes = 3u;
 // has weight 0 and is left out. lambda: the path's wavelength (nm), 0 until it meets a dispersive
 // volume (KHR_materials_dispersion, shared/spectral.h): there it draws one and rgbWeights(lambda)
 // multiplies pathWeight; every dispersive interface after refracts by n(lambda).
-uint specularLobes(GpuMaterial m, MaterialSample s, vec3 nf, bool front, float cutoff, vec3 d,
-                   inout float lambda, inout vec3 pathWeight,
+uint specularLobes(GpuMaterial m, MaterialSample s, vec3 nf, vec3 coatNf, bool front,
+                   float cutoff, vec3 d, inout float lambda, inout vec3 pathWeight,
                    out SpecularLobe lobes[kMaxSpecularLobes]) {
   uint count = 0u;
   float cosN = dot(-d, nf);
   if (cosN <= 0.0) return 0u;
   // Dispersion applies to volumes only (never thin walls, as the extension says).
-  if (m.dispersion > 0.0 && m.thickness > 0.0) {
+  if (isDispersive(m)) {
     if (lambda == 0.0) {
       lambda = sampleWavelength(rnd());
       pathWeight *= rgbWeights(lambda);
     }
-    m.ior = dispersionIor(m.ior, m.dispersion, lambda);
   }
-  float coatAll = coatReflectance(s.clearcoat, cosN);
+  m.ior = volumeIor(m, lambda);
+  // The coat's share is taken at its own normal (a coat normal seen from behind reflects nothing).
+  float coatAll = coatReflectance(s.clearcoat, max(dot(-d, coatNf), 0.0));
   if (coatAll > 0.0 && s.clearcoatRoughness <= cutoff) {
-    vec3 mn = sampleMicroNormal(nf, d, s.clearcoatRoughness);
+    vec3 mn = sampleMicroNormal(coatNf, d, s.clearcoatRoughness);
     float cosI = dot(-d, mn);
     vec3 r = reflectDirection(d, mn);
+    // The reflection must leave on the camera's side of the macro surface (nf, the base's side).
     if (cosI > 0.0 && dot(r, nf) > 0.0) {
       lobes[count] = SpecularLobe(r, vec3(coatReflectance(s.clearcoat, cosI)), 1.0, 0u, 0u);
       count++;
@@ -125,12 +128,12 @@ uint chooseLobe(SpecularLobe lobes[kMaxSpecularLobes], uint count, float total, 
 // budget): lobe k with probability lum(w_k) / sum lum(w), the weight divided by it (unbiased),
 // then Russian roulette after the first bounce. Updates d, weight and medium (the volume the path
 // is in: entered through a non-thin refraction from the front, left from the back).
-uint specularEvent(GpuMaterial m, MaterialSample s, uint mat, vec3 nf, bool front,
+uint specularEvent(GpuMaterial m, MaterialSample s, uint mat, vec3 nf, vec3 coatNf, bool front,
                    float specularRoughness, uint events, vec3 weight0, inout vec3 d,
                    inout vec3 weight, inout uint medium, inout float lambda, out float eta) {
   eta = 1.0;
   SpecularLobe lobes[kMaxSpecularLobes];
-  uint n = specularLobes(m, s, nf, front, specularRoughness, d, lambda, weight, lobes);
+  uint n = specularLobes(m, s, nf, coatNf, front, specularRoughness, d, lambda, weight, lobes);
   float total = lobesLuminance(lobes, n);
   if (total <= 0.0) return kSpecularAbsorbed;
   SpecularLobe l = lobes[chooseLobe(lobes, n, total, rnd())];

@@ -116,7 +116,8 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec2 uv, vec3 d, vec3 phi) {
     //    least one specular event: a first diffuse hit is direct light, shaded elsewhere.
     if (m.materialClass != kMaterialSpecular && events > 0u) {
       // The base's albedo as the camera sees it (common/material.glsl baseAlbedo).
-      vec3 rho = baseAlbedo(s, m, abs(dot(normalize(camera.position - pos), n)));
+      float cosV = abs(dot(normalize(camera.position - pos), n));
+      vec3 rho = baseAlbedo(s, m, cosV, cosV);
       deposit(pos, nf, ng, phi, rho);
       gatherPhotonSpheres(pos, nf, d, phi);  // mixed caustics: spheres this segment ends in
     }
@@ -124,8 +125,8 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec2 uv, vec3 d, vec3 phi) {
 
     // 2. a specular event (common/specular_event.glsl): the light path's weight is its flux phi.
     float eta;
-    uint lobe = specularEvent(m, s, mat, nf, front, pc.specularRoughness, events, phi0, d, phi,
-                              medium, lambda, eta);
+    uint lobe = specularEvent(m, s, mat, nf, nf, front, pc.specularRoughness, events, phi0, d,
+                              phi, medium, lambda, eta);
     if (lobe == kSpecularAbsorbed) break;
     events++;
 

@@ -66,18 +66,22 @@ void push(Branch b) {
   if (sp < kObservationMaxBranches) stack[sp++] = b;
 }
 
-// The specular event at surface (p, n) of material matIndex (sample m) for branch b arriving along
-// b.d (entering: by the geometric front): the shared lobes (common/specular_event.glsl
+// The specular event at surface (p, n) of material matIndex (sample m; the clear coat's normal nCoat)
+// for branch b arriving along b.d (entering: by the geometric front): the shared lobes (common/specular_event.glsl
 // specularLobes, every roughness traced for the camera). Smooth surfaces split: every lobe is
 // followed with its weight while the branch stack, the pixel's segment budget and the branch's
 // throughput allow (deterministic: no noise at glass and mirrors); otherwise one lobe is chosen by
 // importance sampling, and below kObservationSplitThroughput the branch goes on by Russian
 // roulette. Unbiased either way.
-void scatter(Branch b, vec3 p, vec3 n, uint matIndex, MaterialSample m, bool entering) {
+void scatter(Branch b, vec3 p, vec3 n, vec3 nCoat, uint matIndex, MaterialSample m,
+             bool entering) {
   GpuMaterial gm = materials[matIndex];
-  if (dot(n, b.d) > 0.0) n = -n;  // on the incident side
+  if (dot(n, b.d) > 0.0) {  // on the incident side
+    n = -n;
+    nCoat = -nCoat;
+  }
   SpecularLobe lobes[kMaxSpecularLobes];
-  uint count = specularLobes(gm, m, n, entering, 1.0, b.d, b.lambda, b.throughput, lobes);
+  uint count = specularLobes(gm, m, n, nCoat, entering, 1.0, b.d, b.lambda, b.throughput, lobes);
   if (count == 0u) return;
   bool rough = m.roughness > 1e-3 || (m.clearcoat > 0.0 && m.clearcoatRoughness > 1e-3);
   bool split = count > 1u && !rough && sp + count <= kObservationMaxBranches &&
@@ -120,7 +124,6 @@ void main() {
   GpuMaterial first = materials[g.material];
   // Seeing the back of a closed transmissive mesh: the camera is inside its volume.
   bool cameraInside = !g.frontSide && first.thickness > 0.0 && g.m.transmission > 0.0;
-  float cameraIor = cameraInside ? max(first.ior, 1.0) : 1.0;  // n_r of method.md (1)
   Branch b;
   b.d = normalize(g.position - camera.position);
   b.origin = camera.position;
@@ -134,15 +137,18 @@ void main() {
         pow(max(first.attenuationColor, vec3(1e-6)), vec3(b.reach / first.attenuationDistance));
   }
   // The G-buffer surface is the first event (no ray to it).
-  scatter(b, g.position, g.normal, g.material, g.m, !cameraInside);
+  scatter(b, g.position, g.normal, g.coatNormal, g.material, g.m, !cameraInside);
 
   vec3 radiance = vec3(0.0);
   while (sp > 0u && rays < kObservationRayBudget) {
     Branch c = stack[--sp];
     rays++;
     traceRayEXT(tlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, 1, c.origin, 0.0, c.d, 1e30, 0);
-    // Radiance scales with n^2 across interfaces: (n_camera / n_surface)^2, method.md (1).
-    float mediumIor = c.medium != kNoMedium ? max(materials[c.medium].ior, 1.0) : 1.0;
+    // Radiance scales with n^2 across interfaces: (n_camera / n_surface)^2, method.md (1), both
+    // at the branch's wavelength in a dispersive volume (common/material.glsl volumeIor).
+    float cameraIor = cameraInside ? max(volumeIor(first, c.lambda), 1.0) : 1.0;
+    float mediumIor = c.medium != kNoMedium ? max(volumeIor(materials[c.medium], c.lambda), 1.0)
+                                            : 1.0;
     float nRatio = cameraIor / mediumIor;
     if (payload.t < 0.0) {
       radiance += c.throughput * environmentRadiance(c.d) * (nRatio * nRatio);
@@ -160,7 +166,8 @@ void main() {
     if (m.materialClass != kMaterialSpecular) {
       // Diffuse or mixed: shade the diffuse base here (common/material.glsl baseAlbedo).
       vec3 ns = dot(h.normal, c.d) > 0.0 ? -h.normal : h.normal;
-      vec3 rho = baseAlbedo(m, materials[h.material], abs(dot(ns, c.d)));
+      float cosV = abs(dot(ns, c.d));
+      vec3 rho = baseAlbedo(m, materials[h.material], cosV, cosV);
       float noiseLuminance;  // observation's noise is not denoised: unused
       vec3 shaded =
           directLight(h.position, ns, rho, pc.lightCount, c.reach) +
@@ -169,7 +176,7 @@ void main() {
       radiance += c.throughput * shaded * (nRatio * nRatio);
     }
     if (!tracesCameraLobes(m) || c.depth >= pc.maxDepth) continue;
-    scatter(c, h.position, h.normal, h.material, m, payload.frontFace == 1u);
+    scatter(c, h.position, h.normal, h.normal, h.material, m, payload.frontFace == 1u);
   }
   imageStore(outImage, pixel, vec4(radiance, 1.0));
 }

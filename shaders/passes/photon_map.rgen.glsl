@@ -27,6 +27,7 @@
 #include "passes/caustic_scene.glsl"
 #define PHOTON_SET_GBUFFER
 #include "passes/photon_set.glsl"
+#include "common/gbuffer.glsl"
 
 layout(location = 0) rayPayloadEXT PhotonHit hit;
 
@@ -89,17 +90,21 @@ void main() {
   if (cls == kMaterialDiffuse) return;
   atomicAdd(photonCounters.specularPixels, 1u);
   vec4 gn = imageLoad(gNormal, pixel);
+  // The G-buffer point's material as the raster pass evaluated it at its uv (common/gbuffer.glsl),
+  // so the first event sees the textures as every later hit does.
+  GbufferTexel g = decodeGbuffer(gp, gn, imageLoad(gAlbedo, pixel), gm);
+  if (hasGbufferCoat(g)) applyGbufferCoat(g, imageLoad(gCoat, pixel));
   uint pixelIndex = uint(pixel.y) * photonFrame.width + uint(pixel.x);
   rngState = pcgHash(pixelIndex ^ pcgHash(pc.seed ^ pcgHash(pc.frame + 0x6A09E667u)));
 
-  vec3 pos = gp.xyz;
-  vec3 n = normalize(gn.xyz);  // faces the camera
-  vec3 ng = n;                 // the camera (in air) enters the primary surface from outside
-  uint mat = uint(gn.w + 0.5);
-  // The material: at the hits evaluated at their uv (common/material.glsl); at the G-buffer point
-  // its factors alone (the G-buffer keeps no uv; only the first event's tint, conductor Fresnel
-  // and textured metallic/transmission would use them).
-  MaterialSample s = materialFactors(mat);
+  vec3 pos = g.position;
+  vec3 n = g.normal;       // faces the camera
+  vec3 ng = n;             // the camera (in air) enters the primary surface from outside
+  vec3 nCoat = g.coatNormal;  // the clear coat's normal (the G-buffer point's own; n at hits)
+  uint mat = g.material;
+  // The material: at the hits evaluated at their uv (common/material.glsl), at the G-buffer point
+  // the G-buffer's (the same evaluation, in the raster pass).
+  MaterialSample s = g.m;
   uint instance = 0u;
   vec3 d = normalize(pos - camera.position);
   float pathLength = length(pos - camera.position);
@@ -125,8 +130,8 @@ void main() {
     //    light segment of flux Phi ending in the sphere: T (n_r/n_s)^2 (rho/pi) Phi / (pi r^2).
     if (!first && m.materialClass != kMaterialSpecular) {
       // The base's albedo seen along the camera path (common/material.glsl baseAlbedo).
-      vec3 rho = baseAlbedo(s, m, cosIn);
-      float ior = medium != kNoMedium ? max(materials[medium].ior, 1.0) : 1.0;
+      vec3 rho = baseAlbedo(s, m, cosIn, cosIn);  // at hits the coat's normal is n
+      float ior = medium != kNoMedium ? max(volumeIor(materials[medium], lambda), 1.0) : 1.0;
       float radius = photonFrame.radiusScale *
                      max(abs(width), kPhotonMinWidthFraction * alpha * pathLength) *
                      0.564189584;  // 1 / sqrt(pi)
@@ -138,8 +143,8 @@ void main() {
     //    caustic_trace_body.glsl's tracePath); the weight is the camera path's throughput T. The
     //    ray cone (camera paths only) follows the lobe taken.
     float eta;
-    uint lobe = specularEvent(m, s, mat, nf, front, pc.specularRoughness, events, T0, d, T,
-                              medium, lambda, eta);
+    uint lobe = specularEvent(m, s, mat, nf, side * nCoat, front, pc.specularRoughness, events,
+                              T0, d, T, medium, lambda, eta);
     if (lobe == kSpecularAbsorbed) break;
     if (lobe == kSpecularRefracted)
       spread = eta * spread + (eta - 1.0) * kappa * width;
@@ -175,6 +180,7 @@ void main() {
     ng = hit.geoNormal;
     mat = hit.material;
     s = evalMaterial(mat, hit.uv);
+    nCoat = n;
     instance = hit.instance;
     curvature = hit.curvature;
     first = false;

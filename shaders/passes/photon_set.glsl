@@ -34,9 +34,11 @@ layout(set = 1, binding = 14, scalar) buffer PhotonCandidates {
 layout(set = 1, binding = 8, scalar) readonly buffer PhotonCamera {
   GpuCamera camera;
 };
-layout(set = 1, binding = 9, rgba32f) uniform readonly image2D gPosition;
-layout(set = 1, binding = 10, rgba16f) uniform readonly image2D gNormal;
-layout(set = 1, binding = 11, rgba16f) uniform readonly image2D gMaterial;
+layout(set = 1, binding = kPhotonBindingPosition, rgba32f) uniform readonly image2D gPosition;
+layout(set = 1, binding = kPhotonBindingNormal, rgba16f) uniform readonly image2D gNormal;
+layout(set = 1, binding = kPhotonBindingMaterial, rgba16f) uniform readonly image2D gMaterial;
+layout(set = 1, binding = kPhotonBindingAlbedo, rgba8) uniform readonly image2D gAlbedo;
+layout(set = 1, binding = kPhotonBindingCoat, rgba16f) uniform readonly image2D gCoat;
 #endif
 
 #endif

@@ -53,8 +53,9 @@ void main() {
   }
   // The diffuse base as the camera sees it (common/material.glsl baseAlbedo: what the specular
   // layers and the clear coat leave).
-  vec3 rho = baseAlbedo(g.m, materials[g.material],
-                        abs(dot(g.normal, normalize(camera.position - g.position))));
+  vec3 toCamera = normalize(camera.position - g.position);
+  vec3 rho = baseAlbedo(g.m, materials[g.material], abs(dot(g.normal, toCamera)),
+                        abs(dot(g.coatNormal, toCamera)));
   // The offset's reach: the camera distance (the G-buffer point's error, common/ray_offset.glsl).
   float reach = distance(camera.position, g.position);
   vec3 emission = materials[g.material].emissive;

@@ -140,6 +140,27 @@ CAUSTICS_FN vec3 toWorld(Basis f, vec3 v) {
   return v.x * f.t + v.y * f.b + v.z * f.n;
 }
 
+// Octahedral encoding of a unit vector into [-1, 1]^2 (Cigolle et al. 2014, "A Survey of
+// Efficient Representations for Independent Unit Vectors", JCGT 3(2), §3.3): the G-buffer keeps
+// the clear coat's normal in two RGBA16F channels (docs/runtime.md, "Resources and formats").
+CAUSTICS_FN vec2 octEncode(vec3 n) {
+  vec2 p = vec2(n.x, n.y) / (abs(n.x) + abs(n.y) + abs(n.z));
+  if (n.z < 0.0f) {
+    // The lower hemisphere folds over the diagonals.
+    p = vec2((1.0f - abs(p.y)) * (p.x >= 0.0f ? 1.0f : -1.0f),
+             (1.0f - abs(p.x)) * (p.y >= 0.0f ? 1.0f : -1.0f));
+  }
+  return p;
+}
+CAUSTICS_FN vec3 octDecode(vec2 e) {
+  vec3 n = vec3(e.x, e.y, 1.0f - abs(e.x) - abs(e.y));
+  if (n.z < 0.0f) {
+    n = vec3((1.0f - abs(e.y)) * (e.x >= 0.0f ? 1.0f : -1.0f),
+             (1.0f - abs(e.x)) * (e.y >= 0.0f ? 1.0f : -1.0f), n.z);
+  }
+  return normalize(n);
+}
+
 // ---- Sampling (pbrt-v4 4th ed. §A.5, "Sampling Multidimensional Functions") --------------------
 
 // The equirectangular environment's parameterization (docs/runtime.md, "Environment"): +y up,

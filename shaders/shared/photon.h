@@ -34,7 +34,9 @@ CAUSTICS_CONST(uint, kPhotonBindingStats, 12u);     // PhotonStats
 // kPhotonMaxCandidates per caustic_trace launch index).
 CAUSTICS_CONST(uint, kPhotonBindingSceneTlas, 13u);
 CAUSTICS_CONST(uint, kPhotonBindingCandidates, 14u);
-CAUSTICS_CONST(uint, kPhotonBindingKeys, 15u);  // uint per AABB slot: Morton key (photon_sort)
+CAUSTICS_CONST(uint, kPhotonBindingKeys, 15u);    // uint per AABB slot: Morton key (photon_sort)
+CAUSTICS_CONST(uint, kPhotonBindingAlbedo, 16u);  // gbuffer.albedo (rgba8)
+CAUSTICS_CONST(uint, kPhotonBindingCoat, 17u);    // gbuffer.coat (rgba16f; render_passes.h)
 
 // Hit groups / miss shaders of the caustic_trace pipeline (group 0 / miss 0: scene triangles).
 CAUSTICS_CONST(uint, kPhotonHitGroupDeposit, 1u);  // rint + rahit: deposits (second trace)
@@ -132,7 +134,7 @@ struct PhotonHit {
   uint material;
   vec3 geoNormal;
   uint instance;
-  vec2 uv;          // texture coordinates at the hit (the raygen evaluates the material there)
+  vec2 uv;  // texture coordinates at the hit (the raygen evaluates the material there)
   uint _padUv;
   float curvature;  // mean normal curvature of the hit triangle, for the stored normal (1/m)
 };

@@ -32,8 +32,15 @@ CAUSTICS_CONST(uint, kPassBindingOutput, 4u);  // rgba32f
 // shading only: its Monte Carlo part (environment, area lights, sources with an angular size),
 // rgba32f; `output` holds the deterministic part (delta lights, emission, ambient, background).
 CAUSTICS_CONST(uint, kPassBindingSampled, 5u);
-// shading only: the same as float-bit words, 4 per pixel with a sample count (the denoiser's input format).
+// shading only: the same as float-bit words, 4 per pixel with a sample count (the denoiser's input
+// format).
 CAUSTICS_CONST(uint, kPassBindingSampledWords, 6u);
+// rgba16f: clear coat (textured factor, roughness) and the coat's normal (octahedral,
+// shared/optics.h octEncode). Read only where the pixel's material has a coat (scenes without one
+// bind a 1x1 placeholder: docs/runtime.md, "Resources and formats").
+CAUSTICS_CONST(uint, kPassBindingCoat, 7u);
+// The ray-traced G-buffer (gbuffer.rgen) only: gbuffer.motion (rg32f), written as a storage image.
+CAUSTICS_CONST(uint, kPassBindingMotion, 8u);
 
 // Composite (compute): set 0.
 CAUSTICS_CONST(uint, kCompositeBindingDirect, 0u);

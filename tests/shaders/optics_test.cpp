@@ -2,13 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <glm/gtc/packing.hpp>
 #include <vector>
 
 #include "shared/interface.h"
 #include "shared/material.h"
 #include "shared/optics.h"
-#include "shared/spectral.h"
 #include "shared/scene_types.h"  // its CAUSTICS_ASSERT_SIZE checks run at compile time
+#include "shared/spectral.h"
 
 namespace caustics::shader {
 namespace {
@@ -141,6 +142,31 @@ TEST(Basis, OrthonormalForEveryDirection) {
     EXPECT_NEAR(length(back - v), 0.0f, 1e-5f);
   }
   EXPECT_NEAR(makeBasis(vec3(0, 0, -1)).t.x, 1.0f, 1e-6f);
+}
+
+// The octahedral encoding round-trips every direction, exactly in float and within 0.1 degrees
+// after the G-buffer's RGBA16F quantization; the axes and the folded lower hemisphere included.
+TEST(Octahedral, RoundTripsEveryDirectionThroughHalfFloats) {
+  float worstFloat = 0.0f, worstHalf = 0.0f;
+  auto check = [&](vec3 n) {
+    const vec2 e = octEncode(n);
+    EXPECT_LE(std::max(std::abs(e.x), std::abs(e.y)), 1.0f);  // the square [-1, 1]^2
+    worstFloat = std::max(worstFloat, length(octDecode(e) - n));
+    const vec2 h(glm::unpackHalf1x16(glm::packHalf1x16(e.x)),
+                 glm::unpackHalf1x16(glm::packHalf1x16(e.y)));
+    worstHalf = std::max(worstHalf, std::acos(std::min(1.0f, dot(octDecode(h), n))));
+  };
+  for (int i = 0; i < 4000; ++i) {
+    float z = 2.0f * uintToUnitFloat(pcgHash(5u * i)) - 1.0f;
+    float phi = 6.2831853f * uintToUnitFloat(pcgHash(5u * i + 1u));
+    float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+    check(vec3(r * std::cos(phi), r * std::sin(phi), z));
+  }
+  for (vec3 axis : {vec3(1, 0, 0), vec3(-1, 0, 0), vec3(0, 1, 0), vec3(0, -1, 0), vec3(0, 0, 1),
+                    vec3(0, 0, -1)})
+    check(axis);
+  EXPECT_LT(worstFloat, 1e-5f);
+  EXPECT_LT(worstHalf, glm::radians(0.1f));
 }
 
 TEST(Light, SpotAndRangeWindows) {

@@ -54,6 +54,7 @@ struct Options {
   float photonRadiusScale = 1.0f;           // k of the sphere-radius rule (docs/runtime.md)
   std::string photonTest = "second-trace";  // the faster variant on lavapipe (docs/runtime.md)
   bool noPhotonSort = false;
+  std::string gbuffer = "raster";  // raster | ray (FrameSettings::gbuffer)
   uint32_t seed = 0;
   bool deterministic = false;
   int device = -1;
@@ -418,6 +419,8 @@ int run(Options o) {  // a copy: --denoise may imply --last-frame-only
   settings.photonTest = o.photonTest == "same-traversal" ? passes::PhotonTest::SameTraversal
                                                          : passes::PhotonTest::SecondTrace;
   settings.photonSort = !o.noPhotonSort;
+  settings.gbuffer =
+      o.gbuffer == "ray" ? passes::GbufferMode::RayTraced : passes::GbufferMode::Raster;
   settings.seed = o.seed;
   settings.deterministic = o.deterministic;
   settings.traceOnlyBaseline = o.traceOnlyBaseline;
@@ -618,6 +621,7 @@ int run(Options o) {  // a copy: --denoise may imply --last-frame-only
                        {"photon_radius_scale", o.photonRadiusScale},
                        {"photon_test", o.photonTest},
                        {"photon_sort", !o.noPhotonSort},
+                       {"gbuffer", o.gbuffer},
                        {"trace_only_baseline", o.traceOnlyBaseline},
                        {"seed", o.seed},
                        {"deterministic", o.deterministic},
@@ -739,6 +743,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"second-trace", "same-traversal"}));
   app.add_flag("--no-photon-sort", o.noPhotonSort,
                "build the sphere BLASes in scatter order (no Morton sort)");
+  app.add_option("--gbuffer", o.gbuffer,
+                 "how the G-buffer finds the camera's surfaces: raster (default) or ray (one "
+                 "primary ray per pixel: the same texels; faster on GPUs with little raster "
+                 "hardware, docs/bench/README.md)")
+      ->check(CLI::IsMember({"raster", "ray"}));
   app.add_option("--seed", o.seed, "random seed (same seed: identical image with --deterministic)");
   app.add_flag("--deterministic", o.deterministic,
                "fixed-point caustic accumulation: bit-identical output for a seed");

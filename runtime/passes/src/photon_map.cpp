@@ -39,6 +39,10 @@ vk::Buffer makeBuffer(vk::Device& device, VkDeviceSize size, VkBufferUsageFlags 
 constexpr VkBufferUsageFlags kStorage =
     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
 
+// The G-buffer images photon_map's camera paths start from (photon_set.glsl PHOTON_SET_GBUFFER).
+const char* const kGbufferImages[] = {res::kPosition, res::kNormal, res::kMaterial, res::kAlbedo,
+                                      res::kCoat};
+
 }  // namespace
 
 vk::DescriptorSetLayout makePhotonSetLayout(const vk::Device& device) {
@@ -60,6 +64,8 @@ vk::DescriptorSetLayout makePhotonSetLayout(const vk::Device& device) {
        binding(shader::kPhotonBindingPosition, kImg, "gbuffer position", true),
        binding(shader::kPhotonBindingNormal, kImg, "gbuffer normal", true),
        binding(shader::kPhotonBindingMaterial, kImg, "gbuffer material", true),
+       binding(shader::kPhotonBindingAlbedo, kImg, "gbuffer albedo", true),
+       binding(shader::kPhotonBindingCoat, kImg, "gbuffer coat", true),
        binding(shader::kPhotonBindingStats, kBuf, "photon stats"),
        // Same traversal (absent / placeholder-sized unless FrameSettings::photonTest selects it).
        binding(shader::kPhotonBindingSceneTlas, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR,
@@ -188,12 +194,15 @@ void PhotonState::setScene(scene::GpuScene& scene, FrameResources& resources,
   m_caustics->photonSet = m_set;
   // Without the full G-buffer (e.g. the caustic test harness) nothing can start camera paths:
   // the set stays valid for caustic_trace, photon_map never runs.
-  m_hasGbuffer = resources.has(res::kCamera) && resources.has(res::kPosition) &&
-                 resources.has(res::kNormal) && resources.has(res::kMaterial);
+  m_hasGbuffer = resources.has(res::kCamera);
+  for (const char* image : kGbufferImages)
+    m_hasGbuffer = m_hasGbuffer && resources.has(image);
   m_camera = m_hasGbuffer ? &resources.buffer(res::kCamera) : nullptr;
   m_position = m_hasGbuffer ? &resources.image(res::kPosition) : nullptr;
   m_normal = m_hasGbuffer ? &resources.image(res::kNormal) : nullptr;
   m_material = m_hasGbuffer ? &resources.image(res::kMaterial) : nullptr;
+  m_albedo = m_hasGbuffer ? &resources.image(res::kAlbedo) : nullptr;
+  m_coat = m_hasGbuffer ? &resources.image(res::kCoat) : nullptr;
   writeSet();
   resources.set(kPhotonRecords, m_records);
   resources.set(kPhotonCounters, m_counters);
@@ -220,7 +229,9 @@ void PhotonState::writeSet() {
     w.buffer(shader::kPhotonBindingCamera, *m_camera)
         .image(shader::kPhotonBindingPosition, *m_position, VK_IMAGE_LAYOUT_GENERAL)
         .image(shader::kPhotonBindingNormal, *m_normal, VK_IMAGE_LAYOUT_GENERAL)
-        .image(shader::kPhotonBindingMaterial, *m_material, VK_IMAGE_LAYOUT_GENERAL);
+        .image(shader::kPhotonBindingMaterial, *m_material, VK_IMAGE_LAYOUT_GENERAL)
+        .image(shader::kPhotonBindingAlbedo, *m_albedo, VK_IMAGE_LAYOUT_GENERAL)
+        .image(shader::kPhotonBindingCoat, *m_coat, VK_IMAGE_LAYOUT_GENERAL);
   }
   w.update(*m_device, m_set);
 }
@@ -453,7 +464,7 @@ std::map<std::string, double> PhotonState::stats() const {
 PassIo PhotonMapPass::io() const {
   PassIo io;
   io.inputs.push_back({res::kCamera, ResourceKind::Buffer, vk::state::kRayTracingRead, false});
-  for (const char* image : {res::kPosition, res::kNormal, res::kMaterial}) {
+  for (const char* image : kGbufferImages) {
     io.inputs.push_back({image, ResourceKind::Image, vk::state::kRayTracingRead, false});
   }
   for (const char* buffer : {kPhotonRecords, kPhotonCounters, kPhotonStats, res::kCausticsMixed}) {

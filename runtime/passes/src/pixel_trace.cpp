@@ -1,4 +1,7 @@
 #include "caustics/passes/render_passes.h"
+
+#include <iterator>
+
 #include "caustics/rt/rt_pipeline.h"
 #include "caustics/scene/gpu_scene.h"
 #include "caustics/vk/device.h"
@@ -7,7 +10,12 @@
 
 namespace caustics::passes {
 namespace {
-const char* const kGbufferInputs[] = {res::kPosition, res::kNormal, res::kAlbedo, res::kMaterial};
+const char* const kGbufferInputs[] = {res::kPosition, res::kNormal, res::kAlbedo, res::kMaterial,
+                                      res::kCoat};
+const uint32_t kGbufferBindings[] = {shader::kPassBindingPosition, shader::kPassBindingNormal,
+                                     shader::kPassBindingAlbedo, shader::kPassBindingMaterial,
+                                     shader::kPassBindingCoat};
+static_assert(std::size(kGbufferInputs) == std::size(kGbufferBindings));
 }  // namespace
 
 PixelTracePass::PixelTracePass(std::string name, std::string output, std::string raygen,
@@ -60,6 +68,7 @@ void PixelTracePass::setScene(scene::GpuScene& scene, FrameResources& resources,
       {kPassBindingNormal, img, 1, rgen, false, false, "normal"},
       {kPassBindingAlbedo, img, 1, rgen, false, false, "albedo"},
       {kPassBindingMaterial, img, 1, rgen, false, false, "material"},
+      {kPassBindingCoat, img, 1, rgen, false, false, "coat"},
       {kPassBindingOutput, img, 1, rgen, false, false, "output"}};
   if (!m_sampledOutput.empty()) {
     bindings.push_back({kPassBindingSampled, img, 1, rgen, false, false, "sampled"});
@@ -71,10 +80,8 @@ void PixelTracePass::setScene(scene::GpuScene& scene, FrameResources& resources,
   m_pool = vk::DescriptorPool(device, sets, m_name);
   m_set = m_pool.allocate(m_setLayout, 0, m_name);
   vk::DescriptorWriter w(m_setLayout);
-  const uint32_t gbufferBindings[] = {kPassBindingPosition, kPassBindingNormal, kPassBindingAlbedo,
-                                      kPassBindingMaterial};
-  for (int i = 0; i < 4; ++i) {
-    w.image(gbufferBindings[i], resources.image(kGbufferInputs[i]), VK_IMAGE_LAYOUT_GENERAL);
+  for (size_t i = 0; i < std::size(kGbufferInputs); ++i) {
+    w.image(kGbufferBindings[i], resources.image(kGbufferInputs[i]), VK_IMAGE_LAYOUT_GENERAL);
   }
   w.image(kPassBindingOutput, m_image, VK_IMAGE_LAYOUT_GENERAL);
   if (!m_sampledOutput.empty()) {

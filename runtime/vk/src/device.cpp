@@ -127,6 +127,7 @@ FeatureSupport querySupport(VkPhysicalDevice pd) {
   s.shaderBufferFloat32AtomicAdd = hasAtomicFloat && f.atomicFloat.shaderBufferFloat32AtomicAdd;
   s.shaderBufferInt64Atomics = f.v12.shaderBufferInt64Atomics;
   s.samplerAnisotropy = f.core.features.samplerAnisotropy;
+  s.shaderStorageImageExtendedFormats = f.core.features.shaderStorageImageExtendedFormats;
   s.rayQuery = hasRayQuery && f.rayQuery.rayQuery;
   return s;
 }
@@ -354,6 +355,8 @@ Device::Device(Instance& instance, const DeviceDesc& desc)
   enable.link(true, true, enableAtomicFloat, false);
   enable.core.features.shaderInt64 = VK_TRUE;
   enable.core.features.samplerAnisotropy = m_support.samplerAnisotropy ? VK_TRUE : VK_FALSE;
+  enable.core.features.shaderStorageImageExtendedFormats =
+      m_support.shaderStorageImageExtendedFormats ? VK_TRUE : VK_FALSE;
   enable.v12.bufferDeviceAddress = VK_TRUE;
   enable.v12.descriptorIndexing = VK_TRUE;
   enable.v12.runtimeDescriptorArray = VK_TRUE;
@@ -373,6 +376,7 @@ Device::Device(Instance& instance, const DeviceDesc& desc)
   m_caps.bufferFloat32AtomicAdd = enableAtomicFloat;
   m_caps.bufferInt64Atomics = m_support.shaderBufferInt64Atomics;
   m_caps.samplerAnisotropy = m_support.samplerAnisotropy;
+  m_caps.storageImageExtendedFormats = m_support.shaderStorageImageExtendedFormats;
   m_caps.rayQuerySupported = m_support.rayQuery;
 
   std::vector<std::string> extensionNames = requiredDeviceExtensions();

@@ -18,7 +18,8 @@ target_include_directories(runtime_caustics_test PRIVATE ${CMAKE_SOURCE_DIR}/sha
 # consistency, records only from specular pixels, empty maps build nothing, radius bias/variance.
 caustics_add_test(runtime_photon_test
   SOURCES ../vk_test_env.cpp caustic_harness.cpp photon_test.cpp
-  LIBS caustics_passes caustics_scene caustics_bake_core caustics_image nlohmann_json::nlohmann_json)
+  LIBS caustics_passes caustics_scene caustics_bake_core caustics_image nlohmann_json::nlohmann_json
+       PkgConfig::CAUSTICS_CAUSTIC_TEST_STB)
 add_dependencies(runtime_photon_test caustics_pass_shaders)
 target_compile_definitions(runtime_photon_test PRIVATE CAUSTICS_SPIRV_DIR="${CAUSTICS_SPIRV_DIR}")
 target_include_directories(runtime_photon_test PRIVATE ${CMAKE_SOURCE_DIR}/shaders

@@ -1,6 +1,7 @@
 // Mixed caustics (photon_map, photon_spheres, the sphere test in caustic_trace) through the full
 // Renderer (raster G-buffer) on a validated device (docs/runtime.md, "Mixed caustics").
 #include <gtest/gtest.h>
+#include <stb_image_write.h>
 
 #include <algorithm>
 #include <cmath>
@@ -36,7 +37,10 @@ std::filesystem::path tempDir(const std::string& name) {
 // The caustic test's mirror scene (floor y = 0, albedo 0.8; a perfect light mirror x = 1 facing
 // -x; a 2 cd light at (0, 1, 0): a caustic patch on the floor) plus a viewing mirror in the plane
 // z = -1 facing +z (metal, base colour 0.8), in which the camera sees the floor caustic.
-std::filesystem::path writeScene(const std::filesystem::path& dir) {
+// viewMirrorTexture (an image in dir): the viewing mirror's colour is that base-colour texture
+// instead (factor 1).
+std::filesystem::path writeScene(const std::filesystem::path& dir,
+                                 const std::string& viewMirrorTexture = {}) {
   const auto material = [](float rho, float metallic, float roughness) {
     TestMaterial m;
     m.baseColor = glm::vec4(rho, rho, rho, 1.0f);
@@ -44,15 +48,20 @@ std::filesystem::path writeScene(const std::filesystem::path& dir) {
     m.roughness = roughness;
     return m;
   };
-  const std::vector<TestMaterial> materials = {
-      material(0.8f, 0.0f, 1.0f),             // floor
-      material(1.0f, 1.0f, 0.0f),             // light mirror
-      material(kViewMirrorRho, 1.0f, 0.0f)};  // viewing mirror
+  std::vector<TestMaterial> materials = {material(0.8f, 0.0f, 1.0f),             // floor
+                                         material(1.0f, 1.0f, 0.0f),             // light mirror
+                                         material(kViewMirrorRho, 1.0f, 0.0f)};  // viewing mirror
+  if (!viewMirrorTexture.empty()) {
+    materials[2] = material(1.0f, 1.0f, 0.0f);
+    materials[2].baseColorTexture = viewMirrorTexture;
+  }
   const std::vector<TestMesh> meshes = {
       makeQuad({-2, 0, -2}, {4, 0, 0}, {0, 0, 4}, {0, 1, 0}, 0),
       makeQuad({1, 0.05f, -0.8f}, {0, 1.15f, 0}, {0, 0, 1.6f}, {-1, 0, 0}, 1),
       makeQuad({-1.6f, 0.01f, -1.0f}, {2.5f, 0, 0}, {0, 1.0f, 0}, {0, 0, 1}, 2)};
-  return writeGltf(dir, "mirrored_caustic", meshes, materials, {{{0, 1, 0}, 2.0f}});
+  return writeGltf(dir,
+                   viewMirrorTexture.empty() ? "mirrored_caustic" : "mirrored_caustic_textured",
+                   meshes, materials, {{{0, 1, 0}, 2.0f}});
 }
 
 shader::GpuCamera camera(glm::vec3 eye, glm::vec3 target, float yfov) {
@@ -86,11 +95,13 @@ class PhotonTest : public VulkanTest {
     }
   }
 
+  // gltf / package: another scene than the shared mirror scene (both or neither).
   std::vector<Frame> render(const shader::GpuCamera& cam, uint32_t frames, float raysPerTexel,
                             float radiusScale,
                             passes::PhotonTest test = passes::PhotonTest::SecondTrace,
-                            bool sort = true) {
-    scene::GpuScene s(device(), s_package, s_gltf);
+                            bool sort = true, const std::filesystem::path* gltf = nullptr,
+                            const formats::Package* package = nullptr) {
+    scene::GpuScene s(device(), package ? *package : s_package, gltf ? *gltf : s_gltf);
     passes::FrameSettings settings;
     settings.width = kW;
     settings.height = kH;
@@ -142,10 +153,12 @@ std::vector<glm::vec3> mean(const std::vector<Frame>& frames, bool mixed) {
 struct MirrorPixel {
   size_t pixel, directPixel;
   glm::vec3 floorPoint;
-  float reflectance;
+  glm::vec3 reflectance;
 };
 
-std::vector<MirrorPixel> mirrorPixels(const Frame& f, const shader::GpuCamera& cam, float margin) {
+// f0: the viewing mirror's base colour (metal: Schlick's F0).
+std::vector<MirrorPixel> mirrorPixels(const Frame& f, const shader::GpuCamera& cam, float margin,
+                                      glm::vec3 f0 = glm::vec3(kViewMirrorRho)) {
   std::vector<MirrorPixel> out;
   for (size_t i = 0; i < size_t(kW) * kH; ++i) {
     const glm::vec3 p(f.position[4 * i], f.position[4 * i + 1], f.position[4 * i + 2]);
@@ -165,8 +178,7 @@ std::vector<MirrorPixel> mirrorPixels(const Frame& f, const shader::GpuCamera& c
     const size_t j = size_t(ip.y) * kW + size_t(ip.x);
     const glm::vec3 pj(f.position[4 * j], f.position[4 * j + 1], f.position[4 * j + 2]);
     if (f.position[4 * j + 3] <= 0.0f || glm::length(pj - q) > 0.05f) continue;  // not seen
-    const float reflectance =
-        shader::fresnelSchlick(glm::vec3(kViewMirrorRho), cosI).x;  // metal, light-ray rule
+    const glm::vec3 reflectance = shader::fresnelSchlick(f0, cosI);  // metal, light-ray rule
     out.push_back({i, j, q, reflectance});
   }
   return out;
@@ -200,7 +212,7 @@ double mirrorConsistency(const std::vector<Frame>& frames, const shader::GpuCame
   double sumMixed = 0.0, sumExpected = 0.0;
   for (const MirrorPixel& m : pixels) {
     sumMixed += double(mixed[m.pixel].x);
-    sumExpected += double(m.reflectance * direct[m.directPixel].x);
+    sumExpected += double(m.reflectance.x * direct[m.directPixel].x);
     EXPECT_NEAR(mixed[m.pixel].y, mixed[m.pixel].x, 1e-4f * (1.0f + mixed[m.pixel].x));
   }
   const double ratio = sumMixed / sumExpected;
@@ -221,6 +233,47 @@ TEST_F(PhotonTest, MirroredCausticEqualsDirectTimesReflectance) {
   const auto cam = camera(kCam, {-0.3f, 0.2f, -0.7f}, 1.0f);
   const auto frames = render(cam, 8, 16.0f, 1.0f);
   EXPECT_NEAR(mirrorConsistency(frames, cam, "consistency"), 1.0, 0.02);
+}
+
+// The viewing mirror coloured by a base-colour texture (factor 1, a constant sRGB texel): the
+// camera paths start at the G-buffer point, which holds the textured material
+// (common/gbuffer.glsl), so the mirrored caustic is tinted per channel by Schlick's F0 = the
+// texel, and each channel's ratio to reflectance_c x the direct caustic is 1 as for the grey
+// factor. (Before the G-buffer fed photon_map, the first event took the factor 1: every channel
+// read as an untinted mirror.)
+TEST_F(PhotonTest, ATexturedViewingMirrorTintsTheMirroredCausticByItsTexel) {
+  const auto dir = tempDir("textured_mirror");
+  const uint8_t texel[3] = {255, 160, 90};
+  std::vector<uint8_t> png(4 * 4 * 3);
+  for (size_t i = 0; i < png.size(); ++i)
+    png[i] = texel[i % 3];
+  ASSERT_NE(stbi_write_png((dir / "tint.png").c_str(), 4, 4, 3, png.data(), 4 * 3), 0);
+  auto srgb = [](uint8_t v) {
+    const double c = v / 255.0;
+    return float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+  };
+  const glm::vec3 tint(srgb(texel[0]), srgb(texel[1]), srgb(texel[2]));
+  const auto gltf = writeScene(dir, "tint.png");
+  const formats::Package package = bake(gltf);
+  const auto cam = camera(kCam, {-0.3f, 0.2f, -0.7f}, 1.0f);
+  const auto frames =
+      render(cam, 4, 16.0f, 1.0f, passes::PhotonTest::SecondTrace, true, &gltf, &package);
+  const auto mixed = mean(frames, true);
+  const auto direct = mean(frames, false);
+  const auto pixels = mirrorPixels(frames.front(), cam, 0.05f, tint);
+  ASSERT_GT(pixels.size(), 2000u);
+  glm::dvec3 sumMixed(0.0), sumExpected(0.0);
+  for (const MirrorPixel& m : pixels) {
+    sumMixed += glm::dvec3(mixed[m.pixel]);
+    sumExpected += glm::dvec3(m.reflectance * direct[m.directPixel]);
+  }
+  const glm::dvec3 ratio = sumMixed / sumExpected;
+  std::cout << "textured mirror: mirrored / (Schlick(texel) x direct) = " << ratio.x << ", "
+            << ratio.y << ", " << ratio.z << " (texel " << tint.x << ", " << tint.y << ", "
+            << tint.z << ")\n";
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(ratio[c], 1.0, 0.03) << "channel " << c;
+  writePng(dir / "mixed.png", kW, kH, mixed, 20.0f);
 }
 
 // The same-traversal variant (spheres in the scene's TLAS, candidates filtered by the closest
@@ -364,7 +417,7 @@ TEST_F(PhotonTest, RadiusTradesBiasForVariance) {
     const auto m = mean(frames, true);
     double bias = 0.0, var = 0.0, refSum = 0.0;
     for (const MirrorPixel& p : set) {
-      const double expected = double(p.reflectance * ref[p.directPixel].x);
+      const double expected = double(p.reflectance.x * ref[p.directPixel].x);
       bias += double(m[p.pixel].x) - expected;
       refSum += expected;
       for (const Frame& f : frames) {

@@ -13,6 +13,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -24,8 +26,10 @@
 #include "caustics/passes/renderer.h"
 #include "caustics/scene/gpu_scene.h"
 #include "render_test_scenes.h"
+#include "shared/interface.h"
 #include "shared/optics.h"
 #include "shared/render_passes.h"
+#include "shared/spectral.h"
 #include "vk_test_env.h"
 
 namespace fs = std::filesystem;
@@ -155,6 +159,14 @@ struct Frame {
   size_t at(uint32_t x, uint32_t y) const { return 4 * (size_t(y) * width + x); }
 };
 
+// The closed glass box of the camera-inside-glass tests (|x|, |y|, |z| <= 0.5, ior 1.5, a volume;
+// dispersion: KHR_materials_dispersion's 20 / V_d, 0 for none) and the diffuse wall z = -3 lit by
+// a point light at (0, 0, -1.5); baked. Returns the glTF (the package beside it, .cbk).
+namespace inside_glass {
+constexpr float kIor = 1.5f, kAlbedo = 0.5f, kIntensity = 4.0f, kWallZ = -3.0f;
+const glm::vec3 kLight(0.0f, 0.0f, -1.5f);
+}  // namespace inside_glass
+
 class RenderFeaturesTest : public VulkanTest {
  protected:
   static void SetUpTestSuite() { s_dir = freshTempDir("features"); }
@@ -186,6 +198,48 @@ class RenderFeaturesTest : public VulkanTest {
     f.direct = r.readImage(passes::res::kDirect);
     f.observation = r.readImage(passes::res::kObservation);
     return f;
+  }
+
+  fs::path writeInsideGlass(const std::string& name, float dispersion) {
+    using namespace inside_glass;
+    const fs::path dir = s_dir / name;
+    fs::create_directories(dir);
+    Mesh box;
+    box.name = "box";
+    box.material = 1;
+    const int k = 2;
+    addQuad(box, {0.5f, -0.5f, 0.5f}, {0, 0, -1}, {0, 1, 0}, k);   // +x
+    addQuad(box, {-0.5f, -0.5f, -0.5f}, {0, 0, 1}, {0, 1, 0}, k);  // -x
+    addQuad(box, {-0.5f, 0.5f, 0.5f}, {1, 0, 0}, {0, 0, -1}, k);   // +y
+    addQuad(box, {-0.5f, -0.5f, -0.5f}, {1, 0, 0}, {0, 0, 1}, k);  // -y
+    addQuad(box, {-0.5f, -0.5f, 0.5f}, {1, 0, 0}, {0, 1, 0}, k);   // +z
+    addQuad(box, {0.5f, -0.5f, -0.5f}, {-1, 0, 0}, {0, 1, 0}, k);  // -z
+    Mesh wall;
+    wall.name = "wall";
+    addQuad(wall, {-3.0f, -3.0f, kWallZ}, {6, 0, 0}, {0, 6, 0}, 4);
+    nlohmann::json glassExtensions = {{"KHR_materials_ior", {{"ior", kIor}}},
+                                      {"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+                                      {"KHR_materials_volume", {{"thicknessFactor", 1.0}}}};
+    nlohmann::json used = {"KHR_materials_ior", "KHR_materials_transmission",
+                           "KHR_materials_volume"};
+    if (dispersion > 0.0f) {
+      glassExtensions["KHR_materials_dispersion"] = {{"dispersion", dispersion}};
+      used.push_back("KHR_materials_dispersion");
+    }
+    const nlohmann::json materials = {
+        {{"name", "wall"},
+         {"pbrMetallicRoughness",
+          {{"baseColorFactor", {kAlbedo, kAlbedo, kAlbedo, 1}},
+           {"metallicFactor", 0.0},
+           {"roughnessFactor", 1.0}}}},
+        {{"name", "glass"},
+         {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 0.0}}},
+         {"extensions", glassExtensions}}};
+    const nlohmann::json extra = {{"extensionsUsed", used}};
+    const fs::path gltf =
+        writeGltf(dir, name, {wall, box}, materials, {{kLight, kIntensity}}, extra);
+    bakePackage(gltf, dir / (name + ".cbk"));
+    return gltf;
   }
 
   static inline fs::path s_dir;
@@ -269,42 +323,11 @@ TEST_F(RenderFeaturesTest, NormalMapTiltsTheGbufferNormalAndTheShading) {
 // incidence), the reflected one goes back into the box and ends (0): every pixel reads
 // (1 - F) ior^2 L_wall.
 TEST_F(RenderFeaturesTest, CameraInsideGlassSeesTheOutsideThroughTheFresnelTransmittance) {
-  const fs::path dir = s_dir / "inside_glass";
-  fs::create_directories(dir);
-  const float ior = 1.5f, albedo = 0.5f, intensity = 4.0f, wallZ = -3.0f;
-  const glm::vec3 light(0.0f, 0.0f, -1.5f);
-  Mesh box;
-  box.name = "box";
-  box.material = 1;
-  const int k = 2;
-  addQuad(box, {0.5f, -0.5f, 0.5f}, {0, 0, -1}, {0, 1, 0}, k);   // +x
-  addQuad(box, {-0.5f, -0.5f, -0.5f}, {0, 0, 1}, {0, 1, 0}, k);  // -x
-  addQuad(box, {-0.5f, 0.5f, 0.5f}, {1, 0, 0}, {0, 0, -1}, k);   // +y
-  addQuad(box, {-0.5f, -0.5f, -0.5f}, {1, 0, 0}, {0, 0, 1}, k);  // -y
-  addQuad(box, {-0.5f, -0.5f, 0.5f}, {1, 0, 0}, {0, 1, 0}, k);   // +z
-  addQuad(box, {0.5f, -0.5f, -0.5f}, {-1, 0, 0}, {0, 1, 0}, k);  // -z
-  Mesh wall;
-  wall.name = "wall";
-  addQuad(wall, {-3.0f, -3.0f, wallZ}, {6, 0, 0}, {0, 6, 0}, 4);
-  const nlohmann::json materials = {
-      {{"name", "wall"},
-       {"pbrMetallicRoughness",
-        {{"baseColorFactor", {albedo, albedo, albedo, 1}},
-         {"metallicFactor", 0.0},
-         {"roughnessFactor", 1.0}}}},
-      {{"name", "glass"},
-       {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 0.0}}},
-       {"extensions",
-        {{"KHR_materials_ior", {{"ior", ior}}},
-         {"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
-         {"KHR_materials_volume", {{"thicknessFactor", 1.0}}}}}}};
-  const nlohmann::json extra = {
-      {"extensionsUsed",
-       {"KHR_materials_ior", "KHR_materials_transmission", "KHR_materials_volume"}}};
-  const fs::path gltf =
-      writeGltf(dir, "inside_glass", {wall, box}, materials, {{light, intensity}}, extra);
-  const fs::path pkg = dir / "inside_glass.cbk";
-  bakePackage(gltf, pkg);
+  using namespace inside_glass;
+  const float ior = kIor, albedo = kAlbedo, intensity = kIntensity, wallZ = kWallZ;
+  const glm::vec3 light = kLight;
+  const fs::path gltf = writeInsideGlass("inside_glass", 0.0f);
+  const fs::path pkg = fs::path(gltf).replace_extension(".cbk");
 
   const uint32_t size = 48;
   const Frame f = render(gltf, pkg, passes::lookAtCameraToWorld({0, 0, 0}, {0, 0, -1}),
@@ -354,7 +377,62 @@ TEST_F(RenderFeaturesTest, CameraInsideGlassSeesTheOutsideThroughTheFresnelTrans
   EXPECT_EQ(transmitted, size * size);
 }
 
-// --- alpha (glTF 2.0 §3.9.4) and KHR_texture_transform --------------------------------------------
+// The same box with KHR_materials_dispersion 5 (V_d = 4, exaggerated): the G-buffer surface draws
+// each path's wavelength lambda (shared/spectral.h), and the path sees the wall through
+// n(lambda): refracted by it, transmitted 1 - F(cos, n(lambda)), and its radiance scaled by the
+// camera medium's n(lambda)^2 (method.md (1) at the path's wavelength: common/material.glsl
+// volumeIor), weighted by rgbWeights(lambda). Summed over the pixels, each channel matches the
+// expectation over lambda (numerical, 512 wavelengths) within 3 %; n_d^2 in its place would read
+// the blue channel more than 8 % low (checked below, so the test can tell them apart).
+TEST_F(RenderFeaturesTest, CameraInsideDispersiveGlassScalesByNOfLambdaSquared) {
+  using namespace inside_glass;
+  constexpr float kDispersion = 5.0f;
+  const fs::path gltf = writeInsideGlass("inside_dispersive_glass", kDispersion);
+  const fs::path pkg = fs::path(gltf).replace_extension(".cbk");
+  const uint32_t size = 256;
+  const Frame f = render(gltf, pkg, passes::lookAtCameraToWorld({0, 0, 0}, {0, 0, -1}),
+                         glm::radians(30.0f), size, /*maxDepth=*/1);
+  const glm::vec3 eye = f.camera.position;
+  glm::dvec3 sum(0.0), expected(0.0), expectedNd(0.0);
+  constexpr int kLambdas = 512;
+  for (uint32_t y = 0; y < size; ++y) {
+    for (uint32_t x = 0; x < size; ++x) {
+      const size_t i = f.at(x, y);
+      const glm::vec3 p(f.position[i], f.position[i + 1], f.position[i + 2]);
+      ASSERT_NEAR(p.z, -0.5f, 1e-4f);
+      sum += glm::dvec3(f.observation[i], f.observation[i + 1], f.observation[i + 2]);
+      const glm::vec3 d = glm::normalize(p - eye);
+      const glm::vec3 n(0, 0, 1);
+      for (int k = 0; k < kLambdas; ++k) {
+        const float lambda = shader::sampleWavelength((float(k) + 0.5f) / kLambdas);
+        const float nl = shader::dispersionIor(kIor, kDispersion, lambda);
+        const float cosI = -glm::dot(d, n);
+        const glm::vec3 dt = glm::normalize(shader::refractDirection(d, n, nl));
+        const glm::vec3 q = p + dt * ((kWallZ - p.z) / dt.z);
+        const glm::vec3 l = kLight - q;
+        const float dist = glm::length(l);
+        const float wallL =
+            shader::lambertPointLight(glm::vec3(kAlbedo), glm::vec3(kIntensity), l.z / dist, dist)
+                .x;
+        const glm::dvec3 w = glm::dvec3(shader::rgbWeights(lambda)) / double(kLambdas);
+        const double t = double((1.0f - shader::fresnelDielectric(cosI, nl)) * wallL);
+        expected += w * t * double(nl * nl);
+        expectedNd += w * t * double(kIor * kIor);
+      }
+    }
+  }
+  const glm::dvec3 ratio = sum / expected, ratioNd = sum / expectedNd;
+  std::printf(
+      "dispersive glass: observed / E[w (1-F) n(lambda)^2 L] = %.4f %.4f %.4f "
+      "(against n_d^2: %.4f %.4f %.4f)\n",
+      ratio.x, ratio.y, ratio.z, ratioNd.x, ratioNd.y, ratioNd.z);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(ratio[c], 1.0, 0.03) << "channel " << c;
+  EXPECT_GT(ratioNd.z, 1.08) << "n(lambda)^2 and n_d^2 must differ measurably in blue";
+}
+
+// --- alpha (glTF 2.0 §3.9.4) and KHR_texture_transform
+// --------------------------------------------
 
 // A leaf: the lens where two discs of radius 0.42 with centres 0.3 apart (along x) overlap, in
 // card coordinates (x, z) around the card's centre; inside() > 0 inside, |value| the distance to
@@ -396,18 +474,19 @@ TEST_F(RenderFeaturesTest, AMaskedLeafCardCastsALeafShapedShadow) {
   card.name = "card";
   card.material = 1;
   addQuad(card, {-0.5f, 1, -0.5f}, {1, 0, 0}, {0, 0, 1}, 2);  // uv = (x + 0.5, z + 0.5)
-  const nlohmann::json materials = {
-      {{"name", "floor"},
-       {"pbrMetallicRoughness",
-        {{"baseColorFactor", {albedo, albedo, albedo, 1}},
-         {"metallicFactor", 0.0},
-         {"roughnessFactor", 1.0}}}},
-      {{"name", "leaf"},
-       {"alphaMode", "MASK"},
-       {"alphaCutoff", 0.5},
-       {"doubleSided", true},
-       {"pbrMetallicRoughness",
-        {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}}}};
+  const nlohmann::json materials = {{{"name", "floor"},
+                                     {"pbrMetallicRoughness",
+                                      {{"baseColorFactor", {albedo, albedo, albedo, 1}},
+                                       {"metallicFactor", 0.0},
+                                       {"roughnessFactor", 1.0}}}},
+                                    {{"name", "leaf"},
+                                     {"alphaMode", "MASK"},
+                                     {"alphaCutoff", 0.5},
+                                     {"doubleSided", true},
+                                     {"pbrMetallicRoughness",
+                                      {{"baseColorTexture", {{"index", 0}}},
+                                       {"metallicFactor", 0.0},
+                                       {"roughnessFactor", 1.0}}}}};
   const nlohmann::json extra = {{"images", {{{"uri", "leaf.png"}}}},
                                 {"samplers", {nlohmann::json::object()}},
                                 {"textures", {{{"source", 0}, {"sampler", 0}}}}};
@@ -487,20 +566,20 @@ TEST_F(RenderFeaturesTest, AHalfTransparentPanePassesHalfTheLight) {
   pane.name = "pane";
   pane.material = 1;
   addQuad(pane, {-0.5f, 1, -0.5f}, {1, 0, 0}, {0, 0, 1}, 2);
-  const nlohmann::json materials = {
-      {{"name", "floor"},
-       {"pbrMetallicRoughness",
-        {{"baseColorFactor", {albedo, albedo, albedo, 1}},
-         {"metallicFactor", 0.0},
-         {"roughnessFactor", 1.0}}}},
-      {{"name", "half"},
-       {"alphaMode", "BLEND"},
-       {"doubleSided", true},
-       {"pbrMetallicRoughness",
-        {{"baseColorFactor", {0.2, 0.2, 0.8, 0.5}},
-         {"metallicFactor", 0.0},
-         {"roughnessFactor", 1.0}}}}};
-  const fs::path gltf = writeGltf(dir, "alpha_blend", {floor, pane}, materials, {{light, intensity}});
+  const nlohmann::json materials = {{{"name", "floor"},
+                                     {"pbrMetallicRoughness",
+                                      {{"baseColorFactor", {albedo, albedo, albedo, 1}},
+                                       {"metallicFactor", 0.0},
+                                       {"roughnessFactor", 1.0}}}},
+                                    {{"name", "half"},
+                                     {"alphaMode", "BLEND"},
+                                     {"doubleSided", true},
+                                     {"pbrMetallicRoughness",
+                                      {{"baseColorFactor", {0.2, 0.2, 0.8, 0.5}},
+                                       {"metallicFactor", 0.0},
+                                       {"roughnessFactor", 1.0}}}}};
+  const fs::path gltf =
+      writeGltf(dir, "alpha_blend", {floor, pane}, materials, {{light, intensity}});
   const fs::path pkg = dir / "alpha_blend.cbk";
   bakePackage(gltf, pkg);
   const Frame f =
@@ -521,13 +600,11 @@ TEST_F(RenderFeaturesTest, AHalfTransparentPanePassesHalfTheLight) {
         paneSeen += onPane;
       }
       const glm::vec2 shadowOnCard = glm::vec2(p.x, p.z) * 0.5f;
-      if (onPane || std::abs(shadowOnCard.x) > 0.45f || std::abs(shadowOnCard.y) > 0.45f)
-        continue;
+      if (onPane || std::abs(shadowOnCard.x) > 0.45f || std::abs(shadowOnCard.y) > 0.45f) continue;
       const glm::vec3 l = light - p;
       const float dist = glm::length(l);
-      const float unoccluded = shader::lambertPointLight(glm::vec3(albedo), glm::vec3(intensity),
-                                                         l.y / dist, dist)
-                                   .x;
+      const float unoccluded =
+          shader::lambertPointLight(glm::vec3(albedo), glm::vec3(intensity), l.y / dist, dist).x;
       ratio += double(f.direct[i] / unoccluded);
       ++under;
     }
@@ -575,13 +652,14 @@ TEST_F(RenderFeaturesTest, TextureTransformEqualsPreTransformedUvs) {
                                    {"textures", {{{"source", 0}, {"sampler", 0}}}}};
   nlohmann::json withExt = textures;
   withExt["extensionsUsed"] = {"KHR_texture_transform"};
-  const nlohmann::json transformed = {
-      {"index", 0},
-      {"extensions",
-       {{"KHR_texture_transform",
-         {{"offset", {offset.x, offset.y}}, {"rotation", rotation}, {"scale", {scale.x, scale.y}}}}}}};
-  const fs::path a = writeGltf(dir, "transformed", {plain}, material(transformed),
-                               {{{0, 2, 0}, 10.0f}}, withExt);
+  const nlohmann::json transformed = {{"index", 0},
+                                      {"extensions",
+                                       {{"KHR_texture_transform",
+                                         {{"offset", {offset.x, offset.y}},
+                                          {"rotation", rotation},
+                                          {"scale", {scale.x, scale.y}}}}}}};
+  const fs::path a =
+      writeGltf(dir, "transformed", {plain}, material(transformed), {{{0, 2, 0}, 10.0f}}, withExt);
   const fs::path b = writeGltf(dir, "pretransformed", {mapped}, material({{"index", 0}}),
                                {{{0, 2, 0}, 10.0f}}, textures);
   bakePackage(a, dir / "a.cbk");
@@ -615,11 +693,10 @@ TEST_F(RenderFeaturesTest, ObservationReflectsTheExactFresnelShareAtEveryAngle) 
   Mesh plane;
   plane.name = "plane";
   addQuad(plane, {-20, 0, 20}, {40, 0, 0}, {0, 0, -40}, 4);
-  const nlohmann::json materials = {{{"name", "dielectric"},
-                                     {"pbrMetallicRoughness",
-                                      {{"baseColorFactor", {0, 0, 0, 1}},
-                                       {"metallicFactor", 0.0},
-                                       {"roughnessFactor", 0.0}}}}};
+  const nlohmann::json materials = {
+      {{"name", "dielectric"},
+       {"pbrMetallicRoughness",
+        {{"baseColorFactor", {0, 0, 0, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.0}}}}};
   const fs::path gltf = writeGltf(dir, "fresnel_plane", {plane}, materials, {});
   const fs::path pkg = dir / "fresnel_plane.cbk";
   bakePackage(gltf, pkg);
@@ -637,9 +714,8 @@ TEST_F(RenderFeaturesTest, ObservationReflectsTheExactFresnelShareAtEveryAngle) 
   for (const auto& [eye, target, fov] :
        {std::tuple{glm::vec3(0, 1, 0), glm::vec3(0.001f, 0, 0), 1.6f},
         std::tuple{glm::vec3(0, 1, 0), glm::vec3(8, 0, 0), 0.8f}}) {
-    const shader::GpuCamera cam =
-        passes::makeCamera(passes::lookAtCameraToWorld(eye, target, {1, 0, 0}), fov, 64, 64,
-                           0.01f, 100.0f);
+    const shader::GpuCamera cam = passes::makeCamera(
+        passes::lookAtCameraToWorld(eye, target, {1, 0, 0}), fov, 64, 64, 0.01f, 100.0f);
     r.renderFrame(cam, 0);
     const std::vector<float> pos = r.readImage(passes::res::kPosition),
                              obs = r.readImage(passes::res::kObservation);
@@ -663,6 +739,274 @@ TEST_F(RenderFeaturesTest, ObservationReflectsTheExactFresnelShareAtEveryAngle) 
   EXPECT_GT(near0, 5);
   EXPECT_GT(near45, 20);
   EXPECT_GT(near80, 20);
+}
+
+// KHR_materials_clearcoat at the camera's first surface (the G-buffer's coat, common/gbuffer.glsl):
+// two coated planes side by side at y = 0 under a white sky of radiance 1, bases black with
+// specularFactor 0 (KHR_materials_specular), so the coat's reflection is all observation sees.
+// - Left (x < 0): clearcoatFactor 1 x a clearcoatTexture of R = 128/255, and a
+//   clearcoatNormalTexture tilting the coat's normal (tangent space (0.2, 0.1, 0.975)); no base
+//   normal map. Each pixel reads (128/255) F_c(toEye . n_coat).
+// - Right (x > 0): clearcoatFactor 0.8, no coat textures, and a base normalTexture with a strong
+//   tilt: the G-buffer normal tilts, the coat's does not (the extension: without
+//   clearcoatNormalTexture the coat is not normal-mapped), so each pixel reads
+//   0.8 F_c(toEye . (0, 1, 0)).
+// F_c is the exact Fresnel at IOR 1.5 (shared/interface.h coatReflectance).
+TEST_F(RenderFeaturesTest, TheClearcoatsTexturesAndNormalMapApplyAtTheGbuffer) {
+  const fs::path dir = s_dir / "clearcoat_gbuffer";
+  fs::create_directories(dir);
+  auto writeConstantPng = [&](const std::string& name, glm::vec3 rgb) {
+    std::vector<uint8_t> png(4 * 4 * 3);
+    for (size_t i = 0; i < png.size(); ++i)
+      png[i] = uint8_t(std::lround(rgb[int(i % 3)] * 255.0f));
+    ASSERT_NE(stbi_write_png((dir / name).c_str(), 4, 4, 3, png.data(), 4 * 3), 0);
+  };
+  // Tangent-space normals as their texels (0.5 + 0.5 n), and the world normal a texel decodes to
+  // on these quads (u along +x, v along -z: T = +x, B = +z, N = +y).
+  auto texel = [](glm::vec3 t) { return t * 0.5f + 0.5f; };
+  auto worldNormal = [](glm::vec3 tex) {
+    glm::vec3 t = glm::normalize(glm::round(tex * 255.0f) / 255.0f * 2.0f - 1.0f);
+    return glm::normalize(glm::vec3(t.x, t.z, t.y));
+  };
+  const glm::vec3 coatTangent = glm::normalize(glm::vec3(0.2f, 0.1f, 0.975f));
+  const glm::vec3 baseTangent = glm::normalize(glm::vec3(0.5f, -0.3f, 0.8f));
+  writeConstantPng("coat.png", glm::vec3(128.0f / 255.0f, 0.0f, 0.0f));
+  writeConstantPng("coat_normal.png", texel(coatTangent));
+  writeConstantPng("base_normal.png", texel(baseTangent));
+  const glm::vec3 coatNormal = worldNormal(texel(coatTangent));
+  const glm::vec3 baseNormal = worldNormal(texel(baseTangent));
+  ASSERT_GT(std::acos(coatNormal.y), glm::radians(10.0f));
+  ASSERT_GT(std::acos(baseNormal.y), glm::radians(30.0f));
+
+  Mesh left, right;
+  left.name = "left";
+  right.name = "right";
+  right.material = 1;
+  addQuad(left, {-2, 0, 2}, {2, 0, 0}, {0, 0, -4}, 2);
+  addQuad(right, {0, 0, 2}, {2, 0, 0}, {0, 0, -4}, 2);
+  const nlohmann::json blackBase = {
+      {"baseColorFactor", {0, 0, 0, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}};
+  const nlohmann::json noSpecular = {{"specularFactor", 0.0}};
+  const nlohmann::json materials = {
+      {{"name", "coat_textured"},
+       {"pbrMetallicRoughness", blackBase},
+       {"extensions",
+        {{"KHR_materials_specular", noSpecular},
+         {"KHR_materials_clearcoat",
+          {{"clearcoatFactor", 1.0},
+           {"clearcoatTexture", {{"index", 0}}},
+           {"clearcoatRoughnessFactor", 0.0},
+           {"clearcoatNormalTexture", {{"index", 1}, {"scale", 1.0}}}}}}}},
+      {{"name", "coat_over_bumps"},
+       {"pbrMetallicRoughness", blackBase},
+       {"normalTexture", {{"index", 2}}},
+       {"extensions",
+        {{"KHR_materials_specular", noSpecular},
+         {"KHR_materials_clearcoat",
+          {{"clearcoatFactor", 0.8}, {"clearcoatRoughnessFactor", 0.0}}}}}}};
+  const nlohmann::json extra = {
+      {"extensionsUsed", {"KHR_materials_specular", "KHR_materials_clearcoat"}},
+      {"images",
+       {{{"uri", "coat.png"}}, {{"uri", "coat_normal.png"}}, {{"uri", "base_normal.png"}}}},
+      {"samplers", {nlohmann::json::object()}},
+      {"textures",
+       {{{"source", 0}, {"sampler", 0}},
+        {{"source", 1}, {"sampler", 0}},
+        {{"source", 2}, {"sampler", 0}}}}};
+  const fs::path gltf = writeGltf(dir, "clearcoat_gbuffer", {left, right}, materials, {}, extra);
+  const fs::path pkg = dir / "clearcoat_gbuffer.cbk";
+  bakePackage(gltf, pkg);
+  formats::Package p = scene::loadPackage(gltf, pkg);
+  ASSERT_EQ(p.materials.at(0).cls, formats::MaterialClass::Mixed);
+  ASSERT_EQ(p.materials.at(1).cls, formats::MaterialClass::Mixed);
+  p.environment.color = {1.0f, 1.0f, 1.0f};
+  scene::GpuScene sc(device(), std::move(p), gltf);
+  passes::FrameSettings settings;
+  settings.width = settings.height = 48;
+  settings.caustics = false;
+  passes::Renderer r(device(), sc, settings);
+  const glm::vec3 eye(0.0f, 3.0f, 0.0f);
+  const shader::GpuCamera cam =
+      passes::makeCamera(passes::lookAtCameraToWorld(eye, {0, 0, 0}, {0, 0, -1}),
+                         glm::radians(60.0f), 48, 48, 0.01f, 100.0f);
+  r.renderFrame(cam, 0);
+  const std::vector<float> pos = r.readImage(passes::res::kPosition),
+                           normal = r.readImage(passes::res::kNormal),
+                           obs = r.readImage(passes::res::kObservation);
+  const float coatTexel = 128.0f / 255.0f;
+  int checked[2] = {0, 0};
+  for (size_t i = 0; i < obs.size(); i += 4) {
+    if (pos[i + 3] <= 0.0f) continue;
+    const glm::vec3 q(pos[i], pos[i + 1], pos[i + 2]);
+    if (std::abs(q.x) < 0.1f) continue;  // the seam: pixels straddle both materials
+    const bool isLeft = q.x < 0.0f;
+    const glm::vec3 toEye = glm::normalize(eye - q);
+    const glm::vec3 nCoat = isLeft ? coatNormal : glm::vec3(0, 1, 0);
+    const glm::vec3 reflected = glm::reflect(-toEye, nCoat);
+    if (reflected.y < 0.05f) continue;  // the reflection must see the sky
+    const float expected =
+        shader::coatReflectance(isLeft ? coatTexel : 0.8f, glm::dot(toEye, nCoat));
+    SCOPED_TRACE(std::string(isLeft ? "left" : "right") + " pixel " + std::to_string(i / 4));
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(obs[i + size_t(c)], expected, 2e-3f * expected + 1e-5f);
+    const glm::vec3 n(normal[i], normal[i + 1], normal[i + 2]);
+    const glm::vec3 expectedNormal = isLeft ? glm::vec3(0, 1, 0) : baseNormal;
+    EXPECT_NEAR(glm::length(n - expectedNormal), 0.0f, 5e-3f) << "the base's G-buffer normal";
+    ++checked[isLeft ? 0 : 1];
+  }
+  EXPECT_GT(checked[0], 600);
+  EXPECT_GT(checked[1], 600);
+}
+
+// The ray-traced G-buffer (FrameSettings::gbuffer = RayTraced, gbuffer.rgen) writes the texels the
+// raster one writes (common/gbuffer_encode.glsl for both), on shipped scenes from their cameras and
+// on a normal-mapped, clear-coated plane (the coat's texture, its normal map and the base's normal
+// map), over two frames of a moving camera (motion vectors). Per pixel: the same surface (position
+// within 1e-4 of the view depth, the same material and side), normal and coat normal within
+// 0.3 degrees, albedo, material and coat within half-float rounding, motion within 0.01 px.
+// Silhouette pixels may differ (the rasterizer's fill rule against the ray's exact hit): at most
+// 0.5 % of a view.
+TEST_F(RenderFeaturesTest, TheRayTracedGbufferWritesTheRastersTexels) {
+  // The coated plane: base normal map tilted, coat normal map tilted another way, coat texture.
+  const fs::path dir = s_dir / "rt_gbuffer";
+  fs::create_directories(dir);
+  auto writeConstantPng = [&](const std::string& name, glm::vec3 rgb) {
+    std::vector<uint8_t> png(4 * 4 * 3);
+    for (size_t i = 0; i < png.size(); ++i)
+      png[i] = uint8_t(std::lround(rgb[int(i % 3)] * 255.0f));
+    ASSERT_NE(stbi_write_png((dir / name).c_str(), 4, 4, 3, png.data(), 4 * 3), 0);
+  };
+  writeConstantPng("coat.png", {0.7f, 0.3f, 0.0f});
+  writeConstantPng("coat_normal.png", glm::vec3(0.2f, 0.1f, 0.975f) * 0.5f + 0.5f);
+  writeConstantPng("base_normal.png", glm::vec3(-0.4f, 0.3f, 0.866f) * 0.5f + 0.5f);
+  Mesh plane;
+  plane.name = "plane";
+  addQuad(plane, {-2, 0, 2}, {4, 0, 0}, {0, 0, -4}, 3);
+  const nlohmann::json materials = {
+      {{"name", "coated"},
+       {"pbrMetallicRoughness",
+        {{"baseColorFactor", {0.6, 0.4, 0.2, 1}},
+         {"metallicFactor", 0.0},
+         {"roughnessFactor", 0.7}}},
+       {"normalTexture", {{"index", 2}, {"scale", 0.9}}},
+       {"extensions",
+        {{"KHR_materials_clearcoat",
+          {{"clearcoatFactor", 1.0},
+           {"clearcoatTexture", {{"index", 0}}},
+           {"clearcoatRoughnessFactor", 0.5},
+           {"clearcoatRoughnessTexture", {{"index", 0}}},
+           {"clearcoatNormalTexture", {{"index", 1}, {"scale", 1.0}}}}}}}}};
+  const nlohmann::json extra = {
+      {"extensionsUsed", {"KHR_materials_clearcoat"}},
+      {"images",
+       {{{"uri", "coat.png"}}, {{"uri", "coat_normal.png"}}, {{"uri", "base_normal.png"}}}},
+      {"samplers", {nlohmann::json::object()}},
+      {"textures",
+       {{{"source", 0}, {"sampler", 0}},
+        {{"source", 1}, {"sampler", 0}},
+        {{"source", 2}, {"sampler", 0}}}}};
+  const fs::path coated = writeGltf(dir, "coated", {plane}, materials, {{{0, 2, 0}, 5.0f}}, extra);
+  bakePackage(coated, dir / "coated.cbk");
+
+  struct Case {
+    fs::path gltf, pkg;
+    bool packageCamera;
+  };
+  std::vector<Case> cases;
+  for (const char* name : {"glass_sphere", "cornell_box"}) {
+    const fs::path gltf =
+        fs::path(CAUSTICS_SOURCE_DIR) / "scenes" / name / (std::string(name) + ".gltf");
+    const fs::path pkg = dir / (std::string(name) + ".cbk");
+    bakePackage(gltf, pkg);
+    cases.push_back({gltf, pkg, true});
+  }
+  cases.push_back({coated, dir / "coated.cbk", false});
+
+  constexpr uint32_t kW = 64, kH = 48;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.gltf.filename().string());
+    const formats::Package package = scene::loadPackage(c.gltf, c.pkg);
+    glm::mat4 cameraToWorld;
+    float yfov = glm::radians(50.0f);
+    if (c.packageCamera) {
+      cameraToWorld = glm::make_mat4(package.cameras.at(0).transform.data());
+      yfov = package.cameras.at(0).yfov;
+    } else {
+      cameraToWorld = passes::lookAtCameraToWorld({0.3f, 2.5f, 1.8f}, {0, 0, 0});
+    }
+    // Frame 1 at the pose, frame 2 moved sideways and turned a little: motion vectors.
+    const glm::mat4 moved = glm::translate(cameraToWorld, glm::vec3(0.05f, 0.02f, 0.0f)) *
+                            glm::rotate(glm::mat4(1.0f), 0.02f, glm::vec3(0, 1, 0));
+    struct Images {
+      std::vector<float> position, normal, albedo, material, motion, coat;
+    };
+    auto gbuffer = [&](passes::GbufferMode mode) {
+      scene::GpuScene sc(device(), formats::Package(package), c.gltf);
+      passes::FrameSettings settings;
+      settings.width = kW;
+      settings.height = kH;
+      settings.caustics = false;
+      settings.gbuffer = mode;
+      passes::Renderer r(device(), sc, settings);
+      r.renderFrame(passes::makeCamera(cameraToWorld, yfov, kW, kH, 0.01f, 100.0f), 0);
+      r.renderFrame(passes::makeCamera(moved, yfov, kW, kH, 0.01f, 100.0f), 1);
+      Images im;
+      im.position = r.readImage(passes::res::kPosition);
+      im.normal = r.readImage(passes::res::kNormal);
+      im.albedo = r.readImage(passes::res::kAlbedo);
+      im.material = r.readImage(passes::res::kMaterial);
+      im.motion = r.readImage(passes::res::kMotion);
+      if (formats::hasClearcoat(package)) im.coat = r.readImage(passes::res::kCoat);
+      return im;
+    };
+    const Images ras = gbuffer(passes::GbufferMode::Raster);
+    const Images ray = gbuffer(passes::GbufferMode::RayTraced);
+    int surfaces = 0, differ = 0, moving = 0;
+    double worstAngle = 0.0;
+    for (size_t i = 0; i < size_t(kW) * kH * 4; i += 4) {
+      const bool bgA = ras.position[i + 3] <= 0.0f, bgB = ray.position[i + 3] <= 0.0f;
+      if (bgA && bgB) continue;
+      const glm::vec3 pa(ras.position[i], ras.position[i + 1], ras.position[i + 2]);
+      const glm::vec3 pb(ray.position[i], ray.position[i + 1], ray.position[i + 2]);
+      const bool same = bgA == bgB && ras.normal[i + 3] == ray.normal[i + 3] &&
+                        ras.albedo[i + 3] == ray.albedo[i + 3] &&
+                        glm::length(pa - pb) <= 1e-4f * std::max(1.0f, ras.position[i + 3]);
+      ++surfaces;
+      if (!same) {
+        ++differ;
+        continue;
+      }
+      const glm::vec3 na(ras.normal[i], ras.normal[i + 1], ras.normal[i + 2]);
+      const glm::vec3 nb(ray.normal[i], ray.normal[i + 1], ray.normal[i + 2]);
+      const double angle =
+          std::acos(std::min(1.0, double(glm::dot(glm::normalize(na), glm::normalize(nb)))));
+      worstAngle = std::max(worstAngle, angle);
+      EXPECT_LT(angle, glm::radians(0.3)) << "pixel " << i / 4;
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(ras.albedo[i + size_t(k)], ray.albedo[i + size_t(k)], 1.5f / 255.0f);
+        EXPECT_NEAR(ras.material[i + size_t(k)], ray.material[i + size_t(k)], 2e-3f);
+      }
+      EXPECT_EQ(ras.material[i + 3], ray.material[i + 3]);
+      for (int k = 0; k < 2; ++k)
+        EXPECT_NEAR(ras.motion[i + size_t(k)], ray.motion[i + size_t(k)], 0.01f)
+            << "pixel " << i / 4;
+      moving += std::abs(ras.motion[i]) > 0.1f;
+      if (!ras.coat.empty()) {
+        EXPECT_NEAR(ras.coat[i], ray.coat[i], 2e-3f);
+        EXPECT_NEAR(ras.coat[i + 1], ray.coat[i + 1], 2e-3f);
+        const glm::vec3 ca = shader::octDecode({ras.coat[i + 2], ras.coat[i + 3]});
+        const glm::vec3 cb = shader::octDecode({ray.coat[i + 2], ray.coat[i + 3]});
+        EXPECT_GT(glm::dot(ca, cb), std::cos(glm::radians(0.3f))) << "coat normal, pixel " << i / 4;
+      }
+    }
+    std::printf(
+        "ray-traced vs raster G-buffer, %s: %d surface pixels, %d differ (silhouettes), "
+        "largest normal angle %.3f deg, %d moving\n",
+        c.gltf.filename().c_str(), surfaces, differ, glm::degrees(worstAngle), moving);
+    EXPECT_GT(surfaces, int(kW * kH) / 4);
+    EXPECT_LE(differ, int(kW * kH) / 200 + 2);
+    EXPECT_GT(moving, surfaces / 2) << "the second frame's camera moved";
+  }
 }
 
 // --- caustics-render --deterministic ----------------------------------------------------------

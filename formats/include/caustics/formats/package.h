@@ -375,4 +375,12 @@ inline bool alphaTested(const Package& p, const GeometryRecord& g) {
          p.materials[g.material].params.alphaMode != AlphaMode::Opaque;
 }
 
+// Whether some material has a clear coat (clearcoat > 0): the G-buffer writes its coat image
+// (gbuffer.coat) only then.
+inline bool hasClearcoat(const Package& p) {
+  for (const auto& m : p.materials)
+    if (m.params.clearcoat > 0.0f) return true;
+  return false;
+}
+
 }  // namespace caustics::formats

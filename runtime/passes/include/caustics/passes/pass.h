@@ -33,6 +33,9 @@ inline constexpr const char* kPosition = "gbuffer.position";  // RGBA32F world p
 inline constexpr const char* kNormal = "gbuffer.normal";      // RGBA16F world normal, material
 inline constexpr const char* kAlbedo = "gbuffer.albedo";      // RGBA8 base colour
 inline constexpr const char* kMaterial = "gbuffer.material";  // RGBA16F metal, rough, trans, class
+// RGBA16F clear coat, coat roughness (textured), the coat's normal (octahedral). Full size only in
+// scenes with a clear coat (formats::hasClearcoat), else a 1x1 image nothing reads.
+inline constexpr const char* kCoat = "gbuffer.coat";
 // RG32F: current pixel position minus the pixel position of the same world point in the previous
 // frame (pixels; 0 on the background).
 inline constexpr const char* kMotion = "gbuffer.motion";
@@ -121,9 +124,15 @@ enum CompositeLayer : uint32_t {
 };
 inline constexpr uint32_t kCompositeAllLayers = 15u;
 
+// How the G-buffer finds the camera's first surfaces (docs/runtime.md, "gbuffer"): rasterized
+// (the usual path), or one primary ray per pixel (GPUs with little raster hardware: the same
+// texels, docs/bench/README.md).
+enum class GbufferMode { Raster, RayTraced };
+
 struct FrameSettings {
   uint32_t width = 0;
   uint32_t height = 0;
+  GbufferMode gbuffer = GbufferMode::Raster;
   float raysPerTexel = 1.0f;  // fractional: a stratified subset of texels
   uint32_t maxDepth = 3;      // specular events of a caustic (light or photon) path
   // Specular events of an observation (camera) path: a glass's two walls both ways need 4-5.

@@ -102,6 +102,8 @@ class PhotonState {
   vk::Image* m_position = nullptr;
   vk::Image* m_normal = nullptr;
   vk::Image* m_material = nullptr;
+  vk::Image* m_albedo = nullptr;
+  vk::Image* m_coat = nullptr;
   uint32_t m_capacity = 0;
   uint32_t m_objects = 0;
   uint32_t m_recordCount = 0, m_requested = 0, m_specularPixels = 0;

@@ -19,7 +19,8 @@ inline constexpr vk::ResourceState kGraphicsRead{
     VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
     VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_UNDEFINED};
 
-// Rasterizes every instance into depth (D32) + position, normal, albedo, material, motion.
+// Rasterizes every instance into depth (D32) + position, normal, albedo, material, motion, coat;
+// or (FrameSettings::gbuffer RayTraced) traces one primary ray per pixel into the same images.
 class GbufferPass : public Pass {
  public:
   std::string_view name() const override { return "gbuffer"; }
@@ -29,11 +30,21 @@ class GbufferPass : public Pass {
   void execute(FrameContext& ctx) override;
 
  private:
-  vk::Image m_depth, m_position, m_normal, m_albedo, m_material, m_motion;
+  void setRayTraced(vk::Device& device);
+
+  vk::Image m_depth, m_position, m_normal, m_albedo, m_material, m_motion, m_coat;
+  bool m_hasCoat = false;    // the scene has a clear coat: gbuffer.coat is attached and written
+  bool m_rayTraced = false;  // FrameSettings::gbuffer == RayTraced: gbuffer.rgen, no depth image
   SceneSet m_sceneSet;
   vk::PipelineLayout m_layout;
   vk::Pipeline m_pipeline;
   vk::Pipeline m_alphaPipeline;  // MASK / BLEND geometries (none: no such material)
+  // The ray-traced variant: set 1 = the G-buffer images as storage images.
+  vk::DescriptorSetLayout m_rtSetLayout;
+  vk::DescriptorPool m_rtPool;
+  VkDescriptorSet m_rtSet = VK_NULL_HANDLE;
+  rt::RtPipeline m_rtPipeline;
+  rt::ShaderBindingTable m_sbt;
 };
 
 // A ray-tracing pass with one raygen per G-buffer pixel writing one RGBA32F image (and, where

@@ -54,6 +54,8 @@ struct FeatureSupport {
   bool shaderBufferFloat32AtomicAdd = false;  // else: fixed-point uint atomics
   bool shaderBufferInt64Atomics = false;
   bool samplerAnisotropy = false;
+  // rg32f storage images in shaders (the ray-traced G-buffer writes gbuffer.motion).
+  bool shaderStorageImageExtendedFormats = false;
   bool rayQuery = false;  // reported only; never enabled or used
 };
 
@@ -81,7 +83,8 @@ struct DeviceCapabilities {
   bool bufferFloat32AtomicAdd = false;  // VK_EXT_shader_atomic_float shaderBufferFloat32AtomicAdd
   bool bufferInt64Atomics = false;
   bool samplerAnisotropy = false;
-  bool rayQuerySupported = false;  // informational
+  bool storageImageExtendedFormats = false;  // shaderStorageImageExtendedFormats
+  bool rayQuerySupported = false;            // informational
 
   // VkPhysicalDeviceRayTracingPipelinePropertiesKHR
   uint32_t shaderGroupHandleSize = 0;
