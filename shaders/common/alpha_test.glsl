@@ -14,21 +14,17 @@
 // bary: the triangle's hit attributes; frame: the frame index (decorrelates BLEND's decisions).
 bool alphaTestKeepsHit(vec2 bary, uint frame) {
   GpuInstance inst = instances[gl_InstanceCustomIndexEXT];
-  GpuGeometry g = geometries[inst.firstGeometry + gl_GeometryIndexEXT];
-  if (materials[g.material].alphaMode == kAlphaOpaque) return true;
-  uint base = g.firstIndex + 3u * uint(gl_PrimitiveID);
-  GpuVertex v0 = vertices[g.firstVertex + indices[base]];
-  GpuVertex v1 = vertices[g.firstVertex + indices[base + 1u]];
-  GpuVertex v2 = vertices[g.firstVertex + indices[base + 2u]];
-  vec3 w = vec3(1.0 - bary.x - bary.y, bary.x, bary.y);
-  vec2 uv = w.x * vec2(v0.u, v0.v) + w.y * vec2(v1.u, v1.v) + w.z * vec2(v2.u, v2.v);
+  uint material = geometries[inst.firstGeometry + gl_GeometryIndexEXT].material;
+  if (materials[material].alphaMode == kAlphaOpaque) return true;
+  vec2 uv = triangleUv(
+      loadTriangle(gl_InstanceCustomIndexEXT, gl_GeometryIndexEXT, uint(gl_PrimitiveID)), bary);
   vec3 o = gl_WorldRayOriginEXT, d = gl_WorldRayDirectionEXT;
   uint h = pcgHash(floatBitsToUint(o.x) ^ pcgHash(floatBitsToUint(o.y) ^
                                                   pcgHash(floatBitsToUint(o.z) ^ pcgHash(frame))));
   h = pcgHash(h ^ floatBitsToUint(d.x) ^ pcgHash(floatBitsToUint(d.y) ^
                                                  pcgHash(floatBitsToUint(d.z))));
   h = pcgHash(h ^ uint(gl_PrimitiveID) ^ pcgHash(gl_InstanceCustomIndexEXT));
-  return alphaKeeps(g.material, uv, uintToUnitFloat(h));
+  return alphaKeeps(material, uv, uintToUnitFloat(h));
 }
 
 #endif  // CAUSTICS_COMMON_ALPHA_TEST_GLSL

@@ -41,6 +41,7 @@ layout(set = 0, binding = kSceneBindingEnvironmentMap) uniform sampler2D environ
 layout(set = 0, binding = kSceneBindingTextures) uniform sampler2D textures[];
 
 #include "common/material.glsl"
+#include "common/triangle.glsl"
 
 // A surface point of a triangle hit, in world space.
 struct SurfaceHit {
@@ -51,25 +52,23 @@ struct SurfaceHit {
   uint material;
 };
 
-// instance: TLAS custom index; geometry: index within the instance's mesh (gl_GeometryIndexEXT).
-SurfaceHit fetchSurface(uint instance, uint geometry, uint primitive, vec2 bary) {
-  GpuInstance inst = instances[instance];
-  GpuGeometry g = geometries[inst.firstGeometry + geometry];
-  uint base = g.firstIndex + 3u * primitive;
-  GpuVertex v0 = vertices[g.firstVertex + indices[base]];
-  GpuVertex v1 = vertices[g.firstVertex + indices[base + 1u]];
-  GpuVertex v2 = vertices[g.firstVertex + indices[base + 2u]];
-  vec3 w = vec3(1.0 - bary.x - bary.y, bary.x, bary.y);
-  vec3 p = w.x * v0.position + w.y * v1.position + w.z * v2.position;
-  vec3 n = w.x * v0.normal + w.y * v1.normal + w.z * v2.normal;
+SurfaceHit surfaceOf(SceneTriangle t, vec2 bary) {
+  vec3 w = baryWeights(bary);
+  vec3 p = w.x * t.v0.position + w.y * t.v1.position + w.z * t.v2.position;
+  vec3 n = w.x * t.v0.normal + w.y * t.v1.normal + w.z * t.v2.normal;
   SurfaceHit h;
-  h.position = (inst.objectToWorld * vec4(p, 1.0)).xyz;
-  mat3 nm = mat3(inst.normalToWorld);
+  h.position = (t.instance.objectToWorld * vec4(p, 1.0)).xyz;
+  mat3 nm = mat3(t.instance.normalToWorld);
   h.normal = normalize(nm * n);
-  h.geometryNormal = normalize(nm * cross(v1.position - v0.position, v2.position - v0.position));
-  h.uv = w.x * vec2(v0.u, v0.v) + w.y * vec2(v1.u, v1.v) + w.z * vec2(v2.u, v2.v);
-  h.material = g.material;
+  h.geometryNormal =
+      normalize(nm * cross(t.v1.position - t.v0.position, t.v2.position - t.v0.position));
+  h.uv = triangleUv(t, bary);
+  h.material = t.material;
   return h;
+}
+
+SurfaceHit fetchSurface(uint instance, uint geometry, uint primitive, vec2 bary) {
+  return surfaceOf(loadTriangle(instance, geometry, primitive), bary);
 }
 
 #endif  // CAUSTICS_COMMON_SCENE_GLSL

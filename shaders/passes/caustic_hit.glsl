@@ -25,22 +25,21 @@ struct TriangleHit {
 // bary: the triangle's hit attributes (barycentrics of v1 and v2).
 TriangleHit reconstructHit(vec2 bary) {
   TriangleHit h;
-  GpuInstance inst = instances[gl_InstanceCustomIndexEXT];
-  GpuGeometry g = geometries[inst.firstGeometry + gl_GeometryIndexEXT];
-  uint base = g.firstIndex + 3u * uint(gl_PrimitiveID);
-  h.v0 = vertices[g.firstVertex + indices[base]];
-  h.v1 = vertices[g.firstVertex + indices[base + 1u]];
-  h.v2 = vertices[g.firstVertex + indices[base + 2u]];
-  vec3 w = vec3(1.0 - bary.x - bary.y, bary.x, bary.y);
-  h.normalToWorld = mat3(inst.normalToWorld);
+  SceneTriangle t =
+      loadTriangle(gl_InstanceCustomIndexEXT, gl_GeometryIndexEXT, uint(gl_PrimitiveID));
+  h.v0 = t.v0;
+  h.v1 = t.v1;
+  h.v2 = t.v2;
+  vec3 w = baryWeights(bary);
+  h.normalToWorld = mat3(t.instance.normalToWorld);
   vec3 ns = h.normalToWorld * (w.x * h.v0.normal + w.y * h.v1.normal + w.z * h.v2.normal);
   vec3 ng = h.normalToWorld * cross(h.v1.position - h.v0.position, h.v2.position - h.v0.position);
   h.position = gl_WorldRayOriginEXT + gl_WorldRayDirectionEXT * gl_HitTEXT;
   h.geoNormal = normalize(ng);
   h.normal = dot(ns, ns) > 0.0 ? normalize(ns) : h.geoNormal;
-  h.material = g.material;
+  h.material = t.material;
   h.instance = gl_InstanceCustomIndexEXT;
-  h.uv = w.x * vec2(h.v0.u, h.v0.v) + w.y * vec2(h.v1.u, h.v1.v) + w.z * vec2(h.v2.u, h.v2.v);
+  h.uv = triangleUv(t, bary);
   return h;
 }
 

@@ -39,6 +39,7 @@ layout(set = 0, binding = kCausticBindingEmitters, scalar) readonly buffer Emitt
 // The scene's material textures (common/material.glsl reads them by these names).
 layout(set = 0, binding = kCausticBindingTextures) uniform sampler2D textures[];
 #include "common/material.glsl"
+#include "common/triangle.glsl"
 
 // The light maps of one texture array (one layer per light view).
 layout(set = 0, binding = 12,

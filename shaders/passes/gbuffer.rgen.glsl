@@ -48,29 +48,17 @@ void main() {
     imageStore(gMotion, pixel, vec4(0.0));
     return;
   }
-  GpuInstance inst = instances[payload.instance];
-  GpuGeometry g = geometries[inst.firstGeometry + payload.geometry];
-  uint base = g.firstIndex + 3u * payload.primitive;
-  GpuVertex v0 = vertices[g.firstVertex + indices[base]];
-  GpuVertex v1 = vertices[g.firstVertex + indices[base + 1u]];
-  GpuVertex v2 = vertices[g.firstVertex + indices[base + 2u]];
-  vec3 w = vec3(1.0 - payload.bary.x - payload.bary.y, payload.bary);
-  vec3 p = (inst.objectToWorld *
-            vec4(w.x * v0.position + w.y * v1.position + w.z * v2.position, 1.0)).xyz;
-  mat3 nm = mat3(inst.normalToWorld);
-  vec3 n = normalize(nm * (w.x * v0.normal + w.y * v1.normal + w.z * v2.normal));
-  vec3 ng = nm * cross(v1.position - v0.position, v2.position - v0.position);
-  vec2 uv0 = vec2(v0.u, v0.v), uv1 = vec2(v1.u, v1.v), uv2 = vec2(v2.u, v2.v);
-  vec2 uv = w.x * uv0 + w.y * uv1 + w.z * uv2;
+  SceneTriangle t = loadTriangle(payload.instance, payload.geometry, payload.primitive);
+  SurfaceHit h = surfaceOf(t, payload.bary);
   SurfaceFrame f;
-  mat3 toWorld = mat3(inst.objectToWorld);
-  f.e1 = toWorld * (v1.position - v0.position);
-  f.e2 = toWorld * (v2.position - v0.position);
-  f.du1 = uv1 - uv0;
-  f.du2 = uv2 - uv0;
-  bool frontSide = dot(d, ng) < 0.0;
-  bool withCoat = materials[g.material].clearcoat > 0.0;  // gbuffer.coat is full size then
-  GbufferOut o = encodeGbuffer(g.material, p, n, uv, frontSide, f, withCoat);
+  mat3 toWorld = mat3(t.instance.objectToWorld);
+  f.e1 = toWorld * (t.v1.position - t.v0.position);
+  f.e2 = toWorld * (t.v2.position - t.v0.position);
+  f.du1 = vec2(t.v1.u, t.v1.v) - vec2(t.v0.u, t.v0.v);
+  f.du2 = vec2(t.v2.u, t.v2.v) - vec2(t.v0.u, t.v0.v);
+  bool frontSide = dot(d, h.geometryNormal) < 0.0;
+  bool withCoat = materials[h.material].clearcoat > 0.0;  // gbuffer.coat is full size then
+  GbufferOut o = encodeGbuffer(h.material, h.position, h.normal, h.uv, frontSide, f, withCoat);
   imageStore(gPosition, pixel, o.position);
   imageStore(gNormal, pixel, o.normal);
   imageStore(gAlbedo, pixel, o.albedo);

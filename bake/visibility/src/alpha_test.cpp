@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "caustics/formats/texture_transform.h"
+
 namespace caustics::bake::detail {
 namespace {
 
@@ -45,12 +47,9 @@ bool alphaPasses(const Material& m, float alpha) {
 }  // namespace
 
 glm::dvec2 applyTextureTransform(const formats::TextureTransform& t, glm::dvec2 uv) {
-  // Most transforms do not rotate: skip the trigonometry on the filter's hot path.
-  const double c = t.rotation == 0.0f ? 1.0 : std::cos(double(t.rotation));
-  const double s = t.rotation == 0.0f ? 0.0 : std::sin(double(t.rotation));
-  const glm::dvec2 scaled = glm::dvec2(t.scale[0], t.scale[1]) * uv;
-  return glm::dvec2(t.offset[0], t.offset[1]) +
-         glm::dvec2(c * scaled.x + s * scaled.y, -s * scaled.x + c * scaled.y);
+  const formats::TextureTransformRows m = formats::textureTransformRows(t);
+  return glm::dvec2(m.row0[0] * uv.x + m.row0[1] * uv.y + m.row0[2],
+                    m.row1[0] * uv.x + m.row1[1] * uv.y + m.row1[2]);
 }
 
 float sampleNearest(const TexelChannel& image, Wrap wrapS, Wrap wrapT, glm::dvec2 uv) {

@@ -10,6 +10,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "caustics/formats/package_io.h"
+#include "caustics/formats/texture_transform.h"
 #include "caustics/image/image.h"
 #include "caustics/rt/blas.h"
 #include "caustics/rt/tlas.h"
@@ -115,13 +116,12 @@ shader::GpuMaterial toGpuMaterial(const formats::MaterialRecord& m,
   g.clearcoatNormalTexture = texture(p.clearcoatNormalImage);
   g.clearcoatNormalScale = p.clearcoatNormalScale;
   g.dispersion = p.dispersion;
-  // KHR_texture_transform: M = T(offset) * R(rotation) * S(scale), R = [cos sin; -sin cos] (the
-  // extension's rotation matrix), as two rows of [M | offset].
+  // KHR_texture_transform as two rows of [M | offset] (formats::textureTransformRows).
   for (uint32_t s = 0; s < formats::kTextureSlotCount; ++s) {
-    const formats::TextureTransform& t = p.textureTransforms[s];
-    const float c = std::cos(t.rotation), sn = std::sin(t.rotation);
-    g.uvRow0[s] = glm::vec3(c * t.scale[0], sn * t.scale[1], t.offset[0]);
-    g.uvRow1[s] = glm::vec3(-sn * t.scale[0], c * t.scale[1], t.offset[1]);
+    const formats::TextureTransformRows rows =
+        formats::textureTransformRows(p.textureTransforms[s]);
+    g.uvRow0[s] = glm::vec3(glm::dvec3(rows.row0[0], rows.row0[1], rows.row0[2]));
+    g.uvRow1[s] = glm::vec3(glm::dvec3(rows.row1[0], rows.row1[1], rows.row1[2]));
   }
   return g;
 }

@@ -152,6 +152,14 @@ fs::path writeGltf(const fs::path& dir, const std::string& name, const std::vect
   return dir / (name + ".gltf");
 }
 
+// A 4x4 PNG of one colour (rgb in [0, 1], rounded to 8 bits) in dir.
+void writeConstantPng(const fs::path& dir, const std::string& name, glm::vec3 rgb) {
+  std::vector<uint8_t> png(4 * 4 * 3);
+  for (size_t i = 0; i < png.size(); ++i)
+    png[i] = uint8_t(std::lround(rgb[int(i % 3)] * 255.0f));
+  ASSERT_NE(stbi_write_png((dir / name).c_str(), 4, 4, 3, png.data(), 4 * 3), 0);
+}
+
 struct Frame {
   uint32_t width = 0, height = 0;
   shader::GpuCamera camera{};
@@ -755,12 +763,6 @@ TEST_F(RenderFeaturesTest, ObservationReflectsTheExactFresnelShareAtEveryAngle) 
 TEST_F(RenderFeaturesTest, TheClearcoatsTexturesAndNormalMapApplyAtTheGbuffer) {
   const fs::path dir = s_dir / "clearcoat_gbuffer";
   fs::create_directories(dir);
-  auto writeConstantPng = [&](const std::string& name, glm::vec3 rgb) {
-    std::vector<uint8_t> png(4 * 4 * 3);
-    for (size_t i = 0; i < png.size(); ++i)
-      png[i] = uint8_t(std::lround(rgb[int(i % 3)] * 255.0f));
-    ASSERT_NE(stbi_write_png((dir / name).c_str(), 4, 4, 3, png.data(), 4 * 3), 0);
-  };
   // Tangent-space normals as their texels (0.5 + 0.5 n), and the world normal a texel decodes to
   // on these quads (u along +x, v along -z: T = +x, B = +z, N = +y).
   auto texel = [](glm::vec3 t) { return t * 0.5f + 0.5f; };
@@ -770,9 +772,9 @@ TEST_F(RenderFeaturesTest, TheClearcoatsTexturesAndNormalMapApplyAtTheGbuffer) {
   };
   const glm::vec3 coatTangent = glm::normalize(glm::vec3(0.2f, 0.1f, 0.975f));
   const glm::vec3 baseTangent = glm::normalize(glm::vec3(0.5f, -0.3f, 0.8f));
-  writeConstantPng("coat.png", glm::vec3(128.0f / 255.0f, 0.0f, 0.0f));
-  writeConstantPng("coat_normal.png", texel(coatTangent));
-  writeConstantPng("base_normal.png", texel(baseTangent));
+  writeConstantPng(dir, "coat.png", glm::vec3(128.0f / 255.0f, 0.0f, 0.0f));
+  writeConstantPng(dir, "coat_normal.png", texel(coatTangent));
+  writeConstantPng(dir, "base_normal.png", texel(baseTangent));
   const glm::vec3 coatNormal = worldNormal(texel(coatTangent));
   const glm::vec3 baseNormal = worldNormal(texel(baseTangent));
   ASSERT_GT(std::acos(coatNormal.y), glm::radians(10.0f));
@@ -870,15 +872,9 @@ TEST_F(RenderFeaturesTest, TheRayTracedGbufferWritesTheRastersTexels) {
   // The coated plane: base normal map tilted, coat normal map tilted another way, coat texture.
   const fs::path dir = s_dir / "rt_gbuffer";
   fs::create_directories(dir);
-  auto writeConstantPng = [&](const std::string& name, glm::vec3 rgb) {
-    std::vector<uint8_t> png(4 * 4 * 3);
-    for (size_t i = 0; i < png.size(); ++i)
-      png[i] = uint8_t(std::lround(rgb[int(i % 3)] * 255.0f));
-    ASSERT_NE(stbi_write_png((dir / name).c_str(), 4, 4, 3, png.data(), 4 * 3), 0);
-  };
-  writeConstantPng("coat.png", {0.7f, 0.3f, 0.0f});
-  writeConstantPng("coat_normal.png", glm::vec3(0.2f, 0.1f, 0.975f) * 0.5f + 0.5f);
-  writeConstantPng("base_normal.png", glm::vec3(-0.4f, 0.3f, 0.866f) * 0.5f + 0.5f);
+  writeConstantPng(dir, "coat.png", {0.7f, 0.3f, 0.0f});
+  writeConstantPng(dir, "coat_normal.png", glm::vec3(0.2f, 0.1f, 0.975f) * 0.5f + 0.5f);
+  writeConstantPng(dir, "base_normal.png", glm::vec3(-0.4f, 0.3f, 0.866f) * 0.5f + 0.5f);
   Mesh plane;
   plane.name = "plane";
   addQuad(plane, {-2, 0, 2}, {4, 0, 0}, {0, 0, -4}, 3);
