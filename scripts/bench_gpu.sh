@@ -15,6 +15,7 @@
 #   glass_sphere_env        glass_sphere_d3 + a constant environment (issue 12 §4)
 #   glass_sphere_area       glass_sphere_d3 with the point light as a 5 cm emissive disc
 #   gbuffer_ray_*           atrium_d3, pool_d3, glass_sphere_d3, oov_k4 with --gbuffer ray
+#   obs_budget_<B>_<scene>  atrium / glass_sphere without caustics, --observation-budget B
 #   denoise_atrium(_half)   atrium, depth 3, --denoise at 1 / 0.5 rays per texel (issue 6 §6)
 #   denoise_*_noskip        the same without the denoiser's tile skip (issue 14 §4; same image)
 #   denoise_glass_sphere, denoise_pool   the denoiser on scenes whose caustics cover little
@@ -126,6 +127,14 @@ run gbuffer_ray_atrium_d3 atrium atrium "${C[@]}" --max-depth 3 --gbuffer ray
 run gbuffer_ray_pool_d3 pool pool "${C[@]}" --max-depth 3 --gbuffer ray
 run gbuffer_ray_glass_sphere_d3 glass_sphere glass_sphere "${C[@]}" --max-depth 3 --gbuffer ray
 run gbuffer_ray_oov_k4 atrium atrium "${C[@]}" --max-depth 1 --look-at "$OOV" --gbuffer ray
+# Issue 14 §4: the observation's cost against its split budget (--observation-budget; the
+# default 24), without the caustic passes: the one-frame error per budget is
+# RenderTest.ObservationBudgetTradesSegmentsForNoiseNotLight's.
+for budget in 2 6 12 24; do
+  run "obs_budget_${budget}_atrium" atrium atrium --no-caustics --observation-budget "$budget"
+  run "obs_budget_${budget}_glass_sphere" glass_sphere glass_sphere --no-caustics \
+    --observation-budget "$budget"
+done
 # Issue 12 §4: what the environment and an area light cost (ratios to glass_sphere_d3).
 run glass_sphere_env glass_sphere glass_sphere "${C[@]}" --max-depth 3 --environment 0.3
 run glass_sphere_area glass_sphere_area glass_sphere "${C[@]}" --max-depth 3

@@ -5,7 +5,7 @@
 // (seed, frame, pixel)) for at most pc.maxDepth specular events (FrameSettings::observationDepth;
 // the G-buffer surface is the first). Smooth specular surfaces are deterministic (docs/runtime.md,
 // "Observation"): every lobe is followed with its weight while the branch stack
-// (kObservationMaxBranches), the pixel's segment budget (kObservationRayBudget) and the branch's
+// (kObservationMaxBranches), the pixel's segment budget (pc.rayBudget) and the branch's
 // throughput (kObservationSplitThroughput) allow; past those one lobe is chosen by importance
 // sampling, and a weak branch goes on by Russian roulette: unbiased, never dropped.
 // Inside glass, Beer-Lambert absorption (KHR_materials_volume): T = attenuationColor^(t / d).
@@ -85,7 +85,7 @@ void scatter(Branch b, vec3 p, vec3 n, vec3 nCoat, uint matIndex, MaterialSample
   if (count == 0u) return;
   bool rough = m.roughness > 1e-3 || (m.clearcoat > 0.0 && m.clearcoatRoughness > 1e-3);
   bool split = count > 1u && !rough && sp + count <= kObservationMaxBranches &&
-               rays + sp + count <= kObservationRayBudget &&
+               rays + sp + count <= pc.rayBudget &&
                luminance709(b.throughput) >= kObservationSplitThroughput;
   float total = lobesLuminance(lobes, count);
   if (total <= 0.0) return;
@@ -140,7 +140,10 @@ void main() {
   scatter(b, g.position, g.normal, g.coatNormal, g.material, g.m, !cameraInside);
 
   vec3 radiance = vec3(0.0);
-  while (sp > 0u && rays < kObservationRayBudget) {
+  // Every pending branch is traced: splits stop at the budget, and past it each branch goes on
+  // as one path (at most maxDepth events), so nothing is dropped and the segments stay below
+  // rayBudget + kObservationMaxBranches * maxDepth.
+  while (sp > 0u) {
     Branch c = stack[--sp];
     rays++;
     traceRayEXT(tlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, 1, c.origin, 0.0, c.d, 1e30, 0);

@@ -65,7 +65,8 @@ struct GbufferPush {
 CAUSTICS_ASSERT_SIZE(GbufferPush, 8);
 
 // The observation pass's deterministic splitting (observation.rgen.glsl): branches pending at
-// once, segments per pixel, and the throughput (luminance) below which a branch is not split but
+// once, the default segments per pixel that splitting may spend (FrameSettings::
+// observationRayBudget), and the throughput (luminance) below which a branch is not split but
 // continues by Russian roulette.
 CAUSTICS_CONST(uint, kObservationMaxBranches, 8u);
 CAUSTICS_CONST(uint, kObservationRayBudget, 24u);
@@ -76,8 +77,9 @@ struct TracePush {
   uint frame;
   uint maxDepth;  // specular events of an observation path (FrameSettings::observationDepth)
   uint lightCount;
+  uint rayBudget;  // observation: segments a pixel's splits may spend (observationRayBudget)
 };
-CAUSTICS_ASSERT_SIZE(TracePush, 16);
+CAUSTICS_ASSERT_SIZE(TracePush, 20);
 
 struct CompositePush {
   uvec2 size;

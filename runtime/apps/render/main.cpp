@@ -46,6 +46,7 @@ struct Options {
   float raysPerTexel = 1.0f;
   uint32_t maxDepth = 3;
   uint32_t observationDepth = 8;
+  uint32_t observationBudget = shader::kObservationRayBudget;  // segments a pixel may split into
   bool reference = false;        // reference mode (docs/runtime.md, "Reference")
   uint32_t referenceDepth = 16;  // its max specular depth
   uint32_t mapRes = 0;
@@ -410,6 +411,7 @@ int run(Options o) {  // a copy: --denoise may imply --last-frame-only
   settings.raysPerTexel = o.raysPerTexel;
   settings.maxDepth = o.maxDepth;
   settings.observationDepth = o.observationDepth;
+  settings.observationRayBudget = o.observationBudget;
   settings.reference = o.reference;
   settings.referenceMaxDepth = o.referenceDepth;
   settings.mapResolution = o.mapRes;
@@ -614,6 +616,7 @@ int run(Options o) {  // a copy: --denoise may imply --last-frame-only
                        {"rays_per_texel", o.raysPerTexel},
                        {"max_depth", o.maxDepth},
                        {"observation_depth", o.observationDepth},
+                       {"observation_budget", o.observationBudget},
                        {"reference", o.reference},
                        {"reference_depth", o.referenceDepth},
                        {"caustics", !o.noCaustics},
@@ -727,6 +730,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-depth", o.maxDepth, "specular events of a caustic (light/photon) path");
   app.add_option("--observation-depth", o.observationDepth,
                  "specular events of an observation (camera) path, default 8");
+  app.add_option("--observation-budget", o.observationBudget,
+                 "segments a pixel's observation splits may spend (default " +
+                     std::to_string(shader::kObservationRayBudget) +
+                     "); past it branches continue as single paths: cheaper, noisier")
+      ->check(CLI::Range(1u, 256u));
   app.add_flag("--reference", o.reference,
                "reference caustics: light tracing with exact camera visibility, progressive "
                "photon mapping (converges as --frames grows)");

@@ -1,5 +1,6 @@
 #include "caustics/passes/render_passes.h"
 
+#include <algorithm>
 #include <iterator>
 
 #include "caustics/rt/rt_pipeline.h"
@@ -115,7 +116,8 @@ void PixelTracePass::setScene(scene::GpuScene& scene, FrameResources& resources,
 
 void PixelTracePass::execute(FrameContext& ctx) {
   const shader::TracePush push{ctx.settings.seed, ctx.settings.frame, ctx.settings.observationDepth,
-                               static_cast<uint32_t>(ctx.scene.package().lights.size())};
+                               static_cast<uint32_t>(ctx.scene.package().lights.size()),
+                               std::max(ctx.settings.observationRayBudget, 1u)};
   ctx.cmd.bindPipeline(m_pipeline.pipeline());
   ctx.cmd.bindDescriptorSet(m_pipeline.pipeline(), 0, m_sceneSet.set());
   ctx.cmd.bindDescriptorSet(m_pipeline.pipeline(), 1, m_set);
@@ -125,7 +127,10 @@ void PixelTracePass::execute(FrameContext& ctx) {
   const double pixels = double(ctx.settings.width) * ctx.settings.height;
   const double lights = double(push.lightCount);
   m_stats["rays_traced_max"] =
-      m_observation ? pixels * shader::kObservationRayBudget * (1.0 + lights) : pixels * lights;
+      m_observation
+          ? pixels * (double(push.rayBudget) + shader::kObservationMaxBranches * push.maxDepth) *
+                (1.0 + lights)
+          : pixels * lights;
 }
 
 std::unique_ptr<Pass> makeShadingPass() {

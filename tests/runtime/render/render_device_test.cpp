@@ -241,6 +241,77 @@ TEST_F(RenderTest, ObservationOfSmoothGlassIsDeterministicAndNeverBlack) {
   EXPECT_EQ(black, 0);
 }
 
+// The observation's split budget (FrameSettings::observationRayBudget, --observation-budget)
+// trades segments for noise, not for light: on glass_sphere under a dim sky, a frame's error
+// against the 32-frame mean at the default budget grows as the budget shrinks (splits stop
+// sooner and the rest is importance-sampled), while each budget's own 32-frame mean keeps the
+// same light (unbiased: within 1 % in total, relMSE to the reference below 2e-3).
+TEST_F(RenderTest, ObservationBudgetTradesSegmentsForNoiseNotLight) {
+  formats::Package pkg = scene::loadPackage(kGlassGltf, s_glassPkg);
+  scene::LightOverrides sky;
+  sky.environment = "0.05";
+  scene::applyLightOverrides(pkg.environment, sky);
+  scene::GpuScene s(device(), std::move(pkg), kGlassGltf);
+  const auto& c = s.package().cameras.at(0);
+  constexpr uint32_t kW = 96, kH = 72, kFrames = 32;
+  struct Result {
+    std::vector<float> one, mean;
+  };
+  auto run = [&](uint32_t budget) {
+    passes::FrameSettings settings;
+    settings.width = kW;
+    settings.height = kH;
+    settings.caustics = false;
+    settings.observationRayBudget = budget;
+    passes::Renderer r(device(), s, settings);
+    shader::GpuCamera cam =
+        passes::makeCamera(glm::make_mat4(c.transform.data()), c.yfov, kW, kH, c.znear, 100.0f);
+    Result out;
+    for (uint32_t f = 0; f < kFrames; ++f) {
+      cam.frame = f;
+      r.renderFrame(cam, f);
+      const std::vector<float> o = r.readImage(passes::res::kObservation);
+      if (f == 0) {
+        out.one = o;
+        out.mean.assign(o.size(), 0.0f);
+      }
+      for (size_t i = 0; i < o.size(); ++i)
+        out.mean[i] += o[i] / float(kFrames);
+    }
+    return out;
+  };
+  auto relMse = [](const std::vector<float>& a, const std::vector<float>& b) {
+    double rel = 0.0;
+    for (size_t p = 0; p < a.size() / 4; ++p)
+      for (size_t k = 0; k < 3; ++k) {
+        const double x = a[4 * p + k], y = b[4 * p + k];
+        rel += (x - y) * (x - y) / (y * y + 0.01);
+      }
+    return rel / double(a.size() / 4 * 3);
+  };
+  auto total = [](const std::vector<float>& a) {
+    double t = 0.0;
+    for (size_t p = 0; p < a.size() / 4; ++p)
+      t += double(a[4 * p] + a[4 * p + 1] + a[4 * p + 2]);
+    return t;
+  };
+  const Result ref = run(shader::kObservationRayBudget);
+  std::vector<double> frameError;
+  for (uint32_t budget : {2u, 6u, shader::kObservationRayBudget}) {
+    const Result r = budget == shader::kObservationRayBudget ? ref : run(budget);
+    const double one = relMse(r.one, ref.mean), mean = relMse(r.mean, ref.mean);
+    const double light = total(r.mean) / total(ref.mean);
+    std::cout << "[ observation budget " << budget << " ] one frame relMSE " << one
+              << ", 32-frame mean relMSE " << mean << ", light " << light << "\n";
+    EXPECT_NEAR(light, 1.0, 0.01) << "budget " << budget;
+    EXPECT_LT(mean, 2e-3) << "budget " << budget;
+    frameError.push_back(one);
+  }
+  EXPECT_GT(frameError[0], frameError[1]);
+  EXPECT_GT(frameError[1], frameError[2]);
+  EXPECT_LE(frameError[2], 1e-3);
+}
+
 TEST_F(RenderTest, GlassSphereShadowsTheFloorThroughTheTlas) {
   const Frame f = render(kGlassGltf, s_glassPkg, nullptr, 0.0f, 64, 64);
   // The glTF's light node and sphere node; the radius from the sphere mesh's bounds.

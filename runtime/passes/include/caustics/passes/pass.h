@@ -17,6 +17,7 @@
 #include "caustics/vk/commands.h"
 #include "caustics/vk/resources.h"
 #include "caustics/vk/timer.h"
+#include "shared/render_passes.h"
 #include "shared/scene_types.h"
 
 namespace caustics::scene {
@@ -137,6 +138,9 @@ struct FrameSettings {
   uint32_t maxDepth = 3;      // specular events of a caustic (light or photon) path
   // Specular events of an observation (camera) path: a glass's two walls both ways need 4-5.
   uint32_t observationDepth = 8;
+  // Segments a pixel's observation splits may spend (shaders/shared/render_passes.h): past it each
+  // branch continues as one importance-sampled path (noisier, cheaper).
+  uint32_t observationRayBudget = shader::kObservationRayBudget;
   uint32_t mapResolution = 0;  // 0: the package's resolutions
   bool caustics = true;
   uint32_t seed = 0;
