@@ -246,12 +246,22 @@ TEST_F(RenderTest, ObservationOfSmoothGlassIsDeterministicAndNeverBlack) {
 // against the 32-frame mean at the default budget grows as the budget shrinks (splits stop
 // sooner and the rest is importance-sampled), while each budget's own 32-frame mean keeps the
 // same light (unbiased: within 1 % in total, relMSE to the reference below 2e-3).
+// CAUSTICS_OBSERVATION_BUDGET_SCENE=<shipped scene> measures that scene instead (printed; only
+// the unbiasedness is asserted there: a scene with no split surface in view has the same error at
+// every budget).
 TEST_F(RenderTest, ObservationBudgetTradesSegmentsForNoiseNotLight) {
-  formats::Package pkg = scene::loadPackage(kGlassGltf, s_glassPkg);
+  fs::path gltf = kGlassGltf, pkgPath = s_glassPkg;
+  const char* other = std::getenv("CAUSTICS_OBSERVATION_BUDGET_SCENE");
+  if (other) {
+    gltf = fs::path(CAUSTICS_SOURCE_DIR) / "scenes" / other / (std::string(other) + ".gltf");
+    pkgPath = s_dir / (std::string(other) + ".cbk");
+    bakePackage(gltf, pkgPath);
+  }
+  formats::Package pkg = scene::loadPackage(gltf, pkgPath);
   scene::LightOverrides sky;
   sky.environment = "0.05";
   scene::applyLightOverrides(pkg.environment, sky);
-  scene::GpuScene s(device(), std::move(pkg), kGlassGltf);
+  scene::GpuScene s(device(), std::move(pkg), gltf);
   const auto& c = s.package().cameras.at(0);
   constexpr uint32_t kW = 96, kH = 72, kFrames = 32;
   struct Result {
@@ -307,6 +317,7 @@ TEST_F(RenderTest, ObservationBudgetTradesSegmentsForNoiseNotLight) {
     EXPECT_LT(mean, 2e-3) << "budget " << budget;
     frameError.push_back(one);
   }
+  if (other) return;
   EXPECT_GT(frameError[0], frameError[1]);
   EXPECT_GT(frameError[1], frameError[2]);
   EXPECT_LE(frameError[2], 1e-3);
