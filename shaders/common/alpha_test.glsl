@@ -19,10 +19,10 @@ bool alphaTestKeepsHit(vec2 bary, uint frame) {
   vec2 uv = triangleUv(
       loadTriangle(gl_InstanceCustomIndexEXT, gl_GeometryIndexEXT, uint(gl_PrimitiveID)), bary);
   vec3 o = gl_WorldRayOriginEXT, d = gl_WorldRayDirectionEXT;
-  uint h = pcgHash(floatBitsToUint(o.x) ^ pcgHash(floatBitsToUint(o.y) ^
-                                                  pcgHash(floatBitsToUint(o.z) ^ pcgHash(frame))));
-  h = pcgHash(h ^ floatBitsToUint(d.x) ^ pcgHash(floatBitsToUint(d.y) ^
-                                                 pcgHash(floatBitsToUint(d.z))));
+  uint h = pcgHash(floatBitsToUint(o.x) ^
+                   pcgHash(floatBitsToUint(o.y) ^ pcgHash(floatBitsToUint(o.z) ^ pcgHash(frame))));
+  h = pcgHash(h ^ floatBitsToUint(d.x) ^
+              pcgHash(floatBitsToUint(d.y) ^ pcgHash(floatBitsToUint(d.z))));
   h = pcgHash(h ^ uint(gl_PrimitiveID) ^ pcgHash(gl_InstanceCustomIndexEXT));
   return alphaKeeps(material, uv, uintToUnitFloat(h));
 }

@@ -1,6 +1,6 @@
 // The shared preamble of the per-pixel ray-tracing passes (shading.rgen, observation.rgen; host:
-// runtime/passes/src/pixel_trace.cpp): scene set 0 with the TLAS, set 1 = {0..3, 7: G-buffer storage
-// images, 4: the pass's output (rgba32f)}, push constants TracePush, and the G-buffer texel
+// runtime/passes/src/pixel_trace.cpp): scene set 0 with the TLAS, set 1 = {0..3, 7: G-buffer
+// storage images, 4: the pass's output (rgba32f)}, push constants TracePush, and the G-buffer texel
 // decoded. Include once, after the #version and GL_EXT_ray_tracing lines.
 #ifndef CAUSTICS_COMMON_PIXEL_TRACE_GLSL
 #define CAUSTICS_COMMON_PIXEL_TRACE_GLSL

@@ -4,8 +4,8 @@
 // (GGX VNDF for rough-but-specular lobes), then reflect or refract chosen by Fresnel, then Russian
 // roulette. What differs between the two paths stays at the call site: a light path carries flux, a
 // camera path importance with its ray cone (which needs the returned lobe and eta). Include after
-// shared/scene_types.h, shared/optics.h and common/material.glsl, and after the includer defines `float rnd()` (its
-// path's random stream), `float maxComponent(vec3)` and `const uint kNoMedium`.
+// shared/scene_types.h, shared/optics.h and common/material.glsl, and after the includer defines
+// `float rnd()` (its path's random stream), `float maxComponent(vec3)` and `const uint kNoMedium`.
 #ifndef CAUSTICS_COMMON_SPECULAR_EVENT_GLSL
 #define CAUSTICS_COMMON_SPECULAR_EVENT_GLSL
 
@@ -21,11 +21,11 @@ const uint kSpecularRefracted = 2u;  // d is the refracted direction, eta = n_i 
 // evalMaterial: base colour, metallic, roughness and transmission with their textures); nf:
 // shading normal on the incoming side; coatNf: the clear coat's normal on the incoming side (its
 // own normal map at the G-buffer point, common/gbuffer.glsl; nf at ray hits, where no normal map
-// applies: docs/materials.md); front: entering by the geometric normal (closed glass, outward oriented);
-// events: specular events before this one; weight0: the path's starting weight (roulette scale).
-// Updates d (unit direction), weight (flux or importance) and medium (the glass the path is in).
-// A micro normal for a lobe of GGX roughness `roughness` around nf seen from -d (VNDF sampling,
-// Heitz 2018), nf itself for a smooth lobe.
+// applies: docs/materials.md); front: entering by the geometric normal (closed glass, outward
+// oriented); events: specular events before this one; weight0: the path's starting weight (roulette
+// scale). Updates d (unit direction), weight (flux or importance) and medium (the glass the path is
+// in). A micro normal for a lobe of GGX roughness `roughness` around nf seen from -d (VNDF
+// sampling, Heitz 2018), nf itself for a smooth lobe.
 vec3 sampleMicroNormal(vec3 nf, vec3 d, float roughness) {
   if (roughness <= 1e-3) return nf;
   Basis b = makeBasis(nf);
@@ -54,8 +54,8 @@ const uint kMaxSpecularLobes = 3u;
 // has weight 0 and is left out. lambda: the path's wavelength (nm), 0 until it meets a dispersive
 // volume (KHR_materials_dispersion, shared/spectral.h): there it draws one and rgbWeights(lambda)
 // multiplies pathWeight; every dispersive interface after refracts by n(lambda).
-uint specularLobes(GpuMaterial m, MaterialSample s, vec3 nf, vec3 coatNf, bool front,
-                   float cutoff, vec3 d, inout float lambda, inout vec3 pathWeight,
+uint specularLobes(GpuMaterial m, MaterialSample s, vec3 nf, vec3 coatNf, bool front, float cutoff,
+                   vec3 d, inout float lambda, inout vec3 pathWeight,
                    out SpecularLobe lobes[kMaxSpecularLobes]) {
   uint count = 0u;
   float cosN = dot(-d, nf);
@@ -84,9 +84,9 @@ uint specularLobes(GpuMaterial m, MaterialSample s, vec3 nf, vec3 coatNf, bool f
     vec3 mn = sampleMicroNormal(nf, d, s.roughness);
     float cosI = dot(-d, mn);
     if (cosI > 0.0) {
-      InterfaceLobes l = interfaceLobes(s.baseColor, s.metallic, s.transmission, m.ior,
-                                        m.specularFactor, m.specularColor, m.thickness, front,
-                                        cosI);
+      InterfaceLobes l =
+          interfaceLobes(s.baseColor, s.metallic, s.transmission, m.ior, m.specularFactor,
+                         m.specularColor, m.thickness, front, cosI);
       vec3 r = reflectDirection(d, mn);
       if (luminance709(l.reflect) > 0.0 && dot(r, nf) > 0.0) {
         lobes[count] = SpecularLobe(r, l.reflect * (1.0 - coatAll), 1.0, 0u, 0u);

@@ -87,10 +87,8 @@ bool cameraSees(vec3 p, vec3 ng, vec3 dir, float d) {
   vec3 origin = offsetOrigin(p, ng, dir, hit.t);
   float tMax = length(camera.position - origin);
   hit.t = 0.0;  // the miss shader writes -1: nothing between p and the camera
-  traceRayEXT(
-      sceneTlas,
-      gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT,
-      0xFF, 0, 0, 0, origin, 0.0, dir, tMax, 0);
+  traceRayEXT(sceneTlas, gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsSkipClosestHitShaderEXT,
+              0xFF, 0, 0, 0, origin, 0.0, dir, tMax, 0);
   atomicAdd(stats.raysTraced, 1u);
   atomicAdd(stats.visibilityRays, 1u);
   bool visible = hit.t < 0.0;
@@ -125,8 +123,8 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec2 uv, vec3 d, vec3 phi) {
 
     // 2. a specular event (common/specular_event.glsl): the light path's weight is its flux phi.
     float eta;
-    uint lobe = specularEvent(m, s, mat, nf, nf, front, pc.specularRoughness, events, phi0, d,
-                              phi, medium, lambda, eta);
+    uint lobe = specularEvent(m, s, mat, nf, nf, front, pc.specularRoughness, events, phi0, d, phi,
+                              medium, lambda, eta);
     if (lobe == kSpecularAbsorbed) break;
     events++;
 

@@ -52,8 +52,8 @@ void main() {
   // The side of the surface the camera sees (glTF: a negative determinant swaps the winding).
   bool mirrored = determinant(mat3(instances[pc.instance].objectToWorld)) < 0.0;
   bool frontSide = gl_FrontFacing != mirrored;
-  GbufferOut o = encodeGbuffer(materialIndex, inWorldPos, normalize(inNormal), inUv, frontSide, f,
-                               kWithCoat);
+  GbufferOut o =
+      encodeGbuffer(materialIndex, inWorldPos, normalize(inNormal), inUv, frontSide, f, kWithCoat);
   outPosition = o.position;
   outNormal = o.normal;
   outAlbedo = o.albedo;

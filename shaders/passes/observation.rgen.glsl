@@ -66,15 +66,14 @@ void push(Branch b) {
   if (sp < kObservationMaxBranches) stack[sp++] = b;
 }
 
-// The specular event at surface (p, n) of material matIndex (sample m; the clear coat's normal nCoat)
-// for branch b arriving along b.d (entering: by the geometric front): the shared lobes (common/specular_event.glsl
-// specularLobes, every roughness traced for the camera). Smooth surfaces split: every lobe is
-// followed with its weight while the branch stack, the pixel's segment budget and the branch's
-// throughput allow (deterministic: no noise at glass and mirrors); otherwise one lobe is chosen by
-// importance sampling, and below kObservationSplitThroughput the branch goes on by Russian
-// roulette. Unbiased either way.
-void scatter(Branch b, vec3 p, vec3 n, vec3 nCoat, uint matIndex, MaterialSample m,
-             bool entering) {
+// The specular event at surface (p, n) of material matIndex (sample m; the clear coat's normal
+// nCoat) for branch b arriving along b.d (entering: by the geometric front): the shared lobes
+// (common/specular_event.glsl specularLobes, every roughness traced for the camera). Smooth
+// surfaces split: every lobe is followed with its weight while the branch stack, the pixel's
+// segment budget and the branch's throughput allow (deterministic: no noise at glass and mirrors);
+// otherwise one lobe is chosen by importance sampling, and below kObservationSplitThroughput the
+// branch goes on by Russian roulette. Unbiased either way.
+void scatter(Branch b, vec3 p, vec3 n, vec3 nCoat, uint matIndex, MaterialSample m, bool entering) {
   GpuMaterial gm = materials[matIndex];
   if (dot(n, b.d) > 0.0) {  // on the incident side
     n = -n;
@@ -150,8 +149,8 @@ void main() {
     // Radiance scales with n^2 across interfaces: (n_camera / n_surface)^2, method.md (1), both
     // at the branch's wavelength in a dispersive volume (common/material.glsl volumeIor).
     float cameraIor = cameraInside ? max(volumeIor(first, c.lambda), 1.0) : 1.0;
-    float mediumIor = c.medium != kNoMedium ? max(volumeIor(materials[c.medium], c.lambda), 1.0)
-                                            : 1.0;
+    float mediumIor =
+        c.medium != kNoMedium ? max(volumeIor(materials[c.medium], c.lambda), 1.0) : 1.0;
     float nRatio = cameraIor / mediumIor;
     if (payload.t < 0.0) {
       radiance += c.throughput * environmentRadiance(c.d) * (nRatio * nRatio);

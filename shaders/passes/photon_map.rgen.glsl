@@ -98,8 +98,8 @@ void main() {
   rngState = pcgHash(pixelIndex ^ pcgHash(pc.seed ^ pcgHash(pc.frame + 0x6A09E667u)));
 
   vec3 pos = g.position;
-  vec3 n = g.normal;       // faces the camera
-  vec3 ng = n;             // the camera (in air) enters the primary surface from outside
+  vec3 n = g.normal;          // faces the camera
+  vec3 ng = n;                // the camera (in air) enters the primary surface from outside
   vec3 nCoat = g.coatNormal;  // the clear coat's normal (the G-buffer point's own; n at hits)
   uint mat = g.material;
   // The material: at the hits evaluated at their uv (common/material.glsl), at the G-buffer point
@@ -143,8 +143,8 @@ void main() {
     //    caustic_trace_body.glsl's tracePath); the weight is the camera path's throughput T. The
     //    ray cone (camera paths only) follows the lobe taken.
     float eta;
-    uint lobe = specularEvent(m, s, mat, nf, side * nCoat, front, pc.specularRoughness, events,
-                              T0, d, T, medium, lambda, eta);
+    uint lobe = specularEvent(m, s, mat, nf, side * nCoat, front, pc.specularRoughness, events, T0,
+                              d, T, medium, lambda, eta);
     if (lobe == kSpecularAbsorbed) break;
     if (lobe == kSpecularRefracted)
       spread = eta * spread + (eta - 1.0) * kappa * width;
