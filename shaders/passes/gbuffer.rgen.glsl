@@ -10,8 +10,8 @@
 // Why: GPUs without much raster hardware (the H100: traversal on the SMs, few graphics units)
 // draw the G-buffer slower than they trace it (docs/bench/README.md).
 // Host: set 0 = scene with the TLAS, set 1 = the G-buffer as storage images (kPassBinding*:
-// position, normal, albedo, material, coat, motion); miss 0 = shadow.rmiss (unused), miss 1 =
-// observation.rmiss, hit group 0 = observation.rchit + alpha_test.rahit.
+// position, normal, albedo, material, coat, motion); miss 0 = observation.rmiss, hit group 0 =
+// observation.rchit + alpha_test.rahit.
 #extension GL_EXT_ray_tracing : require
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_scalar_block_layout : require
@@ -38,7 +38,7 @@ void main() {
   vec2 ndc = (vec2(pixel) + 0.5) / camera.resolution * 2.0 - 1.0;
   vec4 v = camera.projInverse * vec4(ndc, 0.5, 1.0);
   vec3 d = normalize(mat3(camera.viewInverse) * (v.xyz / v.w));
-  traceRayEXT(tlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, 1, camera.position, 0.0, d, 1e30, 0);
+  traceRayEXT(tlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, 0, camera.position, 0.0, d, 1e30, 0);
   if (payload.t < 0.0) {
     // The raster pass's clear values: w = -1 marks the background (common/gbuffer.glsl).
     imageStore(gPosition, pixel, vec4(0.0));

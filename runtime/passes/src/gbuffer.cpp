@@ -145,14 +145,12 @@ void GbufferPass::setRayTraced(vk::Device& device) {
   m_layout = vk::PipelineLayout(device, layouts, {}, "gbuffer (ray traced)");
   const std::filesystem::path dir = spirvDir() / "passes";
   const auto raygen = vk::ShaderModule::fromFile(device, dir / "gbuffer.rgen.spv");
-  const auto shadowMiss = vk::ShaderModule::fromFile(device, dir / "shadow.rmiss.spv");
   const auto miss = vk::ShaderModule::fromFile(device, dir / "observation.rmiss.spv");
   const auto chit = vk::ShaderModule::fromFile(device, dir / "observation.rchit.spv");
   const auto alphaTest = vk::ShaderModule::fromFile(device, dir / "alpha_test.rahit.spv");
   rt::RtPipelineBuilder b;
   b.addRaygen(raygen);
-  b.addMiss(shadowMiss);  // miss 0: unused (the pixel-trace passes' numbering)
-  b.addMiss(miss);        // miss 1: the primary ray leaves the scene
+  b.addMiss(miss);  // miss 0: the primary ray leaves the scene
   b.addTriangleHitGroup(&chit, &alphaTest);
   m_rtPipeline = b.build(device, m_layout, "gbuffer (ray traced)");
   m_sbt = rt::ShaderBindingTable(device, m_rtPipeline, rt::SbtRecords::onePerGroup(m_rtPipeline),

@@ -152,6 +152,15 @@ fs::path writeGltf(const fs::path& dir, const std::string& name, const std::vect
   return dir / (name + ".gltf");
 }
 
+// A glTF material object: grey Lambertian (metallic 0, roughness 1) of base colour albedo.
+nlohmann::json diffuseMaterial(const std::string& name, float albedo) {
+  return {{"name", name},
+          {"pbrMetallicRoughness",
+           {{"baseColorFactor", {albedo, albedo, albedo, 1}},
+            {"metallicFactor", 0.0},
+            {"roughnessFactor", 1.0}}}};
+}
+
 // A 4x4 PNG of one colour (rgb in [0, 1], rounded to 8 bits) in dir.
 void writeConstantPng(const fs::path& dir, const std::string& name, glm::vec3 rgb) {
   std::vector<uint8_t> png(4 * 4 * 3);
@@ -235,11 +244,7 @@ class RenderFeaturesTest : public VulkanTest {
       used.push_back("KHR_materials_dispersion");
     }
     const nlohmann::json materials = {
-        {{"name", "wall"},
-         {"pbrMetallicRoughness",
-          {{"baseColorFactor", {kAlbedo, kAlbedo, kAlbedo, 1}},
-           {"metallicFactor", 0.0},
-           {"roughnessFactor", 1.0}}}},
+        diffuseMaterial("wall", kAlbedo),
         {{"name", "glass"},
          {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 0.0}}},
          {"extensions", glassExtensions}}};
@@ -274,12 +279,9 @@ TEST_F(RenderFeaturesTest, NormalMapTiltsTheGbufferNormalAndTheShading) {
   Mesh plane;
   plane.name = "plane";
   addQuad(plane, {-1, 0, 1}, {2, 0, 0}, {0, 0, -2}, 2);
-  const nlohmann::json materials = {{{"name", "bumpy"},
-                                     {"pbrMetallicRoughness",
-                                      {{"baseColorFactor", {albedo, albedo, albedo, 1}},
-                                       {"metallicFactor", 0.0},
-                                       {"roughnessFactor", 1.0}}},
-                                     {"normalTexture", {{"index", 0}, {"scale", scale}}}}};
+  nlohmann::json bumpy = diffuseMaterial("bumpy", albedo);
+  bumpy["normalTexture"] = {{"index", 0}, {"scale", scale}};
+  const nlohmann::json materials = nlohmann::json::array({bumpy});
   const nlohmann::json extra = {{"images", {{{"uri", "normal.png"}}}},
                                 {"samplers", {nlohmann::json::object()}},
                                 {"textures", {{{"source", 0}, {"sampler", 0}}}}};
@@ -482,11 +484,7 @@ TEST_F(RenderFeaturesTest, AMaskedLeafCardCastsALeafShapedShadow) {
   card.name = "card";
   card.material = 1;
   addQuad(card, {-0.5f, 1, -0.5f}, {1, 0, 0}, {0, 0, 1}, 2);  // uv = (x + 0.5, z + 0.5)
-  const nlohmann::json materials = {{{"name", "floor"},
-                                     {"pbrMetallicRoughness",
-                                      {{"baseColorFactor", {albedo, albedo, albedo, 1}},
-                                       {"metallicFactor", 0.0},
-                                       {"roughnessFactor", 1.0}}}},
+  const nlohmann::json materials = {diffuseMaterial("floor", albedo),
                                     {{"name", "leaf"},
                                      {"alphaMode", "MASK"},
                                      {"alphaCutoff", 0.5},
@@ -574,11 +572,7 @@ TEST_F(RenderFeaturesTest, AHalfTransparentPanePassesHalfTheLight) {
   pane.name = "pane";
   pane.material = 1;
   addQuad(pane, {-0.5f, 1, -0.5f}, {1, 0, 0}, {0, 0, 1}, 2);
-  const nlohmann::json materials = {{{"name", "floor"},
-                                     {"pbrMetallicRoughness",
-                                      {{"baseColorFactor", {albedo, albedo, albedo, 1}},
-                                       {"metallicFactor", 0.0},
-                                       {"roughnessFactor", 1.0}}}},
+  const nlohmann::json materials = {diffuseMaterial("floor", albedo),
                                     {{"name", "half"},
                                      {"alphaMode", "BLEND"},
                                      {"doubleSided", true},
