@@ -3,9 +3,10 @@
 // Schied et al. 2017; Dammertz et al. 2010) with a symmetric, doubly stochastic kernel:
 //   out_q = (1 - sum_p a_pq) c_q + sum_p a_pq c_p,   a_pq = h(p - q) w(p, q) / max(W_p, W_q),
 //   W_p = sum_q h(p - q) w(p, q)   (denoise_weights)
-// over the 5x5 B3-spline taps spaced stepSize px, w the symmetric pair weight of
-// denoise_common.glsl read from this iteration's input (luminance and its variance; the first
-// input is the temporal result with the shot noise's variance), and the output's variance
+// over the kernel's taps (denoise_tap.glsl: 5x5 or 3x3 B-spline) spaced stepSize px, w the
+// symmetric pair weight of denoise_common.glsl read from this iteration's input (luminance and its
+// variance; the first input is the temporal result with the shot noise's variance), and the
+// output's variance
 //   var(out_q) = (1 - sum a_pq)^2 var_q + sum_p a_pq^2 var_p,
 // so later, wider iterations compare smoother, surer values (SVGF eq. 2). The matrix a is
 // symmetric with rows summing to 1, so its columns do too: the iteration conserves energy
@@ -20,7 +21,9 @@
 #extension GL_GOOGLE_include_directive : require
 
 #include "shared/denoise.h"
+#include "shared/optics.h"
 #include "passes/denoise_common.glsl"
+#include "passes/denoise_guide.glsl"
 #include "passes/denoise_tap.glsl"
 
 layout(set = 0, binding = kDenoiseAtrousBindingOutput, rgba32f) uniform writeonly image2D dst;
@@ -35,7 +38,7 @@ vec4 filterPixel(ivec2 q) {
   float wq = imageLoad(weights, q).r;
   vec3 sum = vec3(0.0);
   float keep = 1.0, variance = 0.0;
-  for (int i = 0; i < 24; ++i) {
+  for (int i = 0; i < kAtrousTaps; ++i) {
     ivec2 d = atrousOffset(i);
     ivec2 p = q + d * int(pc.stepSize);
     DenoiseTap a = loadTap(p);
@@ -53,8 +56,9 @@ vec4 filterPixel(ivec2 q) {
 void main() {
   ivec2 q = ivec2(gl_GlobalInvocationID.xy);
   bool inside = insideImage(q, pc.size);
-  // Nothing within reach (2 steps) of this tile in the input: zeros, no taps read.
-  if (pc.copyOnly == 0u && pc.skipInactiveTiles != 0u && !footprintActive(2u * pc.stepSize)) {
+  // Nothing within reach (the radius in steps) of this tile in the input: zeros, no taps read.
+  if (pc.copyOnly == 0u && pc.skipInactiveTiles != 0u &&
+      !footprintActive(uint(kAtrousRadius) * pc.stepSize)) {
     if (inside) imageStore(dst, q, vec4(0.0));
     if (gl_LocalInvocationIndex == 0u) outTiles[tileIndex(ivec2(gl_WorkGroupID.xy))] = 0u;
     return;

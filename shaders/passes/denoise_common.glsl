@@ -22,7 +22,7 @@ const float kDenoiseB3[3] = float[3](3.0 / 8.0, 1.0 / 4.0, 1.0 / 16.0);
 // luminance and the variance of that luminance). valid: a foreground pixel inside the image.
 struct DenoiseTap {
   vec3 position;
-  float depth;  // linear view depth
+  float invDepth;  // 1 / linear view depth
   vec3 normal;
   vec4 value;  // the input: rgb, variance of its luminance
   float l;     // luminance(value.rgb)
@@ -39,17 +39,31 @@ struct DenoiseTap {
 // a test of "same mean": l_a - l_b has variance var_a + var_b where both estimate one signal, so
 // luminances more than a couple of shot-noise standard deviations apart are different signals (a
 // focus and its dark flank) and exchange nothing, within them they are one and average.
-float denoisePairWeight(DenoiseTap a, DenoiseTap b, float sigmaPlane, float sigmaNormal,
-                        float sigmaLuminance) {
+// Evaluated as one exp2 of the sum of the three exponents (w_n's as sigmaNormal log2(n_a.n_b)):
+// a pair costs a log2, an exp2 and a reciprocal, where three exponentials, a power and three
+// divisions cost twice the special-function work (the a-trous stages evaluate 48 pairs a pixel).
+struct DenoiseWeightScales {
+  float plane;      // log2(e) / sigmaPlane
+  float normal;     // sigmaNormal
+  float luminance;  // 2 sigmaLuminance^2 / log2(e)
+};
+
+DenoiseWeightScales denoiseWeightScales(float sigmaPlane, float sigmaNormal, float sigmaLuminance) {
+  const float kLog2e = 1.4426950408889634;
+  return DenoiseWeightScales(kLog2e / sigmaPlane, sigmaNormal,
+                             2.0 * sigmaLuminance * sigmaLuminance / kLog2e);
+}
+
+float denoisePairWeight(DenoiseTap a, DenoiseTap b, DenoiseWeightScales k) {
   if (!a.valid || !b.valid || a.frozen || b.frozen) return 0.0;
   vec3 ab = b.position - a.position;
-  float plane = max(abs(dot(a.normal, ab)) / a.depth, abs(dot(b.normal, ab)) / b.depth);
-  float wPlane = exp(-plane / sigmaPlane);
-  float wNormal = pow(max(dot(a.normal, b.normal), 0.0), sigmaNormal);
+  float plane = max(abs(dot(a.normal, ab)) * a.invDepth, abs(dot(b.normal, ab)) * b.invDepth);
+  float cosine = dot(a.normal, b.normal);
+  // max(0, cos)^sigmaNormal: 0 for cos <= 0 (1 when sigmaNormal = 0, as pow(0, 0)).
+  float normalTerm = k.normal == 0.0 ? 0.0 : cosine > 0.0 ? k.normal * log2(cosine) : -1e30;
   float dl = a.l - b.l;
-  float wLum =
-      exp(-dl * dl / (2.0 * sigmaLuminance * sigmaLuminance * (a.variance + b.variance) + 1e-30));
-  return wPlane * wNormal * wLum;
+  float lumTerm = dl * dl / (k.luminance * (a.variance + b.variance) + 1e-30);
+  return exp2(normalTerm - plane * k.plane - lumTerm);
 }
 
 // The tile of pixel q (kDenoiseTile px a side) and the tile grid of an image.

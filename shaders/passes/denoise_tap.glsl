@@ -11,8 +11,7 @@ layout(push_constant, scalar) uniform Push {
   DenoiseAtrousPush pc;
 };
 layout(set = 0, binding = kDenoiseAtrousBindingInput, rgba32f) uniform readonly image2D src;
-layout(set = 0, binding = kDenoiseAtrousBindingPosition, rgba32f) uniform readonly image2D position;
-layout(set = 0, binding = kDenoiseAtrousBindingNormal, rgba16f) uniform readonly image2D normals;
+layout(set = 0, binding = kDenoiseAtrousBindingGuide, rgba32ui) uniform readonly uimage2D guide;
 // W_p: denoise_weights writes it, denoise_atrous reads it.
 layout(set = 0, binding = kDenoiseAtrousBindingWeights, r32f) uniform image2D weights;
 layout(set = 0, binding = kDenoiseAtrousBindingInputTiles, scalar) readonly buffer InTiles {
@@ -26,46 +25,53 @@ layout(set = 0, binding = kDenoiseAtrousBindingOutputTiles, scalar) writeonly bu
 #define DENOISE_TILES_INPUT
 #include "passes/denoise_tiles.glsl"
 
+// Two loads a tap (the guide, the input), issued unconditionally at a clamped pixel: a tap's cost
+// on the H100 is its loads, and loads behind branches cost 6 % more (docs/bench/README.md).
 DenoiseTap loadTap(ivec2 q) {
+  ivec2 c = clamp(q, ivec2(0), ivec2(pc.size) - 1);
+  uvec4 g = imageLoad(guide, c);
+  vec4 v = imageLoad(src, c);
   DenoiseTap t;
-  t.valid = false;
-  t.frozen = false;
-  t.value = vec4(0.0);
-  t.position = vec3(0.0);
-  t.depth = 0.0;
-  t.normal = vec3(0.0);
-  t.l = 0.0;
-  t.variance = 0.0;
-  if (!insideImage(q, pc.size)) return t;
-  vec4 pos = imageLoad(position, q);
-  if (pos.w <= 0.0) return t;
-  vec4 g = imageLoad(src, q);
-  t.value = g;
-  t.valid = true;
-  t.position = pos.xyz;
-  t.depth = pos.w;
-  t.normal = imageLoad(normals, q).xyz;
-  t.l = luminance(g.rgb);
-  t.variance = g.a;
+  t.valid = insideImage(q, pc.size) && denoiseGuideValid(g);
+  t.position = denoiseGuidePosition(g);
+  t.invDepth = 1.0 / (dot(pc.depthPlane.xyz, t.position) + pc.depthPlane.w);
+  t.normal = denoiseGuideNormal(g);
+  t.value = t.valid ? v : vec4(0.0);
+  t.l = luminance(t.value.rgb);
+  t.variance = t.value.a;
   // Frozen: converged (std <= skipRelativeStd l). An empty pixel (l = 0) is not: its 0 is one
   // draw of an unknown density, and the same-mean weight lets a sparse neighbour (a deposit or
   // two: (l / std)^2 = N small) spread into it while a dense flank (N large) does not.
-  t.frozen = t.l > 0.0 && t.variance <= pc.skipRelativeStd * pc.skipRelativeStd * t.l * t.l;
+  t.frozen =
+      t.valid && t.l > 0.0 && t.variance <= pc.skipRelativeStd * pc.skipRelativeStd * t.l * t.l;
   return t;
 }
 
 float pairWeight(DenoiseTap a, DenoiseTap b) {
-  return denoisePairWeight(a, b, pc.sigmaPlane, pc.sigmaNormal, pc.sigmaLuminance);
+  return denoisePairWeight(a, b,
+                           denoiseWeightScales(pc.sigmaPlane, pc.sigmaNormal, pc.sigmaLuminance));
 }
 
-// The i-th of the 24 non-centre offsets of the 5x5 kernel, in taps (not pixels).
+// The kernel (shared/denoise.h kDenoiseAtrousRadiusConstantId): radius 2, the B3-spline taps
+// h = (3/8, 1/4, 1/16) (Dammertz et al. 2010), or radius 1, the linear B-spline h = (1/2, 1/4).
+// Both are separable, sum to 1 and are symmetric, which is all the energy-conserving kernel a_pq
+// needs (denoise_atrous).
+layout(constant_id = kDenoiseAtrousRadiusConstantId) const int kAtrousRadius = 2;
+const int kAtrousSide = 2 * kAtrousRadius + 1;
+const int kAtrousTaps = kAtrousSide * kAtrousSide - 1;  // non-centre
+
+// The i-th of the non-centre offsets of the kernel, in taps (not pixels).
 ivec2 atrousOffset(int i) {
-  int k = i < 12 ? i : i + 1;  // skip the centre (k = 12)
-  return ivec2(k % 5 - 2, k / 5 - 2);
+  int k = i < kAtrousTaps / 2 ? i : i + 1;  // skip the centre
+  return ivec2(k % kAtrousSide - kAtrousRadius, k / kAtrousSide - kAtrousRadius);
+}
+
+float atrousH(int k) {
+  return kAtrousRadius == 2 ? kDenoiseB3[k] : (k == 0 ? 0.5 : 0.25);
 }
 
 float atrousTapWeight(ivec2 d) {
-  return kDenoiseB3[abs(d.x)] * kDenoiseB3[abs(d.y)];
+  return atrousH(abs(d.x)) * atrousH(abs(d.y));
 }
 
 #endif

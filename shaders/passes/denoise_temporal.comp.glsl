@@ -19,14 +19,17 @@
 // 3x3 spatial variance this replaces is the signal's contrast at a focus: it estimated a std of
 // 10.9 where the error was 0.031, and the filter flattened the focus.) The pass also writes its
 // output's 8x8 tile activity (denoise_tiles.glsl). Host: set 0 = shared/denoise.h's
-// kDenoiseTemporalBinding*; push DenoiseTemporalPush; specialization constant
+// kDenoiseTemporalBinding*; push DenoiseTemporalPush (its writeGeometry dispatch writes this
+// frame's guide, denoise_guide.glsl); specialization constant
 // kCausticsFixedPointConstantId (the caustic words' encoding); dispatch ceil(size / 8), one
 // workgroup per tile.
 #extension GL_GOOGLE_include_directive : require
 
 #include "shared/denoise.h"
 #include "shared/caustics.h"
+#include "shared/optics.h"
 #include "passes/denoise_common.glsl"
+#include "passes/denoise_guide.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(push_constant, scalar) uniform Push {
@@ -39,14 +42,9 @@ layout(set = 0, binding = kDenoiseTemporalBindingPosition,
        rgba32f) uniform readonly image2D position;
 layout(set = 0, binding = kDenoiseTemporalBindingNormal, rgba16f) uniform readonly image2D normals;
 layout(set = 0, binding = kDenoiseTemporalBindingMotion) uniform sampler2D motion;
-layout(set = 0, binding = kDenoiseTemporalBindingPrevPosition,
-       rgba32f) uniform readonly image2D prevPosition;
-layout(set = 0, binding = kDenoiseTemporalBindingPrevNormal,
-       rgba32f) uniform readonly image2D prevNormal;
-layout(set = 0, binding = kDenoiseTemporalBindingCurPosition,
-       rgba32f) uniform writeonly image2D curPosition;
-layout(set = 0, binding = kDenoiseTemporalBindingCurNormal,
-       rgba32f) uniform writeonly image2D curNormal;
+layout(set = 0, binding = kDenoiseTemporalBindingPrevGuide,
+       rgba32ui) uniform readonly uimage2D prevGuide;
+layout(set = 0, binding = kDenoiseTemporalBindingGuide, rgba32ui) uniform writeonly uimage2D guide;
 layout(set = 0, binding = kDenoiseTemporalBindingPrevColor,
        rgba32f) uniform readonly image2D prevColor;
 layout(set = 0, binding = kDenoiseTemporalBindingPrevMoments,
@@ -98,10 +96,7 @@ float loadSampleVariance(ivec2 q) {
 bool temporalPixel(ivec2 p) {
   vec4 pos = imageLoad(position, p);
   vec3 n = imageLoad(normals, p).xyz;
-  if (pc.writeGeometry != 0u) {
-    imageStore(curPosition, p, pos);
-    imageStore(curNormal, p, vec4(n, 0.0));
-  }
+  if (pc.writeGeometry != 0u) imageStore(guide, p, encodeDenoiseGuide(pos, n));
   if (pos.w <= 0.0) {  // background: no caustic, no history
     imageStore(curColor, p, vec4(0.0));
     imageStore(curMoments, p, vec4(0.0));
@@ -143,10 +138,11 @@ bool temporalPixel(ivec2 p) {
         float w = (i == 0 ? 1.0 - fr.x : fr.x) * (j == 0 ? 1.0 - fr.y : fr.y);
         ivec2 q = base + ivec2(i, j);
         if (w <= 0.0 || !insideImage(q, pc.size)) continue;
-        vec4 pp = imageLoad(prevPosition, q);
-        if (pp.w <= 0.0) continue;
-        if (abs(dot(n, pp.xyz - pos.xyz)) > kDenoisePlaneTolerance * pos.w) continue;
-        if (dot(n, imageLoad(prevNormal, q).xyz) < kDenoiseNormalCos) continue;
+        uvec4 pg = imageLoad(prevGuide, q);
+        if (!denoiseGuideValid(pg)) continue;
+        if (abs(dot(n, denoiseGuidePosition(pg) - pos.xyz)) > kDenoisePlaneTolerance * pos.w)
+          continue;
+        if (dot(n, denoiseGuideNormal(pg)) < kDenoiseNormalCos) continue;
         vec4 hc = imageLoad(prevColor, q);
         hColor += w * hc.rgb;
         hLength += w * hc.a;

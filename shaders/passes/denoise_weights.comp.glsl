@@ -1,27 +1,31 @@
 #version 460
 // Denoiser stage 2a (docs/runtime.md, "Denoising"): the normalisation of one a-trous iteration.
-// Each foreground pixel p exchanges with its 5x5 footprint (B3-spline taps h spaced stepSize
-// px) in proportion to h w(p, q) (denoise_common.glsl's symmetric pair weight, read from this
-// iteration's input: luminance and its variance); this pass writes W_p = sum_q h w(p, q) (the
-// centre tap h_0^2 = 9/64 included, so W_p > 0), denoise_atrous divides by it. Host: set 0 =
+// Each foreground pixel p exchanges with its 5x5 or 3x3 footprint (denoise_tap.glsl's kernel h,
+// taps spaced stepSize px) in proportion to h w(p, q) (denoise_common.glsl's symmetric pair weight,
+// read from this iteration's input: luminance and its variance); this pass writes W_p = sum_q h
+// w(p, q) (the centre tap h_0^2 included, so W_p > 0), denoise_atrous divides by it. Host: set 0 =
 // kDenoiseAtrousBinding* (output and output tiles unused), push DenoiseAtrousPush; dispatch
 // ceil(size / 8) (one workgroup per tile: inactive tiles write nothing).
 #extension GL_GOOGLE_include_directive : require
 
 #include "shared/denoise.h"
+#include "shared/optics.h"
 #include "passes/denoise_common.glsl"
+#include "passes/denoise_guide.glsl"
 #include "passes/denoise_tap.glsl"
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  // denoise_atrous reads W_p of every pixel within reach (2 steps) of an active one: a tile with
-  // nothing within that reach is never read (the same test as denoise_atrous's).
-  if (pc.skipInactiveTiles != 0u && !footprintActive(2u * pc.stepSize)) return;
+  // denoise_atrous reads W_p at every tap of a tile it runs, and runs a tile with an active input
+  // within reach R = radius * step: W_p is needed wherever an active input lies within 2 R (a
+  // tile whose own R-neighbourhood is empty can still be read by a neighbour's gather).
+  if (pc.skipInactiveTiles != 0u && !footprintActive(2u * uint(kAtrousRadius) * pc.stepSize))
+    return;
   if (!insideImage(p, pc.size)) return;
   DenoiseTap a = loadTap(p);
-  float sum = kDenoiseB3[0] * kDenoiseB3[0];
+  float sum = atrousH(0) * atrousH(0);
   if (a.valid && !a.frozen) {
-    for (int i = 0; i < 24; ++i) {
+    for (int i = 0; i < kAtrousTaps; ++i) {
       ivec2 d = atrousOffset(i);
       DenoiseTap b = loadTap(p + d * int(pc.stepSize));
       sum += atrousTapWeight(d) * pairWeight(a, b);

@@ -8,34 +8,35 @@
 CAUSTICS_SHADER_BEGIN
 
 // denoise_temporal (set 0): one dispatch per caustic layer.
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingCaustics, 0u);      // uint words (shared/caustics.h)
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingPosition, 1u);      // rgba32f: world pos, linear depth
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingNormal, 2u);        // rgba16f: world normal, material
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingMotion, 3u);        // sampler2D (rg32f), texelFetch
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingPrevPosition, 4u);  // rgba32f, last frame's position
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingPrevNormal, 5u);    // rgba32f, last frame's normal
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurPosition, 6u);   // rgba32f, copy for next frame
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurNormal, 7u);     // rgba32f, copy for next frame
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingPrevColor, 8u);     // rgba32f: rgb, history length
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingPrevMoments, 9u);   // rgba32f: E[l], E[l^2], E[N]
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurColor, 10u);
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurMoments, 11u);
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingCaustics, 0u);     // uint words (shared/caustics.h)
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingPosition, 1u);     // rgba32f: world pos, linear depth
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingNormal, 2u);       // rgba16f: world normal, material
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingMotion, 3u);       // sampler2D (rg32f), texelFetch
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingPrevGuide, 4u);    // rgba32ui: last frame's guide
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingGuide, 5u);        // rgba32ui: this frame's guide
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingPrevColor, 6u);    // rgba32f: rgb, history length
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingPrevMoments, 7u);  // rgba32f: E[l], E[l^2], E[N]
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurColor, 8u);
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingCurMoments, 9u);
 // rgba32f: rgb, variance of the luminance of the temporal mean: the first a-trous input
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingOutput, 12u);
-CAUSTICS_CONST(uint, kDenoiseTemporalBindingTiles,
-               13u);  // uint per 8x8 tile: the output's activity
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingOutput, 10u);
+CAUSTICS_CONST(uint, kDenoiseTemporalBindingTiles, 11u);  // uint per 8x8 tile: output activity
 
+// The guide (denoise_guide.glsl): the G-buffer as the denoiser reads it, one rgba32ui texel a
+// pixel: the world position's float bits and the octahedral normal (packSnorm2x16); background:
+// a NaN position. The a-trous stages read it once a tap (it halves their G-buffer loads: a load
+// is what a tap costs on the H100, docs/bench/README.md), and it is next frame's history
+// geometry. The writeGeometry dispatch of denoise_temporal writes it.
 // denoise_weights and denoise_atrous (set 0): per iteration and layer, denoise_weights writes each
 // pixel's normalisation W_p = sum_q h w(p, q) (the weight it sends out), then denoise_atrous
 // gathers out_q = sum_p h w(p, q) c_p / W_p: a scatter written as a gather, so every pixel's
 // energy is redistributed, none created or lost (docs/runtime.md, "Denoising").
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingInput, 0u);        // rgba32f: rgb, variance of luminance
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutput, 1u);       // rgba32f: rgb, variance of luminance
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingPosition, 2u);     // rgba32f: world pos, linear depth
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingNormal, 3u);       // rgba16f: world normal
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingWeights, 4u);      // r32f: W_p (weights writes it)
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingInputTiles, 5u);   // uint per tile: the input's activity
-CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutputTiles, 6u);  // uint per tile: the output's
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingGuide, 2u);        // rgba32ui: the guide (above)
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingWeights, 3u);      // r32f: W_p (weights writes it)
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingInputTiles, 4u);   // uint per tile: the input's activity
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutputTiles, 5u);  // uint per tile: the output's
 
 // Tiles: every denoiser dispatch runs 8x8 workgroups, one per tile of kDenoiseTile px, and
 // writes for its output image one uint per tile, nonzero when a pixel of the tile has a colour
@@ -43,6 +44,11 @@ CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutputTiles, 6u);  // uint per tile: t
 // whose input tiles within that reach are all inactive writes zeros without reading a tap
 // (most of a caustic layer is black: "skip what a scene doesn't need").
 CAUSTICS_CONST(uint, kDenoiseTile, 8u);
+
+// The a-trous kernel's radius in taps, a specialization constant of denoise_weights and
+// denoise_atrous (DenoiseSettings::atrousWideIterations): 2, the 5x5 B3-spline (24 taps), or 1,
+// the 3x3 linear B-spline (8 taps: the iteration costs 0.4x, docs/runtime.md "Denoising").
+CAUSTICS_CONST(uint, kDenoiseAtrousRadiusConstantId, 1u);
 
 // Reprojected history is rejected where the previous surface is farther than this fraction of
 // the linear depth from the current pixel's tangent plane, or its normal turned more than
@@ -71,8 +77,9 @@ struct DenoiseTemporalPush {
   uvec2 size;
   uint maxHistory;
   float clampSigma;
-  uint resetHistory;   // 1: ignore the history (first frame, resetHistory(), teleport)
-  uint writeGeometry;  // 1: this dispatch copies position/normal for the next frame
+  uint resetHistory;  // 1: ignore the history (first frame, resetHistory(), teleport)
+  uint
+      writeGeometry;  // 1: this dispatch writes the guide (the a-trous input, next frame's history)
   // 1: the layer's words are float bits (shading's direct_sampled.words), whatever the caustic
   // buffers' encoding (kCausticsFixedPointConstantId)
   uint floatWords;
@@ -90,9 +97,12 @@ struct DenoiseAtrousPush {
   float sigmaPlane;
   float skipRelativeStd;
   uint skipInactiveTiles;  // 1: tiles with nothing within reach are skipped (same result, faster)
+  // The linear view depth of a guide position x: dot(depthPlane.xyz, x) + depthPlane.w (minus the
+  // view matrix's third row, as the G-buffer's depth: common/gbuffer_encode.glsl).
+  vec4 depthPlane;
   uint _pad0, _pad1, _pad2;
 };
-CAUSTICS_ASSERT_SIZE(DenoiseAtrousPush, 48);
+CAUSTICS_ASSERT_SIZE(DenoiseAtrousPush, 64);
 
 CAUSTICS_SHADER_END
 

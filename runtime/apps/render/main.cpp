@@ -368,6 +368,9 @@ int run(Options o) {  // a copy: --denoise may imply --last-frame-only
     throw UsageError("--camera-path and --orbit exclude each other");
   }
   if (o.denoiser.atrousIterations > 8) throw UsageError("--denoise-iterations must be in [0, 8]");
+  if (o.denoiser.atrousWideIterations > 8) {
+    throw UsageError("--denoise-wide-iterations must be in [0, 8]");
+  }
   if (o.denoiser.maxHistory == 0 || o.denoiser.maxHistory > 1024) {
     throw UsageError("--denoise-history must be in [1, 1024]");
   }
@@ -634,6 +637,7 @@ int run(Options o) {  // a copy: --denoise may imply --last-frame-only
                        {"orbit", o.orbit},
                        {"denoise", o.denoise},
                        {"denoise_iterations", o.denoiser.atrousIterations},
+                       {"denoise_wide_iterations", o.denoiser.atrousWideIterations},
                        {"denoise_history", o.denoiser.maxHistory},
                        {"denoise_clamp", o.denoiser.clampSigma}};
       // The light the image had (package values after the command line's overrides).
@@ -763,6 +767,8 @@ int main(int argc, char** argv) {
                "denoise the caustic layers (temporal accumulation + a-trous; docs/runtime.md)");
   app.add_option("--denoise-iterations", o.denoiser.atrousIterations,
                  "a-trous iterations (steps 1, 2, 4 ... px), 0..8");
+  app.add_option("--denoise-wide-iterations", o.denoiser.atrousWideIterations,
+                 "a-trous iterations that filter 5x5 (the rest 3x3: a third of the taps), 0..8");
   app.add_option("--denoise-history", o.denoiser.maxHistory, "frames of history, 1..1024");
   app.add_option("--denoise-clamp", o.denoiser.clampSigma,
                  "history clamp: this frame's value +- this many shot-noise std, [0, 64]");

@@ -35,6 +35,10 @@ void checkSettings(const DenoiseSettings& s) {
     fail("atrousIterations " + std::to_string(s.atrousIterations) + " > " +
          std::to_string(kMaxAtrousIterations));
   }
+  if (s.atrousWideIterations > kMaxAtrousIterations) {
+    fail("atrousWideIterations " + std::to_string(s.atrousWideIterations) + " > " +
+         std::to_string(kMaxAtrousIterations));
+  }
   if (!(s.clampSigma >= 0.0f)) fail("clampSigma " + std::to_string(s.clampSigma) + " < 0");
   if (!(s.sigmaLuminance > 0.0f) || !(s.sigmaNormal >= 0.0f) || !(s.sigmaPlane > 0.0f)) {
     fail("sigmaLuminance " + std::to_string(s.sigmaLuminance) + ", sigmaNormal " +
@@ -90,8 +94,8 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
     return makeFrameImage(device, settings.width, settings.height, "denoise: " + name);
   };
   for (int i = 0; i < 2; ++i) {
-    s.prevPosition[i] = image("position " + std::to_string(i));
-    s.prevNormal[i] = image("normal " + std::to_string(i));
+    s.guide[i] = makeFrameImage(device, settings.width, settings.height,
+                                "denoise: guide " + std::to_string(i), VK_FORMAT_R32G32B32A32_UINT);
   }
   vk::SamplerDesc sd;
   sd.filter = VK_FILTER_NEAREST;
@@ -110,10 +114,8 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
        {kDenoiseTemporalBindingNormal, img, 1, cs, false, false, "normal"},
        {kDenoiseTemporalBindingMotion, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, cs, false,
         false, "motion"},
-       {kDenoiseTemporalBindingPrevPosition, img, 1, cs, false, false, "prev position"},
-       {kDenoiseTemporalBindingPrevNormal, img, 1, cs, false, false, "prev normal"},
-       {kDenoiseTemporalBindingCurPosition, img, 1, cs, false, false, "cur position"},
-       {kDenoiseTemporalBindingCurNormal, img, 1, cs, false, false, "cur normal"},
+       {kDenoiseTemporalBindingPrevGuide, img, 1, cs, false, false, "prev guide"},
+       {kDenoiseTemporalBindingGuide, img, 1, cs, false, false, "guide"},
        {kDenoiseTemporalBindingPrevColor, img, 1, cs, false, false, "prev color"},
        {kDenoiseTemporalBindingPrevMoments, img, 1, cs, false, false, "prev moments"},
        {kDenoiseTemporalBindingCurColor, img, 1, cs, false, false, "cur color"},
@@ -122,21 +124,20 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
        {kDenoiseTemporalBindingTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, false, false,
         "tiles"}},
       "denoise_temporal");
-  s.atrousSetLayout = vk::DescriptorSetLayout(
-      device,
-      {{kDenoiseAtrousBindingInput, img, 1, cs, false, false, "input"},
-       {kDenoiseAtrousBindingOutput, img, 1, cs, false, false, "output"},
-       {kDenoiseAtrousBindingPosition, img, 1, cs, false, false, "position"},
-       {kDenoiseAtrousBindingNormal, img, 1, cs, false, false, "normal"},
-       {kDenoiseAtrousBindingWeights, img, 1, cs, false, false, "weights"},
-       {kDenoiseAtrousBindingInputTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, false, false,
-        "input tiles"},
-       {kDenoiseAtrousBindingOutputTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, cs, false, false,
-        "output tiles"}},
-      "denoise_atrous");
+  s.atrousSetLayout =
+      vk::DescriptorSetLayout(device,
+                              {{kDenoiseAtrousBindingInput, img, 1, cs, false, false, "input"},
+                               {kDenoiseAtrousBindingOutput, img, 1, cs, false, false, "output"},
+                               {kDenoiseAtrousBindingGuide, img, 1, cs, false, false, "guide"},
+                               {kDenoiseAtrousBindingWeights, img, 1, cs, false, false, "weights"},
+                               {kDenoiseAtrousBindingInputTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                1, cs, false, false, "input tiles"},
+                               {kDenoiseAtrousBindingOutputTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                1, cs, false, false, "output tiles"}},
+                              "denoise_atrous");
   const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {
       {&s.temporalSetLayout, 2 * DenoiseState::kLayers},
-      {&s.atrousSetLayout, 6 * DenoiseState::kLayers}};
+      {&s.atrousSetLayout, 12 * DenoiseState::kLayers}};
   s.pool = vk::DescriptorPool(device, sets, "denoise");
 
   const VkImageLayout general = VK_IMAGE_LAYOUT_GENERAL;
@@ -178,10 +179,8 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
           .image(kDenoiseTemporalBindingPosition, position, general)
           .image(kDenoiseTemporalBindingNormal, normal, general)
           .image(kDenoiseTemporalBindingMotion, motion, general, s.nearest.handle())
-          .image(kDenoiseTemporalBindingPrevPosition, s.prevPosition[prev], general)
-          .image(kDenoiseTemporalBindingPrevNormal, s.prevNormal[prev], general)
-          .image(kDenoiseTemporalBindingCurPosition, s.prevPosition[cur], general)
-          .image(kDenoiseTemporalBindingCurNormal, s.prevNormal[cur], general)
+          .image(kDenoiseTemporalBindingPrevGuide, s.guide[prev], general)
+          .image(kDenoiseTemporalBindingGuide, s.guide[cur], general)
           .image(kDenoiseTemporalBindingPrevColor, L.color[prev], general)
           .image(kDenoiseTemporalBindingPrevMoments, L.moments[prev], general)
           .image(kDenoiseTemporalBindingCurColor, L.color[cur], general)
@@ -192,18 +191,19 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
     }
     const vk::Image* chain[4] = {&L.temporal, &L.scratch[0], &L.scratch[1], &L.output};
     const std::pair<int, int> pairs[6] = {{0, 1}, {1, 2}, {2, 1}, {0, 3}, {1, 3}, {2, 3}};
-    for (const auto& [src, dst] : pairs) {
-      VkDescriptorSet& set = L.atrousSets[atrousSetIndex(src, dst)];
-      set = s.pool.allocate(s.atrousSetLayout, 0, "denoise_atrous");
-      vk::DescriptorWriter(s.atrousSetLayout)
-          .image(kDenoiseAtrousBindingInput, *chain[src], general)
-          .image(kDenoiseAtrousBindingOutput, *chain[dst], general)
-          .image(kDenoiseAtrousBindingPosition, position, general)
-          .image(kDenoiseAtrousBindingNormal, normal, general)
-          .image(kDenoiseAtrousBindingWeights, L.weights, general)
-          .buffer(kDenoiseAtrousBindingInputTiles, L.tiles[src])
-          .buffer(kDenoiseAtrousBindingOutputTiles, L.tiles[dst])
-          .update(device, set);
+    for (int parity = 0; parity < 2; ++parity) {
+      for (const auto& [src, dst] : pairs) {
+        VkDescriptorSet& set = L.atrousSets[parity][atrousSetIndex(src, dst)];
+        set = s.pool.allocate(s.atrousSetLayout, 0, "denoise_atrous");
+        vk::DescriptorWriter(s.atrousSetLayout)
+            .image(kDenoiseAtrousBindingInput, *chain[src], general)
+            .image(kDenoiseAtrousBindingOutput, *chain[dst], general)
+            .image(kDenoiseAtrousBindingGuide, s.guide[parity], general)
+            .image(kDenoiseAtrousBindingWeights, L.weights, general)
+            .buffer(kDenoiseAtrousBindingInputTiles, L.tiles[src])
+            .buffer(kDenoiseAtrousBindingOutputTiles, L.tiles[dst])
+            .update(device, set);
+      }
     }
   }
 
@@ -221,15 +221,20 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
       device, s.temporalLayout,
       vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_temporal.comp.spv"),
       "denoise_temporal", &constants);
-  // denoise_weights reads the same set layout (its subset: G-buffer, input, weights).
-  s.weightsPipeline = vk::createComputePipeline(
-      device, s.atrousLayout,
-      vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_weights.comp.spv"),
-      "denoise_weights");
-  s.atrousPipeline = vk::createComputePipeline(
-      device, s.atrousLayout,
-      vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_atrous.comp.spv"),
-      "denoise_atrous");
+  // denoise_weights reads the same set layout (its subset: guide, input, weights).
+  const vk::ShaderModule weights =
+      vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_weights.comp.spv");
+  const vk::ShaderModule atrous =
+      vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_atrous.comp.spv");
+  for (uint32_t radius = 1; radius <= 2; ++radius) {
+    vk::SpecializationConstants kernel;
+    kernel.set(kDenoiseAtrousRadiusConstantId, radius);
+    const std::string suffix = radius == 2 ? " 5x5" : " 3x3";
+    s.weightsPipeline[radius - 1] = vk::createComputePipeline(device, s.atrousLayout, weights,
+                                                              "denoise_weights" + suffix, &kernel);
+    s.atrousPipeline[radius - 1] = vk::createComputePipeline(device, s.atrousLayout, atrous,
+                                                             "denoise_atrous" + suffix, &kernel);
+  }
   s.resetPending = true;
 }
 
@@ -243,10 +248,8 @@ void DenoiseTemporalPass::execute(FrameContext& ctx) {
   const uint32_t cur = s.parity, prev = 1 - s.parity;
   const auto& d = ctx.settings.denoiser;
   vk::CommandBuffer& cmd = ctx.cmd;
-  cmd.transition(s.prevPosition[prev], vk::state::kComputeRead);
-  cmd.transition(s.prevNormal[prev], vk::state::kComputeRead);
-  cmd.transition(s.prevPosition[cur], vk::state::kComputeReadWrite);
-  cmd.transition(s.prevNormal[cur], vk::state::kComputeReadWrite);
+  cmd.transition(s.guide[prev], vk::state::kComputeRead);
+  cmd.transition(s.guide[cur], vk::state::kComputeReadWrite);
   if (s.resetPending) ++s.historyResets;
   bool first = true;
   for (int l = 0; l < DenoiseState::kLayers; ++l) {
@@ -271,7 +274,8 @@ void DenoiseTemporalPass::execute(FrameContext& ctx) {
     ctx.resources.set(kLayerHistories[l], L.color[cur]);  // readback names this frame's
   }
   s.resetPending = false;
-  s.parity = prev;  // this frame's history is next frame's previous one
+  s.guideParity = cur;  // the a-trous stages read this frame's guide
+  s.parity = prev;      // this frame's history is next frame's previous one
 }
 
 std::map<std::string, double> DenoiseTemporalPass::stats() const {
@@ -279,9 +283,7 @@ std::map<std::string, double> DenoiseTemporalPass::stats() const {
 }
 
 PassIo DenoiseAtrousPass::io() const {
-  PassIo io;
-  for (const char* i : {res::kPosition, res::kNormal})
-    io.inputs.push_back({i, ResourceKind::Image, vk::state::kComputeRead, false});
+  PassIo io;  // its G-buffer input is the temporal pass's guide (DenoiseState)
   for (const char* o : kLayerOutputs)
     io.outputs.push_back({o, ResourceKind::Image, vk::state::kComputeReadWrite, true});
   return io;
@@ -298,6 +300,10 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
   vk::CommandBuffer& cmd = ctx.cmd;
   // 0 iterations: one copy dispatch, so the output always holds this frame's result.
   const uint32_t dispatches = std::max(d.atrousIterations, 1u);
+  cmd.transition(s.guide[s.guideParity], vk::state::kComputeRead);
+  // The linear view depth of the guide's positions, as the G-buffer's: -(view x).z.
+  const glm::mat4& view = ctx.camera.view;
+  const glm::vec4 depthPlane(-view[0][2], -view[1][2], -view[2][2], -view[3][2]);
   for (int l = 0; l < DenoiseState::kLayers; ++l) {
     if (!layerRuns(s, l)) continue;
     DenoiseState::Layer& L = s.layers[l];
@@ -305,7 +311,8 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
     int src = 0;
     for (uint32_t i = 0; i < dispatches; ++i) {
       const int dst = atrousTarget(i, dispatches);
-      const VkDescriptorSet set = L.atrousSets[atrousSetIndex(src, dst)];
+      const int kernel = i < d.atrousWideIterations ? 1 : 0;  // 5x5, else 3x3
+      const VkDescriptorSet set = L.atrousSets[s.guideParity][atrousSetIndex(src, dst)];
       const shader::DenoiseAtrousPush push{{s.width, s.height},
                                            1u << i,
                                            d.atrousIterations == 0 ? 1u : 0u,
@@ -314,6 +321,7 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
                                            d.sigmaPlane,
                                            d.skipRelativeStd,
                                            d.skipInactiveTiles ? 1u : 0u,
+                                           depthPlane,
                                            0u,
                                            0u,
                                            0u};
@@ -323,8 +331,8 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
         // W_p of this iteration's scatter, from its input.
         cmd.transition(L.weights, vk::state::kComputeReadWrite);
         cmd.flushBarriers();
-        cmd.bindPipeline(s.weightsPipeline);
-        cmd.bindDescriptorSet(s.weightsPipeline, 0, set);
+        cmd.bindPipeline(s.weightsPipeline[kernel]);
+        cmd.bindDescriptorSet(s.weightsPipeline[kernel], 0, set);
         cmd.pushConstants(s.atrousLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
         cmd.dispatch((s.width + 7) / 8, (s.height + 7) / 8);
       }
@@ -332,8 +340,8 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
       cmd.transition(*chain[dst], vk::state::kComputeReadWrite);
       cmd.transition(L.tiles[dst], vk::state::kComputeReadWrite);
       cmd.flushBarriers();
-      cmd.bindPipeline(s.atrousPipeline);
-      cmd.bindDescriptorSet(s.atrousPipeline, 0, set);
+      cmd.bindPipeline(s.atrousPipeline[kernel]);
+      cmd.bindDescriptorSet(s.atrousPipeline[kernel], 0, set);
       cmd.pushConstants(s.atrousLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
       cmd.dispatch((s.width + 7) / 8, (s.height + 7) / 8);
       src = dst;

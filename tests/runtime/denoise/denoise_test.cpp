@@ -183,11 +183,9 @@ TEST_F(DenoiseTest, LowersErrorAgainstReference) {
 // pixel wide) the denoised frame must still beat the raw frame, and the focus pixel must keep its
 // level. A history clamp centred on the 3x3 mean alone fails this (it caps a one-pixel peak at
 // mean + 2 std = 0.74 x the peak every frame: a bias no ray count removes).
-// Energy: a gather filter with edge-stopping weights is not conservative (a bright sample that
-// takes in dark neighbours which only partly take it in loses flux). The symmetric luminance
-// weight and empty pixels that still gather keep the loss small: measured on lavapipe (64x64,
-// 0.5 rays per texel) the first frame keeps 0.79 of the raw flux (the filter has only the
-// spatial variance there; the centre's std alone kept 0.50), frames 24-31 1.01.
+// Energy: the a-trous kernel is symmetric and doubly stochastic (denoise_atrous), so every
+// iteration conserves the temporal result's flux, and the first frame (no history) keeps the raw
+// frame's: issue 14's rule is 2 %; the steady state's is the temporal blend's.
 TEST_F(DenoiseTest, KeepsTheCausticFlux) {
   const shader::GpuCamera cam = camera(kEye, kFocus);
   passes::Renderer r(device(), scene(), settings(0.5f, true));
@@ -212,9 +210,34 @@ TEST_F(DenoiseTest, KeepsTheCausticFlux) {
   }
   std::cout << "denoised / raw flux: first frame " << first << ", frames 24-31 " << den / raw
             << "\n";
-  EXPECT_GT(first, 0.6) << "the first frame's filter lost flux";
+  EXPECT_NEAR(first, 1.0, 0.02) << "the first frame's filter lost or made flux";
   EXPECT_GT(den / raw, 0.93) << "steady state lost flux";
   EXPECT_LT(den / raw, 1.03) << "steady state gained flux";
+}
+
+// Both kernels (DenoiseSettings::atrousWideIterations: 3x3 only, the default 5x5 then 3x3, 5x5
+// only) conserve the first frame's flux to float rounding, and each changes the image.
+TEST_F(DenoiseTest, EveryKernelKeepsTheFirstFramesFlux) {
+  const shader::GpuCamera cam = camera(kEye, kFocus);
+  for (uint32_t wide : {0u, 1u, 4u}) {
+    passes::FrameSettings s = settings(0.5f, true);
+    s.denoiser.atrousWideIterations = wide;
+    passes::Renderer r(device(), scene(), s);
+    r.renderFrame(cam, 0);
+    const std::vector<float> raw = r.readCaustics(kCausticsIllumination);
+    const std::vector<float> den = r.readCausticLayer(kCausticsIllumination);
+    ASSERT_EQ(raw.size(), den.size());
+    double a = 0.0, b = 0.0;
+    size_t changed = 0;
+    for (size_t i = 0; i < raw.size(); ++i) {
+      a += double(raw[i]);
+      b += double(den[i]);
+      changed += std::abs(den[i] - raw[i]) > 1e-3f * std::max(raw[i], 1e-3f);
+    }
+    ASSERT_GT(a, 0.0);
+    EXPECT_NEAR(b / a, 1.0, 1e-4) << "wide iterations " << wide;
+    EXPECT_GT(changed, raw.size() / 100) << "wide iterations " << wide << ": nothing filtered";
+  }
 }
 
 TEST_F(DenoiseTest, OnePixelFocusKeepsItsLevel) {
@@ -560,6 +583,9 @@ TEST_F(DenoiseTest, RejectsAbsurdSettings) {
   s = settings(0.5f, true);
   s.denoiser.atrousIterations = 9;
   expectThrow(s, "atrousIterations");
+  s = settings(0.5f, true);
+  s.denoiser.atrousWideIterations = 9;
+  expectThrow(s, "atrousWideIterations");
   s = settings(0.5f, true);
   s.denoiser.clampSigma = -1.0f;
   expectThrow(s, "clampSigma");

@@ -28,6 +28,7 @@ struct DenoiseState {
   bool causticsActive = false;  // the caustic passes ran: their layers are denoised too
   bool resetPending = true;     // the next frame ignores the history
   uint32_t parity = 0;          // history images [parity] are this frame's
+  uint32_t guideParity = 0;     // the guide the temporal pass wrote this frame
   uint32_t width = 0, height = 0;
   std::array<bool, kLayers> present{};
   struct Layer {
@@ -40,15 +41,20 @@ struct DenoiseState {
     vk::Image scratch[2];  // a-trous ping-pong
     vk::Image output;      // registered as the layer's .denoised resource
     VkDescriptorSet temporalSets[2] = {};
-    VkDescriptorSet atrousSets[6] = {};  // (src, dst) pairs, atrousSetIndex()
+    // [guide parity][(src, dst) pair, atrousSetIndex()]: the sets read this frame's guide
+    VkDescriptorSet atrousSets[2][6] = {};
   };
   std::array<Layer, kLayers> layers;
-  vk::Image prevPosition[2], prevNormal[2];
+  // The guide (shared/denoise.h): [parity] is this frame's (denoise_temporal writes it), the other
+  // last frame's (its history taps read it).
+  vk::Image guide[2];
   vk::Sampler nearest;
   vk::DescriptorSetLayout temporalSetLayout, atrousSetLayout;
   vk::DescriptorPool pool;
   vk::PipelineLayout temporalLayout, atrousLayout;
-  vk::Pipeline temporalPipeline, weightsPipeline, atrousPipeline;
+  vk::Pipeline temporalPipeline;
+  // [0]: the 3x3 kernel, [1]: the 5x5 (kDenoiseAtrousRadiusConstantId 1, 2)
+  vk::Pipeline weightsPipeline[2], atrousPipeline[2];
   uint32_t historyResets = 0;  // frames that started without history
 };
 
@@ -89,7 +95,7 @@ class DenoiseAtrousPass : public Pass {
 
 // Adds denoise_temporal and denoise_atrous; returns their shared state (Renderer toggles
 // active / resetPending on it). Settings are checked in setScene (maxHistory >= 1,
-// atrousIterations <= 8, sigmas > 0, clampSigma >= 0).
+// atrousIterations <= 8, atrousWideIterations <= 8, sigmas > 0, clampSigma >= 0).
 std::shared_ptr<DenoiseState> addDenoisePasses(FrameGraph& graph, bool causticsFixedPoint);
 
 }  // namespace caustics::passes

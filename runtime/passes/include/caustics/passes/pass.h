@@ -100,7 +100,12 @@ enum class PhotonTest { SecondTrace, SameTraversal };
 // The caustic denoiser's parameters (docs/runtime.md, "Denoising").
 struct DenoiseSettings {
   uint32_t atrousIterations = 4;  // a-trous steps 1, 2, 4, 8 px
-  uint32_t maxHistory = 32;       // frames of history (NRD's 32)
+  // The first atrousWideIterations iterations filter with the 5x5 kernel, the later ones with the
+  // 3x3 (a third of the taps; shared/denoise.h kDenoiseAtrousRadiusConstantId). 1: the 1 px step
+  // keeps the 5x5 (its 3x3 lets a focus's noise through: glass_sphere's first-frame p99 1.11 of
+  // the converged), the wider steps smooth as well with 3x3; 0.6x the filter's cost of 4.
+  uint32_t atrousWideIterations = 1;
+  uint32_t maxHistory = 32;  // frames of history (NRD's 32)
   // The history's luminance clamped to this frame's value +- clampSigma shot-noise std.
   float clampSigma = 2.0f;
   // Edge-stopping of the a-trous weights (SVGF eq. 3-5): the same-mean test's width in std of
