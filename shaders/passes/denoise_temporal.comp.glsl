@@ -125,14 +125,22 @@ bool temporalPixel(ivec2 p) {
   }
 
   // Bilinear reprojection; a tap counts only on the same surface (plane distance, normal).
-  vec2 prevPixel = vec2(p) + 0.5 - texelFetch(motion, p, 0).xy;
+  vec2 pixelMotion = texelFetch(motion, p, 0).xy;
+  vec2 prevPixel = vec2(p) + 0.5 - pixelMotion;
+  // The mixed layer (L S+ D S+ E) is seen through a specular event at the first surface: where the
+  // view moved, the first surface's motion does not carry what it shows (a mirror's image, the
+  // floor under the water move otherwise), so its history is elsewhere and has none here; a
+  // still view keeps it. (Its lagging history made the orbit frames worse than raw.)
+  bool viewDependentMoved =
+      pc.noiseModel == kDenoiseNoisePhotons &&
+      dot(pixelMotion, pixelMotion) > kDenoiseStillMotion * kDenoiseStillMotion;
   vec2 f = prevPixel - 0.5;
   ivec2 base = ivec2(floor(f));
   vec2 fr = f - floor(f);
   vec3 hColor = vec3(0.0);
   vec4 hMoments = vec4(0.0);
   float hLength = 0.0, hWeight = 0.0;
-  if (pc.resetHistory == 0u) {
+  if (pc.resetHistory == 0u && !viewDependentMoved) {
     for (int j = 0; j <= 1; ++j) {
       for (int i = 0; i <= 1; ++i) {
         float w = (i == 0 ? 1.0 - fr.x : fr.x) * (j == 0 ? 1.0 - fr.y : fr.y);

@@ -55,6 +55,9 @@ CAUSTICS_CONST(uint, kDenoiseAtrousRadiusConstantId, 1u);
 // acos(kDenoiseNormalCos).
 CAUSTICS_CONST(float, kDenoisePlaneTolerance, 0.01f);
 CAUSTICS_CONST(float, kDenoiseNormalCos, 0.9f);
+// A pixel whose motion vector is shorter than this (px) did not move: the view-dependent mixed
+// layer keeps its history only there (denoise_temporal).
+CAUSTICS_CONST(float, kDenoiseStillMotion, 1e-3f);
 // From this history length on, the temporal moments' variance (SVGF sec. 4.2) may raise the shot
 // noise's estimate (it also sees noise the deposit count does not: deposits of unequal size).
 CAUSTICS_CONST(uint, kDenoiseMinMomentsHistory, 4u);

@@ -301,6 +301,48 @@ TEST_F(DenoiseTest, MixedLayerLowersError) {
   writePng("mirror_mixed_denoised.png", denoised, exposure);
 }
 
+// (a'') The mixed layer is seen through a specular event at the first surface, so where the view
+// moved the first surface's motion does not carry it: after a camera step its history length is
+// 1 at every pixel that has a value (no history), while the illumination layer keeps the
+// reprojected history of the same pixels; a still camera keeps the mixed layer's history.
+TEST_F(DenoiseTest, TheMixedLayerKeepsHistoryOnlyWhereTheViewIsStill) {
+  const fs::path gltf =
+      fs::path(CAUSTICS_SOURCE_DIR) / "scenes/glass_sphere_mirror/glass_sphere_mirror.gltf";
+  bake::BakeOptions o;
+  o.input = gltf;
+  const formats::Package package = bake::bakeScene(o).package;
+  scene::GpuScene mirrorScene(device(), package, gltf);
+  const glm::vec3 eye{0.6f, 0.3f, 0.9f}, target{-1.0f / 12.0f, 0.0f, -1.6f};
+  // History lengths (alpha of the history image) over the pixels where the layer has a value.
+  auto lengths = [](const std::vector<float>& h) {
+    double sum = 0.0;
+    size_t n = 0;
+    for (size_t i = 0; i + 3 < h.size(); i += 4) {
+      if (h[i] + h[i + 1] + h[i + 2] <= 0.0f) continue;
+      sum += double(h[i + 3]);
+      ++n;
+    }
+    return std::pair<double, size_t>(n ? sum / double(n) : 0.0, n);
+  };
+  for (bool moving : {false, true}) {
+    passes::Renderer r(device(), mirrorScene, settings(0.5f, true));
+    for (uint32_t f = 0; f < 3; ++f) {
+      const glm::vec3 step = moving ? float(f) * glm::vec3(0.004f, 0.0f, 0.0f) : glm::vec3(0.0f);
+      r.renderFrame(camera(eye + step, target + step), f);
+    }
+    const auto [mixed, nMixed] = lengths(r.readImage(passes::res::kCausticsMixedHistory));
+    const auto [illum, nIllum] = lengths(r.readImage(kCausticsIlluminationHistory));
+    ASSERT_GT(nMixed, 20u) << "the camera should see the mirrored focus";
+    ASSERT_GT(nIllum, 20u);
+    if (moving) {
+      EXPECT_EQ(mixed, 1.0) << "the mixed layer kept history where the view moved";
+      EXPECT_GT(illum, 2.0) << "the illumination layer lost its reprojected history";
+    } else {
+      EXPECT_GT(mixed, 2.9) << "a still view lost the mixed layer's history";
+    }
+  }
+}
+
 // (b) Bounded (static camera): the temporal result mixes this frame's value with the history
 // clamped to a box around the 3x3 mean (clamp(h, lo, hi) <= max(h, mean), mean <= the 3x3 max),
 // and an a-trous chain of n steps is a convex combination over |q - p| <= R = 2 (2^n - 1). So
