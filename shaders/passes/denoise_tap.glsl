@@ -25,8 +25,8 @@ layout(set = 0, binding = kDenoiseAtrousBindingOutputTiles, scalar) writeonly bu
 #define DENOISE_TILES_INPUT
 #include "passes/denoise_tiles.glsl"
 
-// Two loads a tap (the guide, the input), issued unconditionally at a clamped pixel: a tap's cost
-// on the H100 is its loads, and loads behind branches cost 6 % more (docs/bench/README.md).
+// Two loads a tap (the guide, the input), issued unconditionally at a clamped pixel: loads behind
+// the inside and background branches cost 6 % more on the H100 (docs/bench/README.md).
 DenoiseTap loadTap(ivec2 q) {
   ivec2 c = clamp(q, ivec2(0), ivec2(pc.size) - 1);
   uvec4 g = imageLoad(guide, c);

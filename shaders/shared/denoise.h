@@ -24,9 +24,11 @@ CAUSTICS_CONST(uint, kDenoiseTemporalBindingTiles, 11u);  // uint per 8x8 tile: 
 
 // The guide (denoise_guide.glsl): the G-buffer as the denoiser reads it, one rgba32ui texel a
 // pixel: the world position's float bits and the octahedral normal (packSnorm2x16); background:
-// a NaN position. The a-trous stages read it once a tap (it halves their G-buffer loads: a load
-// is what a tap costs on the H100, docs/bench/README.md), and it is next frame's history
-// geometry. The writeGeometry dispatch of denoise_temporal writes it.
+// a NaN position. The a-trous stages read it once a tap (one load for the G-buffer instead of
+// two), and it is next frame's history geometry (the history taps' loads halve: the temporal
+// pass's 5 %; the a-trous got no faster, docs/bench/README.md). The writeGeometry dispatch of
+// denoise_temporal writes it.
+
 // denoise_weights and denoise_atrous (set 0): per iteration and layer, denoise_weights writes each
 // pixel's normalisation W_p = sum_q h w(p, q) (the weight it sends out), then denoise_atrous
 // gathers out_q = sum_p h w(p, q) c_p / W_p: a scatter written as a gather, so every pixel's
