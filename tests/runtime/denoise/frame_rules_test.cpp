@@ -295,6 +295,7 @@ TEST_P(FrameRulesTest, MovingCamera) {
       // views, the history holds parts of them.
       const Row row = judge(raw, den, conv[i], mean(conv[i]));
       if (std::getenv("CAUSTICS_FRAME_RULES_DUMP")) {  // the worst pixels (diagnosis)
+        std::printf("  raw mean / converged mean %.4f\n", mean(raw) / mean(conv[i]));
         std::vector<size_t> idx(raw.size() / 3);
         for (size_t k = 0; k < idx.size(); ++k)
           idx[k] = k;
