@@ -11,8 +11,9 @@
 // apart from the tested frames'). Scenes at 96x54 with 64^2 light maps: lavapipe renders them in
 // tens of ms a frame. Every row is printed (the table of docs/results.md comes from caustics-bench,
 // which reports the same quantities at larger sizes). To measure another filter setting,
-// CAUSTICS_FRAME_RULES_ITER=N and CAUSTICS_FRAME_RULES_WIDE=N set the denoiser's
-// atrousIterations and atrousWideIterations (docs/bench/denoiser-2026-12-25).
+// CAUSTICS_FRAME_RULES_ITER=N, CAUSTICS_FRAME_RULES_WIDE=N and CAUSTICS_FRAME_RULES_SIGMA_L=X set
+// the denoiser's atrousIterations, atrousWideIterations and sigmaLuminance
+// (docs/bench/denoiser-2026-12-25).
 #include <gtest/gtest.h>
 
 #include <glm/glm.hpp>
@@ -193,6 +194,8 @@ class FrameRulesTest : public VulkanTest, public ::testing::WithParamInterface<S
       s.denoiser.atrousIterations = uint32_t(std::stoul(n));
     if (const char* n = std::getenv("CAUSTICS_FRAME_RULES_WIDE"))
       s.denoiser.atrousWideIterations = uint32_t(std::stoul(n));
+    if (const char* x = std::getenv("CAUSTICS_FRAME_RULES_SIGMA_L"))
+      s.denoiser.sigmaLuminance = std::stof(x);
     return s;
   }
   shader::GpuCamera camera(uint32_t pose) const {
