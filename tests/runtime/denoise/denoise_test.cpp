@@ -46,6 +46,12 @@ const glm::vec3 kFocus(-1.0f / 12.0f, 0.0f, 0.0f);  // scenes/README.md
 const glm::vec3 kEye = kFocus + glm::vec3(-0.8f, 0.6f, 0.8f);
 
 const fs::path kGltf = fs::path(CAUSTICS_SOURCE_DIR) / "scenes/glass_sphere/glass_sphere.gltf";
+// scenes/glass_sphere_mirror, seen toward the focus's mirror image (-1/12, 0, -1.6), past the
+// sphere, hitting the mirror at (0.14, 0.10, -0.8): a mixed caustic (L S D S E).
+const fs::path kMirrorGltf =
+    fs::path(CAUSTICS_SOURCE_DIR) / "scenes/glass_sphere_mirror/glass_sphere_mirror.gltf";
+const glm::vec3 kMirrorEye(0.6f, 0.3f, 0.9f);
+const glm::vec3 kMirrorTarget(-1.0f / 12.0f, 0.0f, -1.6f);
 
 shader::GpuCamera camera(glm::vec3 eye, glm::vec3 target, uint32_t w = kW, uint32_t h = kH) {
   return passes::makeCamera(passes::lookAtCameraToWorld(eye, target), kYfov, w, h, 0.05f, 50.0f);
@@ -120,6 +126,12 @@ class DenoiseTest : public VulkanTest {
     VulkanTest::TearDown();
   }
   scene::GpuScene& scene() { return *m_scene; }
+  // glass_sphere_mirror, baked and uploaded (kMirrorGltf).
+  std::unique_ptr<scene::GpuScene> mirrorScene() {
+    bake::BakeOptions o;
+    o.input = kMirrorGltf;
+    return std::make_unique<scene::GpuScene>(device(), bake::bakeScene(o).package, kMirrorGltf);
+  }
 
   static formats::Package* s_package;
   std::unique_ptr<scene::GpuScene> m_scene;
@@ -266,19 +278,12 @@ TEST_F(DenoiseTest, OnePixelFocusKeepsItsLevel) {
 // mirror (z = -0.8) is a mixed caustic (L S D S E); the camera sees the mirror, not the floor
 // focus. Same protocol as (a) on caustics_mixed.
 TEST_F(DenoiseTest, MixedLayerLowersError) {
-  const fs::path gltf =
-      fs::path(CAUSTICS_SOURCE_DIR) / "scenes/glass_sphere_mirror/glass_sphere_mirror.gltf";
-  bake::BakeOptions o;
-  o.input = gltf;
-  const formats::Package package = bake::bakeScene(o).package;
-  scene::GpuScene mirrorScene(device(), package, gltf);
-  // Toward the focus's mirror image (-1/12, 0, -1.6), past the sphere, hitting the mirror at
-  // (0.14, 0.10, -0.8).
-  const shader::GpuCamera cam = camera({0.6f, 0.3f, 0.9f}, {-1.0f / 12.0f, 0.0f, -1.6f});
-  const std::vector<float> reference = referenceLayer(device(), mirrorScene, cam, kCausticsMixed);
+  const std::unique_ptr<scene::GpuScene> mirror = mirrorScene();
+  const shader::GpuCamera cam = camera(kMirrorEye, kMirrorTarget);
+  const std::vector<float> reference = referenceLayer(device(), *mirror, cam, kCausticsMixed);
   ASSERT_GT(*std::max_element(reference.begin(), reference.end()), 1.0f)
       << "the camera should see the mirrored focus";
-  passes::Renderer r(device(), mirrorScene, settings(0.5f, true));
+  passes::Renderer r(device(), *mirror, settings(0.5f, true));
   constexpr uint32_t kFrames = 8;
   std::vector<float> raw, mean(reference.size(), 0.0f), denoised;
   for (uint32_t f = 0; f < kFrames; ++f) {
@@ -306,13 +311,7 @@ TEST_F(DenoiseTest, MixedLayerLowersError) {
 // 1 at every pixel that has a value (no history), while the illumination layer keeps the
 // reprojected history of the same pixels; a still camera keeps the mixed layer's history.
 TEST_F(DenoiseTest, TheMixedLayerKeepsHistoryOnlyWhereTheViewIsStill) {
-  const fs::path gltf =
-      fs::path(CAUSTICS_SOURCE_DIR) / "scenes/glass_sphere_mirror/glass_sphere_mirror.gltf";
-  bake::BakeOptions o;
-  o.input = gltf;
-  const formats::Package package = bake::bakeScene(o).package;
-  scene::GpuScene mirrorScene(device(), package, gltf);
-  const glm::vec3 eye{0.6f, 0.3f, 0.9f}, target{-1.0f / 12.0f, 0.0f, -1.6f};
+  const std::unique_ptr<scene::GpuScene> mirror = mirrorScene();
   // History lengths (alpha of the history image) over the pixels where the layer has a value.
   auto lengths = [](const std::vector<float>& h) {
     double sum = 0.0;
@@ -325,10 +324,10 @@ TEST_F(DenoiseTest, TheMixedLayerKeepsHistoryOnlyWhereTheViewIsStill) {
     return std::pair<double, size_t>(n ? sum / double(n) : 0.0, n);
   };
   for (bool moving : {false, true}) {
-    passes::Renderer r(device(), mirrorScene, settings(0.5f, true));
+    passes::Renderer r(device(), *mirror, settings(0.5f, true));
     for (uint32_t f = 0; f < 3; ++f) {
       const glm::vec3 step = moving ? float(f) * glm::vec3(0.004f, 0.0f, 0.0f) : glm::vec3(0.0f);
-      r.renderFrame(camera(eye + step, target + step), f);
+      r.renderFrame(camera(kMirrorEye + step, kMirrorTarget + step), f);
     }
     const auto [mixed, nMixed] = lengths(r.readImage(passes::res::kCausticsMixedHistory));
     const auto [illum, nIllum] = lengths(r.readImage(kCausticsIlluminationHistory));
