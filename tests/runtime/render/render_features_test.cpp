@@ -161,6 +161,20 @@ nlohmann::json diffuseMaterial(const std::string& name, float albedo) {
             {"roughnessFactor", 1.0}}}};
 }
 
+// The glTF top-level entries of the clear-coat tests' three textures, one sampler: 0 coat.png
+// (the coat factor and roughness), 1 coat_normal.png, 2 base_normal.png (writeConstantPng them
+// into the glTF's folder), with the extensions the materials use.
+nlohmann::json coatTextures(const nlohmann::json& extensionsUsed) {
+  return {{"extensionsUsed", extensionsUsed},
+          {"images",
+           {{{"uri", "coat.png"}}, {{"uri", "coat_normal.png"}}, {{"uri", "base_normal.png"}}}},
+          {"samplers", {nlohmann::json::object()}},
+          {"textures",
+           {{{"source", 0}, {"sampler", 0}},
+            {{"source", 1}, {"sampler", 0}},
+            {{"source", 2}, {"sampler", 0}}}}};
+}
+
 // A 4x4 PNG of one colour (rgb in [0, 1], rounded to 8 bits) in dir.
 void writeConstantPng(const fs::path& dir, const std::string& name, glm::vec3 rgb) {
   std::vector<uint8_t> png(4 * 4 * 3);
@@ -800,15 +814,8 @@ TEST_F(RenderFeaturesTest, TheClearcoatsTexturesAndNormalMapApplyAtTheGbuffer) {
         {{"KHR_materials_specular", noSpecular},
          {"KHR_materials_clearcoat",
           {{"clearcoatFactor", 0.8}, {"clearcoatRoughnessFactor", 0.0}}}}}}};
-  const nlohmann::json extra = {
-      {"extensionsUsed", {"KHR_materials_specular", "KHR_materials_clearcoat"}},
-      {"images",
-       {{{"uri", "coat.png"}}, {{"uri", "coat_normal.png"}}, {{"uri", "base_normal.png"}}}},
-      {"samplers", {nlohmann::json::object()}},
-      {"textures",
-       {{{"source", 0}, {"sampler", 0}},
-        {{"source", 1}, {"sampler", 0}},
-        {{"source", 2}, {"sampler", 0}}}}};
+  const nlohmann::json extra =
+      coatTextures(nlohmann::json::array({"KHR_materials_specular", "KHR_materials_clearcoat"}));
   const fs::path gltf = writeGltf(dir, "clearcoat_gbuffer", {left, right}, materials, {}, extra);
   const fs::path pkg = dir / "clearcoat_gbuffer.cbk";
   bakePackage(gltf, pkg);
@@ -886,15 +893,7 @@ TEST_F(RenderFeaturesTest, TheRayTracedGbufferWritesTheRastersTexels) {
            {"clearcoatRoughnessFactor", 0.5},
            {"clearcoatRoughnessTexture", {{"index", 0}}},
            {"clearcoatNormalTexture", {{"index", 1}, {"scale", 1.0}}}}}}}}};
-  const nlohmann::json extra = {
-      {"extensionsUsed", {"KHR_materials_clearcoat"}},
-      {"images",
-       {{{"uri", "coat.png"}}, {{"uri", "coat_normal.png"}}, {{"uri", "base_normal.png"}}}},
-      {"samplers", {nlohmann::json::object()}},
-      {"textures",
-       {{{"source", 0}, {"sampler", 0}},
-        {{"source", 1}, {"sampler", 0}},
-        {{"source", 2}, {"sampler", 0}}}}};
+  const nlohmann::json extra = coatTextures(nlohmann::json::array({"KHR_materials_clearcoat"}));
   const fs::path coated = writeGltf(dir, "coated", {plane}, materials, {{{0, 2, 0}, 5.0f}}, extra);
   bakePackage(coated, dir / "coated.cbk");
 
