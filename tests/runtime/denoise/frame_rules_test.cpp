@@ -126,7 +126,10 @@ struct Row {
 // rawMean: for a still camera the mean of the raw frames the denoised frame's history holds
 // (frames 1..f; on frame 1 that frame's): a single raw frame's mean moves with its own noise (the
 // atrium's mixed layer: 0.57x to 2.4x the converged mean from frame to frame), and the temporal
-// mean of those frames is what the history is. Along the orbit the converged mean of the pose.
+// mean of those frames is what the history is. Along the orbit the converged mean of the pose:
+// the raw single frame there is no reference for a history of other views (measured 2026-12-25:
+// against it the atrium's illumination, 1.001 of the converged mean, read 1.052, its raw frame
+// being 0.952; cornell_box's 0.976 read 1.017).
 Row judge(const std::vector<float>& raw, const std::vector<float>& den,
           const std::vector<float>& converged, double rawMean) {
   const metrics::Metrics mr = metrics::compare(raw, converged, 3);
