@@ -15,6 +15,12 @@
 #   glass_sphere_env        glass_sphere_d3 + a constant environment (issue 12 §4)
 #   glass_sphere_area       glass_sphere_d3 with the point light as a 5 cm emissive disc
 #   gbuffer_ray_*           atrium_d3, pool_d3, glass_sphere_d3, oov_k4 with --gbuffer ray
+#   *_nomaps, {vis,oov}_nomaps_k*   the same with --light-maps off (no light_maps pass: every
+#                           texel of a view traced; issue 15 §3)
+#   frame_fast_*            the whole frame (both caustic layers, denoised) with --gbuffer ray
+#                           --light-maps off: the passes this card runs fastest
+#   *_nomixed               with --no-mixed and the baseline: caustic_trace and caustic_trace_only
+#                           over exactly the same rays (the baseline replays every segment)
 #   obs_budget_<B>_<scene>  atrium / glass_sphere without caustics, --observation-budget B
 #   denoise_atrium(_half)   atrium, depth 3, --denoise at 1 / 0.5 rays per texel (issue 6 §6)
 #   denoise_*_noskip        the same without the denoiser's tile skip (issue 14 §4; same image)
@@ -116,6 +122,9 @@ for k in 4 8 12 16; do
   run "oov_k$k" "$d" atrium "${C[@]}" --max-depth 1 --look-at "$OOV"
   # Issue 4 §7: the sphere test's cost per light = the slope of (vis - vis_nomixed) caustic ms.
   run "vis_nomixed_k$k" "$d" atrium "${C[@]}" --max-depth 1 --no-mixed
+  # Issue 15 §3: without the rasterized light maps (every texel of a view traced).
+  run "vis_nomaps_k$k" "$d" atrium "${C[@]}" --max-depth 1 --light-maps off
+  run "oov_nomaps_k$k" "$d" atrium "${C[@]}" --max-depth 1 --look-at "$OOV" --light-maps off
 done
 run atrium_nocaustics atrium atrium --no-caustics
 run pool_d3 pool pool "${C[@]}" --max-depth 3 --trace-only-baseline
@@ -127,6 +136,23 @@ run gbuffer_ray_atrium_d3 atrium atrium "${C[@]}" --max-depth 3 --gbuffer ray
 run gbuffer_ray_pool_d3 pool pool "${C[@]}" --max-depth 3 --gbuffer ray
 run gbuffer_ray_glass_sphere_d3 glass_sphere glass_sphere "${C[@]}" --max-depth 3 --gbuffer ray
 run gbuffer_ray_oov_k4 atrium atrium "${C[@]}" --max-depth 1 --look-at "$OOV" --gbuffer ray
+# Issue 15 §3: no light_maps pass (--light-maps off: every texel of a view with rays is traced,
+# the rays of texels the map would drop end on their first hit), with the trace-only baseline
+# over the same rays; then the whole frame with both fast paths.
+run atrium_d3_nomaps atrium atrium "${C[@]}" --max-depth 3 --trace-only-baseline --light-maps off
+run pool_d3_nomaps pool pool "${C[@]}" --max-depth 3 --trace-only-baseline --light-maps off
+run glass_sphere_d3_nomaps glass_sphere glass_sphere "${C[@]}" --max-depth 3 --trace-only-baseline \
+  --light-maps off
+for s in atrium pool glass_sphere; do
+  run "frame_fast_$s" "$s" "$s" "${C[@]}" --max-depth 3 --denoise --gbuffer ray --light-maps off
+done
+# Issue 15 §3: caustic_trace against the trace-only pass over the same rays (every segment) with
+# no photon-sphere tests (--no-mixed), which the baseline does not replay: the same ray count.
+run atrium_d3_nomixed atrium atrium "${C[@]}" --max-depth 3 --trace-only-baseline --no-mixed
+run atrium_d3_nomaps_nomixed atrium atrium "${C[@]}" --max-depth 3 --trace-only-baseline --no-mixed \
+  --light-maps off
+run glass_sphere_d3_nomixed glass_sphere glass_sphere "${C[@]}" --max-depth 3 --trace-only-baseline \
+  --no-mixed
 # Issue 14 §4: the observation's cost against its split budget (--observation-budget; the
 # default 24), without the caustic passes: the one-frame error per budget is
 # RenderTest.ObservationBudgetTradesSegmentsForNoiseNotLight's.

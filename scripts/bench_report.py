@@ -120,11 +120,14 @@ def main(argv):
     if base:
         w("## Caustic rays per second against the trace-only baseline")
         w("")
-        w("`caustic_trace_only` traces exactly caustic_trace's first-segment rays (same texels, "
-          "jitter and counts) with a t-only payload, no shading and no deposit, in the same frame "
-          "against the same TLAS. caustic_trace's rays include its path segments (depth > 0).")
+        w("`caustic_trace_only` traces exactly caustic_trace's scene rays (the first segments "
+          "from the same texels, jitter and counts; every later segment and exit probe from the "
+          "log caustic_trace writes when the baseline is on) with a t-only payload, no shading "
+          "and no deposit, in the same frame against the same TLAS. Not replayed: mixed "
+          "caustics' photon-sphere tests, which caustic_trace's ms include (`*_nomixed` rows "
+          "have none). Runs before 2026-12-25 (third session) replayed the first segments only.")
         w("")
-        w("| run | caustic_trace rays/frame | of which first segments | caustic_trace ms | "
+        w("| run | caustic_trace rays/frame | trace-only rays/frame | caustic_trace ms | "
           "trace-only ms | caustic_trace Mrays/s | trace-only Mrays/s | trace-only / caustic_trace "
           "rays/s |")
         w("|---|---:|---:|---:|---:|---:|---:|---:|")
@@ -142,7 +145,7 @@ def main(argv):
     # Per-light cost.
     sweep = {}
     for name, t in by.items():
-        for kind in ("vis", "oov", "vis_nomixed"):
+        for kind in ("vis", "oov", "vis_nomixed", "vis_nomaps", "oov_nomaps"):
             if name.startswith(kind + "_k"):
                 sweep.setdefault(kind, {})[int(name[len(kind) + 2:])] = t
     if sweep:
@@ -173,7 +176,9 @@ def main(argv):
         w("")
         w("| camera | passes | intercept ms | slope ms/light | R² | points |")
         w("|---|---|---:|---:|---:|---:|")
-        for kind, label in (("vis", "visible (camera 0)"), ("oov", "out of view")):
+        for kind, label in (("vis", "visible (camera 0)"), ("oov", "out of view"),
+                            ("vis_nomaps", "visible, --light-maps off"),
+                            ("oov_nomaps", "out of view, --light-maps off")):
             pts = sweep.get(kind, {})
             for passes in (CAUSTIC_PASSES, ILLUMINATION_PASSES):
                 f = fit(sorted(pts), [caustic_ms(pts[k], passes) for k in sorted(pts)])

@@ -36,6 +36,18 @@ layout(set = 0, binding = kCausticBindingEmitters, scalar) readonly buffer Emitt
   GpuEmitter emitters[];
 };
 
+// The trace-only baseline's segment log (shared/caustics.h): written by caustic_trace, replayed by
+// caustic_trace_only. A 1-element stand-in when the baseline is off.
+layout(set = 0, binding = kCausticBindingSegmentCounts, scalar) buffer SegmentCounts {
+  uint segmentCounts[];
+};
+layout(set = 0, binding = kCausticBindingSegments, scalar) buffer Segments {
+  CausticSegment segments[];
+};
+// The ray traceTexelRay is called for, among the dispatch's texel rays (texel index times the
+// rays a texel may have, plus k; set by passes/caustic_texel_rays.glsl): its slots in the log.
+uint texelRayIndex;
+
 // The scene's material textures (common/material.glsl reads them by these names).
 layout(set = 0, binding = kCausticBindingTextures) uniform sampler2D textures[];
 #include "common/material.glsl"

@@ -68,9 +68,10 @@ uint traceTexelRays(uvec3 id) {
   if (t.v.rayBudget == 0u && pc.reference == 0u) return 0u;
   // The visibility map is the ray density: texels without a specular surface get no rays. An
   // area light's map is rasterized from its centroid, but its rays start all over the emitter:
-  // every texel of its (tightly fitted) view is traced.
+  // every texel of its (tightly fitted) view is traced. Without maps (pc.everyTexel) every texel
+  // is traced and its rays find (or miss) the view's specular surfaces themselves.
   ivec3 texel = ivec3(id);
-  if (pc.reference == 0u && light.type != kLightArea &&
+  if (pc.reference == 0u && pc.everyTexel == 0u && light.type != kLightArea &&
       (imageLoad(mapPosition, texel).w == 0.0 || imageLoad(mapMaterial, texel).x == 0u))
     return 0u;
   vec2 ndc = texelNdc(id.xy, pc.resolution);
@@ -93,6 +94,7 @@ uint traceTexelRays(uvec3 id) {
       if (u >= frac) break;
     }
     rngState = pcgHash(stream ^ pcgHash(texelIndex * 64u + k));
+    texelRayIndex = texelIndex * count + k;
     // Each ray starts at a uniformly jittered point of its texel, found by tracing the light's
     // ray through it (the texel centre's stored point would give every ray of a texel the same
     // path: a regular, aliased pattern that more rays do not refine).

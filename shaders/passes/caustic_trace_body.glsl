@@ -39,6 +39,15 @@ layout(location = 0) rayPayloadEXT CausticHit hit;
 
 bool cameraSees(vec3 p, vec3 ng, vec3 toCam, float d);
 
+// The trace-only baseline's log (pc.logSegments != 0; shared/caustics.h): each scene segment of
+// the path after its first, replayed by caustic_trace_only over exactly these rays.
+uint loggedSegments;
+void logSegment(vec3 origin, vec3 d, float tMax, uint mask) {
+  if (loggedSegments >= pc.logSegments) return;
+  segments[texelRayIndex * pc.logSegments + loggedSegments] = CausticSegment(origin, tMax, d, mask);
+  loggedSegments++;
+}
+
 // Splat of flux `phi` landing on a diffuse point p (normal n facing the incoming light, geometric
 // normal ng, albedo rho) into the camera pixel it projects to, if the camera sees p: real time,
 // a depth test against the G-buffer instead of a visibility ray, as the method does; reference
@@ -138,12 +147,15 @@ void tracePath(vec3 pos, vec3 n, vec3 ng, uint mat, vec2 uv, vec3 d, vec3 phi) {
       float probeLength = exitProbe(pos, ng, d, reach, probeOrigin);
       traceExitProbe(probeOrigin, d, probeLength);
       atomicAdd(stats.raysTraced, 1u);
+      logSegment(probeOrigin, d, probeLength, kMaskDiffuse);
       landed = hit.t >= 0.0 && hit.instance != from;
     }
     // The scene, or scene + photon spheres in one traversal (photon_gather.glsl).
     if (!landed) {
-      traceLightSegment(offsetOrigin(pos, ng, d, reach), d);
+      vec3 origin = offsetOrigin(pos, ng, d, reach);
+      traceLightSegment(origin, d);
       atomicAdd(stats.raysTraced, 1u);
+      logSegment(origin, d, 1e30, 0xFFu);
     }
     if (hit.t < 0.0) break;
     // Beer-Lambert inside glass: glTF volume, sigma = -ln(attenuationColor) / attenuationDistance.
@@ -187,7 +199,7 @@ vec3 texelFlux(GpuLightView v, GpuLight light, vec2 ndc, vec2 size, vec3 dir, fl
 
 // The first segment of one ray of a texel (passes/caustic_texel_rays.glsl): it counts only if it
 // lands on a specular instance of this view too; then the light path goes on from its hit.
-void traceTexelRay(TexelRays t, vec2 ndc, vec3 origin, vec3 dir) {
+void traceFirstSegment(TexelRays t, vec2 ndc, vec3 origin, vec3 dir) {
   hit.t = -1.0;
   // From the light: a relative tMin (common/ray_offset.glsl) skips a surface the light sits on.
   traceRayEXT(sceneTlas, gl_RayFlagsNoneEXT, 0xFF, 0, 0, 0, origin, offsetDistance(origin, 0.0),
@@ -198,6 +210,13 @@ void traceTexelRay(TexelRays t, vec2 ndc, vec3 origin, vec3 dir) {
     return;
   vec3 phi = texelFlux(t.v, lights[t.v.light], ndc, t.size, dir, hit.t, t.source) / t.nRays;
   tracePath(hit.position, hit.normal, hit.geoNormal, hit.material, hit.uv, dir, phi);
+}
+
+// One texel ray: its path, and (with the baseline's log) how many segments it logged.
+void traceTexelRay(TexelRays t, vec2 ndc, vec3 origin, vec3 dir) {
+  loggedSegments = 0u;
+  traceFirstSegment(t, ndc, origin, dir);
+  if (pc.logSegments != 0u) segmentCounts[texelRayIndex] = loggedSegments;
 }
 
 void main() {

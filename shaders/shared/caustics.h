@@ -55,7 +55,12 @@ CAUSTICS_CONST(uint, kCausticBindingMapMaterial, 14u);
 CAUSTICS_CONST(uint, kCausticBindingLayerViews, 15u);     // uint per layer: light view, ~0u none
 CAUSTICS_CONST(uint, kCausticBindingViewInstances, 16u);  // bitset per view over instances
 CAUSTICS_CONST(uint, kCausticBindingEmitters, 17u);       // GpuEmitter[] (area lights)
-CAUSTICS_CONST(uint, kCausticBindingTextures, 18u);  // the scene's sampler2D[] (bindless: last)
+// The trace-only baseline's segment log (FrameSettings::traceOnlyBaseline; caustic_trace writes,
+// caustic_trace_only replays): per texel ray, the number of segments after its first, and those
+// segments (CausticSegment, CausticPush::logSegments slots a ray).
+CAUSTICS_CONST(uint, kCausticBindingSegmentCounts, 18u);
+CAUSTICS_CONST(uint, kCausticBindingSegments, 19u);
+CAUSTICS_CONST(uint, kCausticBindingTextures, 20u);  // the scene's sampler2D[] (bindless: last)
 
 CAUSTICS_CONST(uint, kCausticNoView, 0xFFFFFFFFu);
 
@@ -78,6 +83,16 @@ struct CausticStats {
 };
 CAUSTICS_ASSERT_SIZE(CausticStats, 32);
 
+// One segment of a light path after its first, as caustic_trace traced it against the scene TLAS
+// (tMin 0, gl_RayFlagsNoneEXT): the trace-only baseline traces it again.
+struct CausticSegment {
+  vec3 origin;
+  float tMax;
+  vec3 dir;
+  uint mask;  // the instance mask (0xFF; kMaskDiffuse for an exit probe)
+};
+CAUSTICS_ASSERT_SIZE(CausticSegment, 32);
+
 // Push constants of caustic_trace (one texture array per dispatch).
 struct CausticPush {
   uint resolution;  // texels per side of this array's layers
@@ -95,9 +110,15 @@ struct CausticPush {
   // at the jittered point, and a deposit is tested with a visibility ray to the camera instead of
   // the depth test.
   uint reference;
-  uint _pad1;
+  // FrameSettings::lightMaps == Off, 0 / 1: every texel of a view with a ray budget gets rays
+  // (no light-map mask; light_maps does not run).
+  uint everyTexel;
+  // The trace-only baseline (FrameSettings::traceOnlyBaseline, not in reference mode): the
+  // segments a texel ray may log after its first (2 x maxDepth: an exit probe and a segment per
+  // event); 0: no log.
+  uint logSegments;
 };
-CAUSTICS_ASSERT_SIZE(CausticPush, 48);
+CAUSTICS_ASSERT_SIZE(CausticPush, 52);
 
 // Push constants of one light_maps draw (one geometry of one instance into one view's layer).
 // viewProj is the view's projection times its view matrix with the depth row replaced

@@ -55,7 +55,8 @@ struct Options {
   float photonRadiusScale = 1.0f;           // k of the sphere-radius rule (docs/runtime.md)
   std::string photonTest = "second-trace";  // the faster variant on lavapipe (docs/runtime.md)
   bool noPhotonSort = false;
-  std::string gbuffer = "raster";  // raster | ray (FrameSettings::gbuffer)
+  std::string gbuffer = "raster";    // raster | ray (FrameSettings::gbuffer)
+  std::string lightMaps = "raster";  // raster | off (FrameSettings::lightMaps)
   uint32_t seed = 0;
   bool deterministic = false;
   int device = -1;
@@ -426,6 +427,8 @@ int run(Options o) {  // a copy: --denoise may imply --last-frame-only
   settings.photonSort = !o.noPhotonSort;
   settings.gbuffer =
       o.gbuffer == "ray" ? passes::GbufferMode::RayTraced : passes::GbufferMode::Raster;
+  settings.lightMaps =
+      o.lightMaps == "off" ? passes::LightMapMode::Off : passes::LightMapMode::Raster;
   settings.seed = o.seed;
   settings.deterministic = o.deterministic;
   settings.traceOnlyBaseline = o.traceOnlyBaseline;
@@ -628,6 +631,7 @@ int run(Options o) {  // a copy: --denoise may imply --last-frame-only
                        {"photon_test", o.photonTest},
                        {"photon_sort", !o.noPhotonSort},
                        {"gbuffer", o.gbuffer},
+                       {"light_maps", o.lightMaps},
                        {"trace_only_baseline", o.traceOnlyBaseline},
                        {"seed", o.seed},
                        {"deterministic", o.deterministic},
@@ -760,6 +764,11 @@ int main(int argc, char** argv) {
                  "primary ray per pixel: the same texels; faster on GPUs with little raster "
                  "hardware, docs/bench/README.md)")
       ->check(CLI::IsMember({"raster", "ray"}));
+  app.add_option("--light-maps", o.lightMaps,
+                 "which light-view texels get caustic rays: raster (default: the rasterized "
+                 "visibility map's specular texels) or off (every texel of a view with rays, no "
+                 "map pass: faster on GPUs with little raster hardware, docs/bench/README.md)")
+      ->check(CLI::IsMember({"raster", "off"}));
   app.add_option("--seed", o.seed, "random seed (same seed: identical image with --deterministic)");
   app.add_flag("--deterministic", o.deterministic,
                "fixed-point caustic accumulation: bit-identical output for a seed");

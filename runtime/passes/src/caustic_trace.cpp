@@ -21,6 +21,12 @@ PassIo CausticTracePass::io() const {
           {lightMapName(kind, a), ResourceKind::Image, vk::state::kRayTracingRead, false});
     }
   }
+  for (uint32_t a = 0; a < m_state->arrays().size(); ++a) {
+    for (const char* kind : {kSegmentCounts, kSegments}) {
+      io.outputs.push_back(
+          {lightMapName(kind, a), ResourceKind::Buffer, vk::state::kRayTracingReadWrite, false});
+    }
+  }
   io.outputs.push_back(
       {res::kCausticsIllumination, ResourceKind::Buffer, vk::state::kRayTracingReadWrite, false});
   io.outputs.push_back(

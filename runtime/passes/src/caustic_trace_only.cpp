@@ -17,6 +17,13 @@ PassIo CausticTraceOnlyPass::io() const {
           {lightMapName(kind, a), ResourceKind::Image, vk::state::kRayTracingRead, false});
     }
   }
+  // The segments caustic_trace logged this frame (shared/caustics.h).
+  for (uint32_t a = 0; a < m_state->arrays().size(); ++a) {
+    for (const char* kind : {kSegmentCounts, kSegments}) {
+      io.inputs.push_back(
+          {lightMapName(kind, a), ResourceKind::Buffer, vk::state::kRayTracingRead, false});
+    }
+  }
   // caustic_trace cleared the counters this frame; this pass adds traceOnlyRays.
   io.outputs.push_back(
       {kCausticStatsBuffer, ResourceKind::Buffer, vk::state::kRayTracingReadWrite, false});

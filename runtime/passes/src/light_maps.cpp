@@ -2,6 +2,7 @@
 #include "caustics/passes/light_maps.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <glm/gtc/type_ptr.hpp>
 #include <stdexcept>
@@ -117,6 +118,19 @@ shader::CausticPush CausticState::push(const MapArray& a, const FrameSettings& s
   // Reference mode: paths up to referenceMaxDepth events (Russian roulette ends them unbiased).
   p.maxDepth = s.reference ? s.referenceMaxDepth : s.maxDepth;
   p.reference = s.reference ? 1u : 0u;
+  p.everyTexel = s.lightMaps == LightMapMode::Off ? 1u : 0u;
+  if (s.traceOnlyBaseline && !s.reference) {
+    const uint32_t raysPerTexel = uint32_t(std::ceil(s.raysPerTexel));
+    if (raysPerTexel > m_logRaysPerTexel || 2 * s.maxDepth > m_logSegments) {
+      throw std::runtime_error(
+          "caustic passes: the trace-only baseline's segment log holds " +
+          std::to_string(m_logRaysPerTexel) + " rays a texel and " + std::to_string(m_logSegments) +
+          " segments a ray, this frame needs " + std::to_string(raysPerTexel) + " and " +
+          std::to_string(2 * s.maxDepth) +
+          " (traceOnlyBaseline, raysPerTexel or maxDepth changed after setScene)");
+    }
+    p.logSegments = m_logSegments;
+  }
   p.raysPerTexel = s.raysPerTexel;
   p.seed = s.seed;
   p.frame = s.frame;
@@ -211,6 +225,9 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
        binding(shader::kCausticBindingViewInstances, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                "view instances"),
        binding(shader::kCausticBindingEmitters, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "emitters"),
+       binding(shader::kCausticBindingSegmentCounts, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+               "segment counts"),
+       binding(shader::kCausticBindingSegments, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "segments"),
        // The material textures of the caustic and photon paths' hits (common/material.glsl).
        {shader::kCausticBindingTextures, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
         scene.textureCount(), kRtStages, true, false, "textures"}},
@@ -264,6 +281,12 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
   m_viewInstances = makeBuffer(device, bits.size() * 4, "caustics view instances");
   vk::uploadBuffer(device, m_viewInstances, std::span<const uint32_t>(bits));
 
+  // The trace-only baseline's segment log: every texel ray of an array may log 2 x maxDepth
+  // segments (an exit probe and a segment per specular event); not in reference mode.
+  const bool log = settings.traceOnlyBaseline && !settings.reference;
+  m_logRaysPerTexel = log ? std::max(1u, uint32_t(std::ceil(settings.raysPerTexel))) : 0u;
+  m_logSegments = log ? 2 * settings.maxDepth : 0u;
+
   const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {
       {&m_setLayout, static_cast<uint32_t>(pkg.textureArrays.size())}};
   m_pool = vk::DescriptorPool(device, sets, "caustics");
@@ -289,6 +312,21 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
                        lightMapName("lm_normal", a));
     m.material = makeMap(device, VK_FORMAT_R32_UINT, m.resolution, imageLayers,
                          lightMapName("lm_material", a));
+    const VkDeviceSize rays =
+        VkDeviceSize(m.resolution) * m.resolution * imageLayers * m_logRaysPerTexel;
+    const VkDeviceSize logBytes = rays * m_logSegments * sizeof(shader::CausticSegment);
+    constexpr VkDeviceSize kMaxLogBytes = VkDeviceSize(2) << 30;
+    if (logBytes > kMaxLogBytes) {
+      throw std::invalid_argument(
+          "caustic passes: the trace-only baseline's segment log of texture array " +
+          std::to_string(a) + " would take " + std::to_string(logBytes >> 20) +
+          " MiB (over 2048): lower --rays-per-texel, --max-depth or --map-res");
+    }
+    m.segmentCounts =
+        makeBuffer(device, std::max<VkDeviceSize>(rays * 4, 16), lightMapName(kSegmentCounts, a));
+    m.segments =
+        makeBuffer(device, std::max<VkDeviceSize>(logBytes, sizeof(shader::CausticSegment)),
+                   lightMapName(kSegments, a));
     m.set = m_pool.allocate(m_setLayout, 0, lightMapName("caustics", a));
     writeSet(m, nullptr, nullptr);
     m_arrays.push_back(std::move(m));
@@ -297,6 +335,8 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
     resources.set(lightMapName("lm_position", a), m_arrays[a].position);
     resources.set(lightMapName("lm_normal", a), m_arrays[a].normal);
     resources.set(lightMapName("lm_material", a), m_arrays[a].material);
+    resources.set(lightMapName(kSegmentCounts, a), m_arrays[a].segmentCounts);
+    resources.set(lightMapName(kSegments, a), m_arrays[a].segments);
   }
 }
 
@@ -318,7 +358,9 @@ void CausticState::writeSet(MapArray& m, vk::Buffer* camera, vk::Image* gbufferP
       .image(shader::kCausticBindingMapMaterial, m.material, VK_IMAGE_LAYOUT_GENERAL)
       .buffer(shader::kCausticBindingLayerViews, m.layerViews)
       .buffer(shader::kCausticBindingViewInstances, m_viewInstances)
-      .buffer(shader::kCausticBindingEmitters, scene.emitters());
+      .buffer(shader::kCausticBindingEmitters, scene.emitters())
+      .buffer(shader::kCausticBindingSegmentCounts, m.segmentCounts)
+      .buffer(shader::kCausticBindingSegments, m.segments);
   for (uint32_t i = 0; i < scene.textureCount(); ++i) {
     w.image(shader::kCausticBindingTextures, scene.texture(i),
             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, scene.sampler(), i);
@@ -449,7 +491,9 @@ void LightMapsPass::setScene(scene::GpuScene& scene, FrameResources& resources,
 }
 
 bool LightMapsPass::enabled(const FrameContext& ctx) const {
-  return ctx.settings.caustics && m_state->needed();
+  // LightMapMode::Off: caustic_trace traces every texel and never reads the maps.
+  return ctx.settings.caustics && m_state->needed() &&
+         ctx.settings.lightMaps == LightMapMode::Raster;
 }
 
 void LightMapsPass::execute(FrameContext& ctx) {

@@ -1,6 +1,8 @@
-// caustic_trace_only, the trace-only baseline (issue 3 §7): it must trace exactly caustic_trace's
-// first-segment rays (count = N x the texels the light map covers, with the fractional-N rule),
-// run only when FrameSettings::traceOnlyBaseline asks for it, and leave the caustics untouched.
+// caustic_trace_only, the trace-only baseline (issue 3 §7, issue 15 §3): it must trace exactly
+// caustic_trace's rays (its first segments: N x the texels the light map covers, with the
+// fractional-N rule; then every later segment from the log: the same count as caustic_trace's
+// rays_traced), run only when FrameSettings::traceOnlyBaseline asks for it, and leave the
+// caustics untouched.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -90,7 +92,7 @@ double expectedFirstSegments(CausticHarness& h, const passes::FrameSettings& s) 
 
 class TraceOnlyTest : public VulkanTest {};
 
-TEST_F(TraceOnlyTest, TracesExactlyTheFirstSegmentsAndLeavesCausticsUntouched) {
+TEST_F(TraceOnlyTest, TracesExactlyCausticTracesRaysAndLeavesCausticsUntouched) {
   const auto gltf = writeScene();
   for (const float n : {2.0f, 1.5f}) {
     SCOPED_TRACE("rays per texel " + std::to_string(n));
@@ -102,26 +104,103 @@ TEST_F(TraceOnlyTest, TracesExactlyTheFirstSegmentsAndLeavesCausticsUntouched) {
               (std::vector<std::string>{"light_maps", "caustic_trace", "caustic_trace_only"}));
     const double expected = expectedFirstSegments(withBaseline, on);
     ASSERT_GT(expected, 100.0) << "the mirror covers too few texels for a meaningful count";
-    const double traceOnly = traceOnlyRays(withBaseline);
-    EXPECT_EQ(traceOnly, expected);
-    // Both passes generate the rays with one function (caustic_texel_rays.glsl): equal exactly.
-    EXPECT_EQ(traceOnly, firstSegmentRays(withBaseline));
-    // Depth 1: every first segment, plus at most one reflected segment each (mirror hits).
+    const double first = firstSegmentRays(withBaseline);
+    EXPECT_EQ(first, expected);
+    // Depth 1: every first segment, plus at most one reflected segment each (mirror hits); the
+    // baseline traces them all: the first segments from the function both passes use
+    // (caustic_texel_rays.glsl), the reflected ones from caustic_trace's log.
     const double all = withBaseline.stats().at("rays_traced");
-    EXPECT_GT(all, traceOnly);
-    EXPECT_LE(all, 2.0 * traceOnly);
+    EXPECT_GT(all, first);
+    EXPECT_LE(all, 2.0 * first);
+    const double traceOnly = traceOnlyRays(withBaseline);
+    EXPECT_EQ(traceOnly, all);
 
     CausticHarness without(device(), bake(gltf), gltf, camera(), off);
     without.frame(off);
     EXPECT_EQ(without.ran(), (std::vector<std::string>{"light_maps", "caustic_trace"}));
     EXPECT_EQ(traceOnlyRays(without), 0.0);
-    EXPECT_EQ(firstSegmentRays(without), traceOnly);
+    EXPECT_EQ(firstSegmentRays(without), first);
     EXPECT_EQ(without.stats().at("rays_traced"), all);
     // The baseline writes no caustics: the accumulation is bit-identical with and without it.
     EXPECT_EQ(without.words(), wordsWith);
     EXPECT_GT(std::count_if(wordsWith.begin(), wordsWith.end(), [](uint32_t w) { return w != 0; }),
               0);
   }
+}
+
+// Through a glass sphere (depth 3: entering, leaving with its exit probe, and on) the baseline
+// traces every ray caustic_trace traced, segment for segment from the log, and the log leaves the
+// caustic as it is.
+TEST_F(TraceOnlyTest, ReplaysEverySegmentOfRefractedPaths) {
+  const auto dir = std::filesystem::path(CAUSTICS_BINARY_DIR) / "tests" / "caustics" / "trace_only";
+  std::filesystem::create_directories(dir);
+  TestMaterial glass(glm::vec4(1.0f), 0.0f, 0.0f);
+  glass.extra = {{"extensions",
+                  {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+                   {"KHR_materials_volume", {{"thicknessFactor", 1.0}}},
+                   {"KHR_materials_ior", {{"ior", 1.5}}}}}};
+  const std::vector<TestMesh> meshes = {makeQuad({-2, 0, -2}, {4, 0, 0}, {0, 0, 4}, {0, 1, 0}, 0),
+                                        makeSphere({0.0f, 0.6f, 0.0f}, 0.4f, 16, 32, 1)};
+  const auto gltf = writeGltf(dir, "glass", meshes, {{{0.8f, 0.8f, 0.8f, 1.0f}, 0.0f, 1.0f}, glass},
+                              {{{0.0f, 2.0f, 0.0f}, 4.0f}});
+  passes::FrameSettings on = settings(1.0f, true), off = settings(1.0f, false);
+  on.maxDepth = off.maxDepth = 3;
+  const shader::GpuCamera cam =
+      makeCamera({0.0f, 2.2f, 1.2f}, {0.0f, 0.0f, 0.0f}, {0, 1, 0}, 1.0f, kW, kH);
+  CausticHarness with(device(), bake(gltf), gltf, cam, on);
+  with.frame(on);
+  const double all = with.stats().at("rays_traced"), first = firstSegmentRays(with);
+  // Paths through the sphere: two segments or more after the first, exit probes among them.
+  EXPECT_GT(all, 2.0 * first);
+  EXPECT_EQ(traceOnlyRays(with), all);
+  CausticHarness without(device(), bake(gltf), gltf, cam, off);
+  without.frame(off);
+  EXPECT_EQ(without.stats().at("rays_traced"), all);
+  EXPECT_EQ(without.words(), with.words());
+}
+
+// FrameSettings::lightMaps = Off (GPUs with little raster hardware): no light_maps pass, every
+// texel of the view gets its rays, and the rays of texels the map would have dropped end on their
+// first hit. The caustic is the same: the trace checks each ray's hit itself, so the mean over
+// frames agrees with the masked one, a little above it (the mask drops the texels whose centre
+// misses the mirror's edge while part of them sees it).
+TEST_F(TraceOnlyTest, WithoutLightMapsEveryTexelIsTracedAndTheCausticIsTheSame) {
+  const auto gltf = writeScene();
+  passes::FrameSettings masked = settings(1.0f, true), every = masked;
+  every.lightMaps = passes::LightMapMode::Off;
+  CausticHarness raster(device(), bake(gltf), gltf, camera(), masked);
+  CausticHarness off(device(), bake(gltf), gltf, camera(), every);
+  off.frame(every);
+  EXPECT_EQ(off.ran(), (std::vector<std::string>{"caustic_trace", "caustic_trace_only"}));
+  EXPECT_EQ(off.lightMapDraws(), 0u);
+  EXPECT_EQ(firstSegmentRays(off), double(kMapRes * kMapRes));
+  EXPECT_EQ(traceOnlyRays(off), off.stats().at("rays_traced"));  // the same rays
+  raster.frame(masked);
+  const double covered = firstSegmentRays(raster);
+  ASSERT_GT(covered, 100.0);
+  ASSERT_LT(covered, double(kMapRes * kMapRes)) << "the map should drop some texels";
+  // Depth 1: at most one reflected segment per mirror hit, and the mirror hits are the same
+  // texels' rays (plus edge texels): the extra rays are first segments.
+  EXPECT_LE(off.stats().at("rays_traced") - firstSegmentRays(off),
+            1.1 * (raster.stats().at("rays_traced") - covered) + 4.0 * kMapRes);
+
+  constexpr uint32_t kFrames = 16;
+  masked.traceOnlyBaseline = every.traceOnlyBaseline = false;
+  const std::vector<glm::vec3> a = raster.accumulate(masked, kFrames);
+  const std::vector<glm::vec3> b = off.accumulate(every, kFrames);
+  double sumA = 0.0, sumB = 0.0, diff = 0.0, norm = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    sumA += double(a[i].r + a[i].g + a[i].b);
+    sumB += double(b[i].r + b[i].g + b[i].b);
+    diff += double(glm::dot(a[i] - b[i], a[i] - b[i]));
+    norm += double(glm::dot(a[i], a[i]));
+  }
+  ASSERT_GT(sumA, 0.0);
+  std::printf("[ light maps off ] flux %.4f of the masked, relative L2 difference %.4f\n",
+              sumB / sumA, std::sqrt(diff / norm));
+  EXPECT_GE(sumB / sumA, 0.995);
+  EXPECT_LE(sumB / sumA, 1.05);
+  EXPECT_LT(std::sqrt(diff / norm), 0.15);
 }
 
 }  // namespace

@@ -63,6 +63,10 @@ glm::mat4 lightMapRasterMatrix(const formats::LightViewRecord& v, uint32_t viewI
 // Names of the light-map images of texture array `a`.
 std::string lightMapName(const char* kind, uint32_t array);  // kind: "lm_position", ...
 inline constexpr const char* kCausticStatsBuffer = "caustics.stats";
+// The trace-only baseline's segment log of an array (lightMapName(kind, a); shared/caustics.h):
+// caustic_trace writes it, caustic_trace_only reads it.
+inline constexpr const char* kSegmentCounts = "caustics_segment_counts";
+inline constexpr const char* kSegments = "caustics_segments";
 
 // Resources and pipelines shared by light_maps and caustic_trace (one per frame graph).
 class CausticState {
@@ -81,6 +85,8 @@ class CausticState {
     bool anyBudget = false;  // some view of it has a non-zero ray budget
     vk::Image position, normal, material;
     vk::Buffer layerViews;  // uint per image layer: light view index, kCausticNoView
+    // The trace-only baseline's segment log (shared/caustics.h; 1-element stand-ins without it).
+    vk::Buffer segmentCounts, segments;
     VkDescriptorSet set = VK_NULL_HANDLE;
   };
 
@@ -117,6 +123,8 @@ class CausticState {
   bool m_fixedPoint = false;
   bool m_needed = false;
   uint32_t m_instanceWords = 1;
+  // The segment log's capacity (traceOnlyBaseline at setScene): rays a texel, segments a ray.
+  uint32_t m_logRaysPerTexel = 0, m_logSegments = 0;
   uint32_t m_lightsTraced = 0, m_lightsSkipped = 0;
   vk::DescriptorSetLayout m_setLayout;
   vk::DescriptorSetLayout m_photonSetLayout;  // set 1 (photon_passes.h)

@@ -135,10 +135,20 @@ inline constexpr uint32_t kCompositeAllLayers = 15u;
 // texels, docs/bench/README.md).
 enum class GbufferMode { Raster, RayTraced };
 
+// Which light-view texels get caustic rays (docs/runtime.md, "Caustic tracing"): those whose
+// centre the rasterized visibility map (light_maps) sees on a specular surface (the method's
+// mask), or every texel of a view with a ray budget, with no light_maps pass (GPUs with little
+// raster hardware: the rays of the texels the mask would drop end on their first hit, cheaper
+// there than the map's draws; docs/bench/README.md). The trace checks every ray's hit itself, so
+// both give the same expected image; Off also keeps the flux of texels whose centre misses a
+// surface's edge.
+enum class LightMapMode { Raster, Off };
+
 struct FrameSettings {
   uint32_t width = 0;
   uint32_t height = 0;
   GbufferMode gbuffer = GbufferMode::Raster;
+  LightMapMode lightMaps = LightMapMode::Raster;
   float raysPerTexel = 1.0f;  // fractional: a stratified subset of texels
   uint32_t maxDepth = 3;      // specular events of a caustic (light or photon) path
   // Specular events of an observation (camera) path: a glass's two walls both ways need 4-5.
