@@ -187,7 +187,9 @@ run mixed_pool_top_second_trace pool pool "${C[@]}" --max-depth 3 --camera 1 --p
 run mixed_pool_top_same_traversal pool pool "${C[@]}" --max-depth 3 --camera 1 \
   --photon-test same-traversal
 run mixed_atrium_nosort atrium atrium "${C[@]}" --max-depth 3 --photon-test second-trace \
-  --no-photon-sort
+  --photon-sort off
+run mixed_atrium_sort atrium atrium "${C[@]}" --max-depth 3 --photon-test second-trace \
+  --photon-sort on
 # ---- end of issue 4 §7
 
 # Collect: results.json, summary.md, the per-run files and images (the device tool brings back at

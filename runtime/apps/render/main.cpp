@@ -54,9 +54,9 @@ struct Options {
   bool noMixed = false;                     // mixed caustics (photon spheres) off
   float photonRadiusScale = 1.0f;           // k of the sphere-radius rule (docs/runtime.md)
   std::string photonTest = "second-trace";  // the faster variant on lavapipe (docs/runtime.md)
-  bool noPhotonSort = false;
-  std::string gbuffer = "raster";    // raster | ray (FrameSettings::gbuffer)
-  std::string lightMaps = "raster";  // raster | off (FrameSettings::lightMaps)
+  std::string photonSort = "auto";          // auto | on | off (FrameSettings::photonSort)
+  std::string gbuffer = "raster";           // raster | ray (FrameSettings::gbuffer)
+  std::string lightMaps = "raster";         // raster | off (FrameSettings::lightMaps)
   uint32_t seed = 0;
   bool deterministic = false;
   int device = -1;
@@ -424,7 +424,9 @@ int run(Options o) {  // a copy: --denoise may imply --last-frame-only
   settings.photonRadiusScale = o.photonRadiusScale;
   settings.photonTest = o.photonTest == "same-traversal" ? passes::PhotonTest::SameTraversal
                                                          : passes::PhotonTest::SecondTrace;
-  settings.photonSort = !o.noPhotonSort;
+  settings.photonSort = o.photonSort == "on"    ? passes::PhotonSort::On
+                        : o.photonSort == "off" ? passes::PhotonSort::Off
+                                                : passes::PhotonSort::Auto;
   settings.gbuffer =
       o.gbuffer == "ray" ? passes::GbufferMode::RayTraced : passes::GbufferMode::Raster;
   settings.lightMaps =
@@ -629,7 +631,7 @@ int run(Options o) {  // a copy: --denoise may imply --last-frame-only
                        {"mixed_caustics", !o.noMixed},
                        {"photon_radius_scale", o.photonRadiusScale},
                        {"photon_test", o.photonTest},
-                       {"photon_sort", !o.noPhotonSort},
+                       {"photon_sort", o.photonSort},
                        {"gbuffer", o.gbuffer},
                        {"light_maps", o.lightMaps},
                        {"trace_only_baseline", o.traceOnlyBaseline},
@@ -757,8 +759,10 @@ int main(int argc, char** argv) {
                  "sphere test: second-trace (a trace of the sphere TLAS per light hit) or "
                  "same-traversal (the spheres in the scene trace)")
       ->check(CLI::IsMember({"second-trace", "same-traversal"}));
-  app.add_flag("--no-photon-sort", o.noPhotonSort,
-               "build the sphere BLASes in scatter order (no Morton sort)");
+  app.add_option("--photon-sort", o.photonSort,
+                 "Morton-sort the photon spheres before their BLAS builds: auto (default: on CPU "
+                 "devices, whose BVH builder keeps the input order), on, or off (scatter order)")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_option("--gbuffer", o.gbuffer,
                  "how the G-buffer finds the camera's surfaces: raster (default) or ray (one "
                  "primary ray per pixel: the same texels; faster on GPUs with little raster "

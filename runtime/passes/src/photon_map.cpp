@@ -388,7 +388,12 @@ void PhotonState::cmdBuildSpheres(FrameContext& ctx) {
   cmd.pushConstants(m_sortLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
   cmd.dispatch((m_recordCount + 63) / 64);
   m_sortSteps = 0;
-  if (m_settings.photonSort) {
+  // PhotonSort::Auto: only where the BVH builder takes its primitives in input order (lavapipe,
+  // a CPU device); GPU drivers order them themselves (FrameSettings::photonSort).
+  const bool sort = m_settings.photonSort == PhotonSort::On ||
+                    (m_settings.photonSort == PhotonSort::Auto &&
+                     m_device->caps().type == VK_PHYSICAL_DEVICE_TYPE_CPU);
+  if (sort) {
     // Bitonic sort of every slice at once (y = object); a slice of capacity c takes part in the
     // steps with k <= c, exactly its own sort's steps, so every slice with records is sorted
     // completely. The steps with j < 128 run in shared memory (kPhotonSortLocal): one dispatch

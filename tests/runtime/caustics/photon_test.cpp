@@ -110,7 +110,7 @@ class PhotonTest : public VulkanTest {
     settings.seed = 7;
     settings.photonRadiusScale = radiusScale;
     settings.photonTest = test;
-    settings.photonSort = sort;
+    settings.photonSort = sort ? passes::PhotonSort::On : passes::PhotonSort::Off;
     passes::Renderer r(device(), s, settings);
     std::vector<Frame> out;
     for (uint32_t f = 0; f < frames; ++f) {

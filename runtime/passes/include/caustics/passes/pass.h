@@ -135,6 +135,10 @@ inline constexpr uint32_t kCompositeAllLayers = 15u;
 // texels, docs/bench/README.md).
 enum class GbufferMode { Raster, RayTraced };
 
+// Whether photon_spheres Morton-sorts the spheres before their BLAS builds (FrameSettings::
+// photonSort; docs/runtime.md, "Mixed caustics").
+enum class PhotonSort { Auto, On, Off };
+
 // Which light-view texels get caustic rays (docs/runtime.md, "Caustic tracing"): those whose
 // centre the rasterized visibility map (light_maps) sees on a specular surface (the method's
 // mask), or every texel of a view with a ray budget, with no light_maps pass (GPUs with little
@@ -166,8 +170,10 @@ struct FrameSettings {
   float photonRadiusScale = 1.0f;
   PhotonTest photonTest = PhotonTest::SecondTrace;
   // Morton-sort each object's spheres before the BLAS builds (photon_sort.comp); off: the atomic
-  // scatter order (benchmarks of the sort's effect).
-  bool photonSort = true;
+  // scatter order. Auto sorts on CPU devices only (lavapipe's BVH builder does not order its
+  // inputs; GPU drivers do, and there the sort costs 0.32 ms a frame on the atrium for no
+  // faster trace: docs/bench/h200-2026-12-25-c/NOTES.md).
+  PhotonSort photonSort = PhotonSort::Auto;
   // Benchmarks: also run caustic_trace_only (caustic_trace's first segments, trace only) after
   // caustic_trace, timed as its own pass (caustic_passes.h).
   bool traceOnlyBaseline = false;
