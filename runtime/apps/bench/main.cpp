@@ -311,7 +311,8 @@ struct DenoiseRun {
   struct Snapshot {
     uint32_t frame;
     image::Image raw, denoised;
-    double rawRunningMean;
+    // The mean of the raw frames 1..frame, per kFrameLayers entry.
+    std::vector<double> rawRunningMean;
   };
   std::vector<Snapshot> snapshots;
 };
@@ -324,6 +325,15 @@ image::Layer rgbOf(const std::string& name, const std::vector<float>& v, size_t 
     for (size_t k = 0; k < 3; ++k)
       l.pixels[p * 3 + k] = v[p * stride + k];
   return l;
+}
+
+// The layers frames.csv reports (issue 14 §2: per scene, layer and frame): both caustic layers
+// summed (metrics::causticLayer), then each alone.
+const char* const kFrameLayers[] = {"caustics", "caustics_illumination", "caustics_mixed"};
+
+// Layer `name` of a causticImage, or the two summed for "caustics".
+image::Layer frameLayer(const image::Image& img, const std::string& name) {
+  return name == "caustics" ? metrics::causticLayer(img) : img.layer(name);
 }
 
 image::Image causticImage(image::Layer illum, image::Layer mixed, uint32_t w, uint32_t h) {
@@ -496,7 +506,17 @@ struct Bench {
           rgbOf("", renderer.readImage(passes::res::kCausticsIlluminationDenoised), 4, w, h),
           rgbOf("", renderer.readImage(passes::res::kCausticsMixedDenoised), 4, w, h), w, h);
     };
-    double rawMeanSum = 0.0;
+    std::vector<double> rawMeanSum(std::size(kFrameLayers), 0.0);
+    auto addMeans = [&](const image::Image& raw) {
+      for (size_t l = 0; l < rawMeanSum.size(); ++l)
+        rawMeanSum[l] += metrics::meanValue(frameLayer(raw, kFrameLayers[l]).pixels);
+    };
+    auto meansOver = [&](uint32_t n) {
+      std::vector<double> m = rawMeanSum;
+      for (double& v : m)
+        v /= n;
+      return m;
+    };
     for (uint32_t k = 0; k < frames; ++k) {
       shader::GpuCamera c = camera;
       c.frame = k;
@@ -513,15 +533,15 @@ struct Bench {
       const uint32_t n = k + 1;
       if (!snapshots || n == frames) continue;
       image::Image raw = rawNow();
-      rawMeanSum += metrics::meanValue(metrics::causticLayer(raw).pixels);
+      addMeans(raw);
       if ((n & (n - 1)) == 0)
-        d.snapshots.push_back({n, std::move(raw), denoisedNow(), rawMeanSum / n});
+        d.snapshots.push_back({n, std::move(raw), denoisedNow(), meansOver(n)});
     }
     d.raw = rawNow();
     d.denoised = denoisedNow();
     if (snapshots) {
-      rawMeanSum += metrics::meanValue(metrics::causticLayer(d.raw).pixels);
-      d.snapshots.push_back({frames, d.raw, d.denoised, rawMeanSum / frames});
+      addMeans(d.raw);
+      d.snapshots.push_back({frames, d.raw, d.denoised, meansOver(frames)});
     }
     return d;
   }
@@ -775,9 +795,10 @@ int runBench(Options& o) {
   bench::Csv denoiseSummaryCsv({"scene", "comparison", "denoised_gpu_ms", "raw_rmse",
                                 "denoised_rmse", "denoised_over_raw", "extrapolated", "device"});
   // The frame a player sees (issue 14 §2): frames 1, 2, 4, ... of the denoise run at 0.5 rays
-  // per texel against the reference; rules_hold: denoised RMSE and relMSE <= raw, flux within
+  // per texel against the reference, per layer (kFrameLayers: both caustic layers summed, then
+  // each); rules_hold: denoised RMSE and relMSE <= raw, flux within
   // 2 % of the raw frames' mean, p99 within 10 % of the reference's.
-  bench::Csv framesCsv({"scene", "rays_per_texel", "frame", "raw_rmse", "denoised_rmse",
+  bench::Csv framesCsv({"scene", "rays_per_texel", "frame", "layer", "raw_rmse", "denoised_rmse",
                         "raw_rel_mse", "denoised_rel_mse", "flux_ratio", "peak_ratio", "rules_hold",
                         "reference_mode", "device"});
   bench::Csv flickerCsv({"scene", "series", "poses", "degrees_per_pose", "frames_per_pose",
@@ -922,9 +943,6 @@ int runBench(Options& o) {
         const bool frameRows = rpt == 0.5f;
         const DenoiseRun d = b.runDenoise(scene, f, cam, b.s.denoiseFrames, b.s.warmup, frameRows);
         if (frameRows) {
-          const image::Layer refLayer = metrics::causticLayer(ref.image);
-          const double refP99 =
-              metrics::litLuminanceQuantile(refLayer.pixels, refLayer.pixels, 0.99);
           bench::Plot pf{sceneName + ": caustic RMSE by frame (0.5 rays per texel, still camera)",
                          "frame",
                          "caustic RMSE",
@@ -932,28 +950,37 @@ int runBench(Options& o) {
                          true,
                          {}};
           bench::Series sr{"raw frame", {}, {}, true, true, true}, sd{"denoised", {}, {}};
-          for (const DenoiseRun::Snapshot& snap : d.snapshots) {
-            const metrics::Metrics mr = metrics::compareCaustics(snap.raw, ref.image);
-            const metrics::Metrics md = metrics::compareCaustics(snap.denoised, ref.image);
-            const image::Layer den = metrics::causticLayer(snap.denoised);
-            const double flux = snap.rawRunningMean > 0
-                                    ? metrics::meanValue(den.pixels) / snap.rawRunningMean
-                                    : 1.0;
-            const double peak =
-                refP99 > 0
-                    ? metrics::litLuminanceQuantile(den.pixels, refLayer.pixels, 0.99) / refP99
-                    : 1.0;
-            framesCsv.add({sceneName, num(rpt), num(snap.frame), num(mr.rmse), num(md.rmse),
-                           num(mr.relMse), num(md.relMse), num(flux), num(peak),
-                           md.rmse <= mr.rmse && md.relMse <= mr.relMse &&
-                                   std::abs(flux - 1) <= 0.02 && std::abs(peak - 1) <= 0.1
-                               ? "1"
-                               : "0",
-                           mode, deviceName});
-            sr.x.push_back(snap.frame);
-            sr.y.push_back(mr.rmse);
-            sd.x.push_back(snap.frame);
-            sd.y.push_back(md.rmse);
+          for (size_t l = 0; l < std::size(kFrameLayers); ++l) {
+            const std::string layer = kFrameLayers[l];
+            const image::Layer refLayer = frameLayer(ref.image, layer);
+            const double refP99 =
+                metrics::litLuminanceQuantile(refLayer.pixels, refLayer.pixels, 0.99);
+            for (const DenoiseRun::Snapshot& snap : d.snapshots) {
+              const image::Layer raw = frameLayer(snap.raw, layer);
+              const image::Layer den = frameLayer(snap.denoised, layer);
+              const metrics::Metrics mr = metrics::compare(raw, refLayer);
+              const metrics::Metrics md = metrics::compare(den, refLayer);
+              const double rawMean = snap.rawRunningMean.at(l);
+              const double denMean = metrics::meanValue(den.pixels);
+              // A layer with no light in the raw frames keeps none: flux 1 (0 over 0).
+              const double flux = rawMean > 0 ? denMean / rawMean : (denMean == 0 ? 1.0 : 1e9);
+              const double peak =
+                  refP99 > 0
+                      ? metrics::litLuminanceQuantile(den.pixels, refLayer.pixels, 0.99) / refP99
+                      : 1.0;
+              framesCsv.add({sceneName, num(rpt), num(snap.frame), layer, num(mr.rmse),
+                             num(md.rmse), num(mr.relMse), num(md.relMse), num(flux), num(peak),
+                             md.rmse <= mr.rmse && md.relMse <= mr.relMse &&
+                                     std::abs(flux - 1) <= 0.02 && std::abs(peak - 1) <= 0.1
+                                 ? "1"
+                                 : "0",
+                             mode, deviceName});
+              if (l != 0) continue;  // the plot: both layers summed
+              sr.x.push_back(snap.frame);
+              sr.y.push_back(mr.rmse);
+              sd.x.push_back(snap.frame);
+              sd.y.push_back(md.rmse);
+            }
           }
           pf.series = {sr, sd};
           bench::writeText(o.out / ("frames_" + sceneName + ".svg"), bench::svgText(pf));

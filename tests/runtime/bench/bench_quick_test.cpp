@@ -313,14 +313,25 @@ TEST_F(BenchQuick, DenoiserLowersTheErrorAndTheFlicker) {
   EXPECT_EQ(summary[0].at("comparison"), "at_0.5_rpt");
   EXPECT_EQ(num(summary[0], "denoised_rmse"), num(*den, "caustic_rmse"));
 
-  // The frame a player sees (issue 14 §2): frames 1, 2, 4, 8 of the 0.5-rays-per-texel run; the
-  // last is the denoise row's frame; the filter conserves the flux and lowers both errors.
-  const std::vector<Row> frames = readCsv(s_out / "frames.csv");
-  ASSERT_EQ(frames.size(), 4u);
-  for (size_t i = 0; i < frames.size(); ++i) {
-    const Row& r = frames[i];
-    EXPECT_EQ(num(r, "frame"), double(1u << i));
-    EXPECT_NEAR(num(r, "flux_ratio"), 1.0, 0.02) << "frame " << r.at("frame");
+  // The frame a player sees (issue 14 §2): frames 1, 2, 4, 8 of the 0.5-rays-per-texel run, for
+  // both caustic layers summed and for each layer; the last is the denoise row's frame; the filter
+  // conserves every layer's flux, and lowers both errors of the sum.
+  const std::vector<Row> all = readCsv(s_out / "frames.csv");
+  ASSERT_EQ(all.size(), 12u);
+  std::map<std::string, std::vector<Row>> byLayer;
+  for (const Row& r : all)
+    byLayer[r.at("layer")].push_back(r);
+  ASSERT_EQ(byLayer.size(), 3u);
+  for (const char* layer : {"caustics", "caustics_illumination", "caustics_mixed"}) {
+    const std::vector<Row>& layerRows = byLayer[layer];
+    ASSERT_EQ(layerRows.size(), 4u) << layer;
+    for (size_t i = 0; i < layerRows.size(); ++i) {
+      EXPECT_EQ(num(layerRows[i], "frame"), double(1u << i)) << layer;
+      EXPECT_NEAR(num(layerRows[i], "flux_ratio"), 1.0, 0.02) << layer << " frame " << i;
+    }
+  }
+  const std::vector<Row>& frames = byLayer["caustics"];
+  for (const Row& r : frames) {
     EXPECT_LE(num(r, "denoised_rmse"), num(r, "raw_rmse")) << "frame " << r.at("frame");
     EXPECT_LE(num(r, "denoised_rel_mse"), num(r, "raw_rel_mse")) << "frame " << r.at("frame");
     EXPECT_GT(num(r, "peak_ratio"), 0.0) << "frame " << r.at("frame");
