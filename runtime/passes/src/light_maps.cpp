@@ -119,7 +119,9 @@ shader::CausticPush CausticState::push(const MapArray& a, const FrameSettings& s
   p.maxDepth = s.reference ? s.referenceMaxDepth : s.maxDepth;
   p.reference = s.reference ? 1u : 0u;
   p.everyTexel = s.lightMaps == LightMapMode::Off ? 1u : 0u;
-  if (s.traceOnlyBaseline && !s.reference) {
+  // The log exists only if setScene's settings asked for the baseline (caustic_trace_only is
+  // built then too); a frame that needs more slots than it has is refused.
+  if (s.traceOnlyBaseline && !s.reference && m_logSegments > 0) {
     const uint32_t raysPerTexel = uint32_t(std::ceil(s.raysPerTexel));
     if (raysPerTexel > m_logRaysPerTexel || 2 * s.maxDepth > m_logSegments) {
       throw std::runtime_error(

@@ -159,6 +159,26 @@ TEST_F(TraceOnlyTest, ReplaysEverySegmentOfRefractedPaths) {
   EXPECT_EQ(without.words(), with.words());
 }
 
+// The segment log is sized at setScene: a frame that would log more than it holds is refused
+// with an error naming the sizes, not written past its end. It throws while the frame is
+// recorded, as the passes' other per-frame checks do; the test does not reuse the renderer,
+// whose tracked image layouts no longer match (checked: the next frame fails validation).
+TEST_F(TraceOnlyTest, ALogTooSmallForTheFrameIsRefused) {
+  const auto gltf = writeScene();
+  const passes::FrameSettings on = settings(1.0f, true);
+  CausticHarness h(device(), bake(gltf), gltf, camera(), on);
+  passes::FrameSettings deeper = on;
+  deeper.maxDepth = 3;
+  try {
+    h.frame(deeper);
+    FAIL() << "a frame deeper than the log was traced";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("segment log holds 1 rays a texel and 2 segments"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // FrameSettings::lightMaps = Off (GPUs with little raster hardware): no light_maps pass, every
 // texel of the view gets its rays, and the rays of texels the map would have dropped end on their
 // first hit. The caustic is the same: the trace checks each ray's hit itself, so the mean over
