@@ -60,6 +60,15 @@ TestMesh makeSphere(glm::vec3 centre, float radius, uint32_t rings, uint32_t seg
   return m;
 }
 
+TestMaterial solidGlass() {
+  TestMaterial m(glm::vec4(1.0f), 0.0f, 0.0f);
+  m.extra = {{"extensions",
+              {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+               {"KHR_materials_volume", {{"thicknessFactor", 1.0}}},
+               {"KHR_materials_ior", {{"ior", 1.5}}}}}};
+  return m;
+}
+
 TestMesh makeDisc(glm::vec3 centre, float radius, glm::vec3 normal, uint32_t segments,
                   uint32_t material) {
   TestMesh m;

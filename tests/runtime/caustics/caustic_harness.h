@@ -33,6 +33,9 @@ struct TestMaterial {
   // ior, emissive_strength), doubleSided, ...
   nlohmann::json extra = nlohmann::json::object();
 };
+// Solid glass (IOR 1.5, KHR_materials_volume: it refracts in and out).
+TestMaterial solidGlass();
+
 struct TestMesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;

@@ -45,16 +45,6 @@ TestMaterial emitter(float radiance, bool doubleSided = false) {
   return m;
 }
 
-// Solid glass (IOR 1.5, KHR_materials_volume: it refracts in and out).
-TestMaterial glass() {
-  TestMaterial m(glm::vec4(1.0f), 0.0f, 0.0f);
-  m.extra = {{"extensions",
-              {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
-               {"KHR_materials_volume", {{"thicknessFactor", 1.0}}},
-               {"KHR_materials_ior", {{"ior", 1.5}}}}}};
-  return m;
-}
-
 // Per-pixel layers averaged over frames.
 struct Layers {
   uint32_t width = 0, height = 0;
@@ -319,9 +309,9 @@ TEST_F(LightTest, AnEmissiveDiscCastsTheCausticOfItsPointLight) {
   const TestMesh sphere = makeSphere(centre, 0.5f, 24, 48, 1);
   const auto discGltf =
       writeGltf(dir, "disc", {floorMesh(0), sphere, makeDisc(lightPos, r, {0, -1, 0}, segments, 2)},
-                {diffuse(kRho), glass(), emitter(L)}, {});
-  const auto pointGltf = writeGltf(dir, "point", {floorMesh(0), sphere}, {diffuse(kRho), glass()},
-                                   {{lightPos, L * area}});
+                {diffuse(kRho), solidGlass(), emitter(L)}, {});
+  const auto pointGltf = writeGltf(dir, "point", {floorMesh(0), sphere},
+                                   {diffuse(kRho), solidGlass()}, {{lightPos, L * area}});
   const formats::Package disc = bake(discGltf);
   bool kept = false;
   for (const auto& l : disc.lights)
@@ -429,8 +419,8 @@ TEST_F(LightTest, ASourceWithAnAngularSizeSpreadsTheBallLensFocusAsGeometricOpti
     double flux = 0.0, m2 = 0.0;
   };
   auto measure = [&](double diameter, const std::string& name) {
-    const auto gltf = writeGltf(dir, name, {floorMesh(0), sphere}, {diffuse(kRho), glass()}, {},
-                                {TestDirectionalLight{{0, -1, 0}, kE, float(diameter)}});
+    const auto gltf = writeGltf(dir, name, {floorMesh(0), sphere}, {diffuse(kRho), solidGlass()},
+                                {}, {TestDirectionalLight{{0, -1, 0}, kE, float(diameter)}});
     const Layers l = render(gltf, bake(gltf), cam, 16, true);
     Spot s;
     double m2 = 0.0;

@@ -134,15 +134,11 @@ TEST_F(TraceOnlyTest, TracesExactlyCausticTracesRaysAndLeavesCausticsUntouched) 
 TEST_F(TraceOnlyTest, ReplaysEverySegmentOfRefractedPaths) {
   const auto dir = std::filesystem::path(CAUSTICS_BINARY_DIR) / "tests" / "caustics" / "trace_only";
   std::filesystem::create_directories(dir);
-  TestMaterial glass(glm::vec4(1.0f), 0.0f, 0.0f);
-  glass.extra = {{"extensions",
-                  {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
-                   {"KHR_materials_volume", {{"thicknessFactor", 1.0}}},
-                   {"KHR_materials_ior", {{"ior", 1.5}}}}}};
   const std::vector<TestMesh> meshes = {makeQuad({-2, 0, -2}, {4, 0, 0}, {0, 0, 4}, {0, 1, 0}, 0),
                                         makeSphere({0.0f, 0.6f, 0.0f}, 0.4f, 16, 32, 1)};
-  const auto gltf = writeGltf(dir, "glass", meshes, {{{0.8f, 0.8f, 0.8f, 1.0f}, 0.0f, 1.0f}, glass},
-                              {{{0.0f, 2.0f, 0.0f}, 4.0f}});
+  const auto gltf =
+      writeGltf(dir, "glass", meshes, {{{0.8f, 0.8f, 0.8f, 1.0f}, 0.0f, 1.0f}, solidGlass()},
+                {{{0.0f, 2.0f, 0.0f}, 4.0f}});
   passes::FrameSettings on = settings(1.0f, true), off = settings(1.0f, false);
   on.maxDepth = off.maxDepth = 3;
   const shader::GpuCamera cam =
