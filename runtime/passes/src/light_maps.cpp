@@ -51,6 +51,16 @@ vk::Image makeMap(vk::Device& device, VkFormat format, uint32_t res, uint32_t la
   return vk::Image(device, d);
 }
 
+// The segment log's slots (shared/caustics.h): rays a texel may have (caustic_texel_rays.glsl:
+// floor(N), plus one for fractional N) and segments a ray may log after its first (an exit probe
+// and a segment per specular event).
+uint32_t logRaysPerTexel(float raysPerTexel) {
+  return uint32_t(std::ceil(raysPerTexel));
+}
+uint32_t logSegmentsPerRay(uint32_t maxDepth) {
+  return 2 * maxDepth;
+}
+
 bool isPowerOfTwo(uint32_t v) {
   return v != 0 && (v & (v - 1)) == 0;
 }
@@ -122,13 +132,14 @@ shader::CausticPush CausticState::push(const MapArray& a, const FrameSettings& s
   // The log exists only if setScene's settings asked for the baseline (caustic_trace_only is
   // built then too); a frame that needs more slots than it has is refused.
   if (s.traceOnlyBaseline && !s.reference && m_logSegments > 0) {
-    const uint32_t raysPerTexel = uint32_t(std::ceil(s.raysPerTexel));
-    if (raysPerTexel > m_logRaysPerTexel || 2 * s.maxDepth > m_logSegments) {
+    const uint32_t raysPerTexel = logRaysPerTexel(s.raysPerTexel);
+    const uint32_t segments = logSegmentsPerRay(s.maxDepth);
+    if (raysPerTexel > m_logRaysPerTexel || segments > m_logSegments) {
       throw std::runtime_error(
           "caustic passes: the trace-only baseline's segment log holds " +
           std::to_string(m_logRaysPerTexel) + " rays a texel and " + std::to_string(m_logSegments) +
           " segments a ray, this frame needs " + std::to_string(raysPerTexel) + " and " +
-          std::to_string(2 * s.maxDepth) +
+          std::to_string(segments) +
           " (traceOnlyBaseline, raysPerTexel or maxDepth changed after setScene)");
     }
     p.logSegments = m_logSegments;
@@ -286,8 +297,8 @@ void CausticState::setScene(scene::GpuScene& scene, FrameResources& resources,
   // The trace-only baseline's segment log: every texel ray of an array may log 2 x maxDepth
   // segments (an exit probe and a segment per specular event); not in reference mode.
   const bool log = settings.traceOnlyBaseline && !settings.reference;
-  m_logRaysPerTexel = log ? std::max(1u, uint32_t(std::ceil(settings.raysPerTexel))) : 0u;
-  m_logSegments = log ? 2 * settings.maxDepth : 0u;
+  m_logRaysPerTexel = log ? std::max(1u, logRaysPerTexel(settings.raysPerTexel)) : 0u;
+  m_logSegments = log ? logSegmentsPerRay(settings.maxDepth) : 0u;
 
   const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {
       {&m_setLayout, static_cast<uint32_t>(pkg.textureArrays.size())}};
