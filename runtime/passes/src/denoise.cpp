@@ -189,7 +189,7 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
           .buffer(kDenoiseTemporalBindingTiles, L.tiles[0])
           .update(device, L.temporalSets[cur]);
     }
-    const vk::Image* chain[4] = {&L.temporal, &L.scratch[0], &L.scratch[1], &L.output};
+    const std::array<vk::Image*, 4> chain = L.chain();
     const std::pair<int, int> pairs[6] = {{0, 1}, {1, 2}, {2, 1}, {0, 3}, {1, 3}, {2, 3}};
     for (int parity = 0; parity < 2; ++parity) {
       for (const auto& [src, dst] : pairs) {
@@ -304,48 +304,56 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
   // The linear view depth of the guide's positions, as the G-buffer's: -(view x).z.
   const glm::mat4& view = ctx.camera.view;
   const glm::vec4 depthPlane(-view[0][2], -view[1][2], -view[2][2], -view[3][2]);
-  for (int l = 0; l < DenoiseState::kLayers; ++l) {
-    if (!layerRuns(s, l)) continue;
-    DenoiseState::Layer& L = s.layers[l];
-    vk::Image* chain[4] = {&L.temporal, &L.scratch[0], &L.scratch[1], &L.output};
-    int src = 0;
-    for (uint32_t i = 0; i < dispatches; ++i) {
-      const int dst = atrousTarget(i, dispatches);
-      const int kernel = i < d.atrousWideIterations ? 1 : 0;  // 5x5, else 3x3
-      const VkDescriptorSet set = L.atrousSets[s.guideParity][atrousSetIndex(src, dst)];
-      const shader::DenoiseAtrousPush push{{s.width, s.height},
-                                           1u << i,
-                                           d.atrousIterations == 0 ? 1u : 0u,
-                                           d.sigmaLuminance,
-                                           d.sigmaNormal,
-                                           d.sigmaPlane,
-                                           d.skipRelativeStd,
-                                           d.skipInactiveTiles ? 1u : 0u,
-                                           depthPlane,
-                                           0u,
-                                           0u,
-                                           0u};
-      cmd.transition(*chain[src], vk::state::kComputeRead);
-      cmd.transition(L.tiles[src], vk::state::kComputeRead);
-      if (d.atrousIterations > 0) {
-        // W_p of this iteration's scatter, from its input.
-        cmd.transition(L.weights, vk::state::kComputeReadWrite);
-        cmd.flushBarriers();
-        cmd.bindPipeline(s.weightsPipeline[kernel]);
-        cmd.bindDescriptorSet(s.weightsPipeline[kernel], 0, set);
-        cmd.pushConstants(s.atrousLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
-        cmd.dispatch((s.width + 7) / 8, (s.height + 7) / 8);
-      }
-      cmd.transition(L.weights, vk::state::kComputeRead);
-      cmd.transition(*chain[dst], vk::state::kComputeReadWrite);
-      cmd.transition(L.tiles[dst], vk::state::kComputeReadWrite);
-      cmd.flushBarriers();
-      cmd.bindPipeline(s.atrousPipeline[kernel]);
-      cmd.bindDescriptorSet(s.atrousPipeline[kernel], 0, set);
-      cmd.pushConstants(s.atrousLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
+  // Iteration by iteration, each stage's dispatches of every layer behind one barrier: the
+  // layers are independent, so the GPU runs them side by side, and a sparse layer's short
+  // dispatch no longer waits alone for its own barrier (5-7 % off the a-trous on an H200,
+  // docs/bench/denoiser-2026-12-25-b).
+  auto dispatchLayers = [&](const vk::Pipeline& pipeline, int src, int dst) {
+    cmd.bindPipeline(pipeline);
+    for (int l = 0; l < DenoiseState::kLayers; ++l) {
+      if (!layerRuns(s, l)) continue;
+      cmd.bindDescriptorSet(pipeline, 0,
+                            s.layers[l].atrousSets[s.guideParity][atrousSetIndex(src, dst)]);
       cmd.dispatch((s.width + 7) / 8, (s.height + 7) / 8);
-      src = dst;
     }
+  };
+  int src = 0;
+  for (uint32_t i = 0; i < dispatches; ++i) {
+    const int dst = atrousTarget(i, dispatches);
+    const int kernel = i < d.atrousWideIterations ? 1 : 0;  // 5x5, else 3x3
+    const shader::DenoiseAtrousPush push{{s.width, s.height},
+                                         1u << i,
+                                         d.atrousIterations == 0 ? 1u : 0u,
+                                         d.sigmaLuminance,
+                                         d.sigmaNormal,
+                                         d.sigmaPlane,
+                                         d.skipRelativeStd,
+                                         d.skipInactiveTiles ? 1u : 0u,
+                                         depthPlane,
+                                         0u,
+                                         0u,
+                                         0u};
+    cmd.pushConstants(s.atrousLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
+    for (int l = 0; l < DenoiseState::kLayers; ++l) {
+      if (!layerRuns(s, l)) continue;
+      DenoiseState::Layer& L = s.layers[l];
+      cmd.transition(*L.chain()[src], vk::state::kComputeRead);
+      cmd.transition(L.tiles[src], vk::state::kComputeRead);
+      cmd.transition(L.weights, vk::state::kComputeReadWrite);
+    }
+    cmd.flushBarriers();
+    // W_p of this iteration's scatter, from its input.
+    if (d.atrousIterations > 0) dispatchLayers(s.weightsPipeline[kernel], src, dst);
+    for (int l = 0; l < DenoiseState::kLayers; ++l) {
+      if (!layerRuns(s, l)) continue;
+      DenoiseState::Layer& L = s.layers[l];
+      cmd.transition(L.weights, vk::state::kComputeRead);
+      cmd.transition(*L.chain()[dst], vk::state::kComputeReadWrite);
+      cmd.transition(L.tiles[dst], vk::state::kComputeReadWrite);
+    }
+    cmd.flushBarriers();
+    dispatchLayers(s.atrousPipeline[kernel], src, dst);
+    src = dst;
   }
 }
 

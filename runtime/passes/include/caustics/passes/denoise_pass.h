@@ -40,6 +40,8 @@ struct DenoiseState {
     vk::Buffer tiles[4];
     vk::Image scratch[2];  // a-trous ping-pong
     vk::Image output;      // registered as the layer's .denoised resource
+    // The a-trous chain: its input, the ping-pong, its output (tiles[] in the same order).
+    std::array<vk::Image*, 4> chain() { return {&temporal, &scratch[0], &scratch[1], &output}; }
     VkDescriptorSet temporalSets[2] = {};
     // [guide parity][(src, dst) pair, atrousSetIndex()]: the sets read this frame's guide
     VkDescriptorSet atrousSets[2][6] = {};

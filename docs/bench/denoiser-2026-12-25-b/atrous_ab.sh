@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# The a-trous stage: two dispatches an iteration from the texture path (old: the tree at
+# 393b821), old with every layer's dispatches of an iteration behind one barrier (oldil),
+# one dispatch an iteration from workgroup shared memory (fused), and fused with the layers
+# behind one barrier and no work where nothing is active within the kernel's reach (new).
+# Issue 14 §4, issue 15 §3. Results: NOTES.md.
+# Carry .gl .devicebin (new) .devicebin_old .devicebin_oldil .devicebin_exp (fused): each
+# bin/caustics-render + spirv.
+set -uo pipefail
+out=${OUT:-/tmp/o}; mkdir -p "$out"; log=$out/log.txt; : >"$log"
+say() { echo "$*" | tee -a "$log"; }
+source scripts/device_env.sh
+b=.devicebin; S=$b/scenes
+declare -A bin=([old]=.devicebin_old [oldil]=.devicebin_oldil [fused]=.devicebin_exp [new]=.devicebin)
+echo "scene,variant,args,denoise_temporal,denoise_atrous,total" > $out/atrous.csv
+one() { # dir stem variant args...
+  local d=$1 sc=$2 v=$3; shift 3
+  local vb=${bin[$v]}
+  LD_LIBRARY_PATH=$b/lib CAUSTICS_SPIRV_DIR=$PWD/$vb/spirv $vb/bin/caustics-render $S/$d/$sc.gltf --package $S/$d/$sc.cbk \
+    --out /tmp/x_$v.png --timings /tmp/x.json --width 1920 --height 1080 --frames ${F:-32} --warmup 3 --last-frame-only "$@" > /tmp/x.log 2>&1 || { say "FAIL $sc $v $*"; tail -3 /tmp/x.log >> $log; return; }
+  python3 - "$d" "$v" "$*" >> $out/atrous.csv <<'PY'
+import json,sys
+j=json.load(open('/tmp/x.json'))
+p=j.get('passes') or {}
+def g(k):
+  v=p.get(k)
+  return f"{v:.3f}" if isinstance(v,(int,float)) else str(v)
+tot=sum(v for v in p.values() if isinstance(v,(int,float)))
+print(",".join(sys.argv[1:4]).replace("--","")+","+",".join(g(k) for k in ("denoise_temporal","denoise_atrous"))+f",{tot:.3f}")
+PY
+  echo "$sc $v $* $(md5sum < /tmp/x_$v.png | cut -c1-16)" >> $out/png_md5.txt
+}
+C="--map-res 512 --rays-per-texel 1 --max-depth 3 --denoise"
+one atrium atrium old $C  # warm the clock
+for r in 1 2; do
+  for v in old oldil fused new; do
+    one atrium atrium $v $C
+    one glass_sphere glass_sphere $v $C
+    one pool pool $v $C
+    one atrium atrium $v $C --denoise-no-tile-skip
+    [ $r = 1 ] && one atrium atrium $v $C --denoise-iterations 1
+  done
+done
+# Same image? The caustic words in fixed point (--deterministic), 4 frames of history.
+for v in old oldil fused new; do
+  F=4 one atrium atrium $v --map-res 512 --max-depth 3 --denoise --deterministic
+  F=4 one pool pool $v --map-res 512 --max-depth 3 --denoise --deterministic
+done
+cat $out/atrous.csv $out/png_md5.txt
