@@ -251,7 +251,8 @@ void DenoiseTemporalPass::execute(FrameContext& ctx) {
   cmd.transition(s.guide[prev], vk::state::kComputeRead);
   cmd.transition(s.guide[cur], vk::state::kComputeReadWrite);
   if (s.resetPending) ++s.historyResets;
-  bool first = true;
+  // Every layer's images behind one barrier, then the dispatches: the layers are independent
+  // (only the first writes the guide, which none of them reads), so they run side by side.
   for (int l = 0; l < DenoiseState::kLayers; ++l) {
     if (!layerRuns(s, l)) continue;
     DenoiseState::Layer& L = s.layers[l];
@@ -261,13 +262,18 @@ void DenoiseTemporalPass::execute(FrameContext& ctx) {
     cmd.transition(L.moments[cur], vk::state::kComputeReadWrite);
     cmd.transition(L.temporal, vk::state::kComputeReadWrite);
     cmd.transition(L.tiles[0], vk::state::kComputeReadWrite);
-    cmd.flushBarriers();
+  }
+  cmd.flushBarriers();
+  cmd.bindPipeline(s.temporalPipeline);
+  bool first = true;
+  for (int l = 0; l < DenoiseState::kLayers; ++l) {
+    if (!layerRuns(s, l)) continue;
+    DenoiseState::Layer& L = s.layers[l];
     const shader::DenoiseTemporalPush push{{s.width, s.height}, d.maxHistory,
                                            d.clampSigma,        s.resetPending ? 1u : 0u,
                                            first ? 1u : 0u,     l == kSampledLayer ? 1u : 0u,
                                            kLayerNoise[l]};
     first = false;
-    cmd.bindPipeline(s.temporalPipeline);
     cmd.bindDescriptorSet(s.temporalPipeline, 0, L.temporalSets[cur]);
     cmd.pushConstants(s.temporalLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
     cmd.dispatch((s.width + 7) / 8, (s.height + 7) / 8);
