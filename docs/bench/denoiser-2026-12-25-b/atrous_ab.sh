@@ -4,6 +4,7 @@
 # one dispatch an iteration from workgroup shared memory (fused), and fused with the layers
 # behind one barrier and no work where nothing is active within the kernel's reach (new).
 # Issue 14 §4, issue 15 §3. Results: NOTES.md.
+# VARIANTS="old new" picks builds; AB_QUICK=1 runs only the three scenes' default rows.
 # Carry .gl .devicebin (new) .devicebin_old .devicebin_oldil .devicebin_exp (fused): each
 # bin/caustics-render + spirv.
 set -uo pipefail
@@ -12,6 +13,8 @@ say() { echo "$*" | tee -a "$log"; }
 source scripts/device_env.sh
 b=.devicebin; S=$b/scenes
 declare -A bin=([old]=.devicebin_old [oldil]=.devicebin_oldil [fused]=.devicebin_exp [new]=.devicebin)
+variants=${VARIANTS:-old oldil fused new}
+quick=${AB_QUICK:-0}
 echo "scene,variant,args,denoise_temporal,denoise_atrous,total" > $out/atrous.csv
 one() { # dir stem variant args...
   local d=$1 sc=$2 v=$3; shift 3
@@ -33,16 +36,17 @@ PY
 C="--map-res 512 --rays-per-texel 1 --max-depth 3 --denoise"
 one atrium atrium old $C  # warm the clock
 for r in 1 2; do
-  for v in old oldil fused new; do
+  for v in $variants; do
     one atrium atrium $v $C
     one glass_sphere glass_sphere $v $C
     one pool pool $v $C
+    [ "$quick" = 1 ] && continue
     one atrium atrium $v $C --denoise-no-tile-skip
     [ $r = 1 ] && one atrium atrium $v $C --denoise-iterations 1
   done
 done
 # Same image? The caustic words in fixed point (--deterministic), 4 frames of history.
-for v in old oldil fused new; do
+for v in $variants; do
   F=4 one atrium atrium $v --map-res 512 --max-depth 3 --denoise --deterministic
   F=4 one pool pool $v --map-res 512 --max-depth 3 --denoise --deterministic
 done
