@@ -1,11 +1,12 @@
 #version 460
-// Denoiser stage 2b (docs/runtime.md, "Denoising"): one edge-aware a-trous iteration (SVGF,
+// Denoiser stage 2c (docs/runtime.md, "Denoising"): one edge-aware a-trous iteration (SVGF,
 // Schied et al. 2017; Dammertz et al. 2010) with a symmetric, doubly stochastic kernel:
 //   out_q = (1 - sum_p a_pq) c_q + sum_p a_pq c_p,   a_pq = h(p - q) w(p, q) / max(W_p, W_q),
 //   W_p = sum_q h(p - q) w(p, q)   (denoise_weights)
 // over the kernel's taps (denoise_tap.glsl: 5x5 or 3x3 B-spline) spaced stepSize px, w the
 // symmetric pair weight of denoise_common.glsl read from this iteration's input (luminance and its
-// variance; the first input is the temporal result with the shot noise's variance), and the
+// variance; the first input is the temporal result with the shot noise's variance) as
+// denoise_pairs stored it, and the
 // output's variance
 //   var(out_q) = (1 - sum a_pq)^2 var_q + sum_p a_pq^2 var_p,
 // so later, wider iterations compare smoother, surer values (SVGF eq. 2). The matrix a is
@@ -40,15 +41,20 @@ vec4 filterPixel(ivec2 q) {
   float keep = 1.0, variance = 0.0;
   for (int i = 0; i < kAtrousTaps; ++i) {
     ivec2 d = atrousOffset(i);
-    ivec2 p = q + d * int(pc.stepSize);
-    DenoiseTap a = loadTap(p);
-    float w = atrousTapWeight(d) * pairWeight(a, b);
+    // w > 0 only for a foreground, unfrozen p inside the image (denoise_pairs).
+    float w = atrousTapWeight(d) * storedPairWeight(q, i);
     if (w <= 0.0) continue;
+    ivec2 p = q + d * int(pc.stepSize);
+    vec4 cp = imageLoad(src, p);
     float apq = w / max(imageLoad(weights, p).r, wq);
-    sum += a.value.rgb * apq;
-    variance += apq * apq * a.value.a;
+    sum += cp.rgb * apq;
+    variance += apq * apq * cp.a;
     keep -= apq;
   }
+  // An empty pixel (no colour, no variance) is the sum of what it receives: its own share is 0
+  // whatever keep is (a pair of two empty pixels may be a stale weight where the tile skip left
+  // it, docs/runtime.md "Tiles"; it moves nothing).
+  if (c == vec4(0.0)) return vec4(sum, variance);
   // keep >= h_0^2 / W_q > 0: a_pq <= h w(p, q) / W_q and sum_p h w(p, q) = W_q - h_0^2.
   return vec4(c.rgb * keep + sum, keep * keep * c.a + variance);
 }

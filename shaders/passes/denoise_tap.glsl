@@ -1,8 +1,9 @@
-// The a-trous stages' shared interface (denoise_weights, denoise_atrous): their workgroup, push
-// constants and set 0 (shared/denoise.h kDenoiseAtrousBinding*; denoise_atrous adds its output
-// image), the tile activity (denoise_tiles.glsl), and their reads of one pixel: the G-buffer and
-// the iteration's input (rgb, variance of its luminance) as a DenoiseTap. Include after
-// shared/denoise.h and passes/denoise_common.glsl.
+// The a-trous stages' shared interface (denoise_pairs, denoise_weights, denoise_atrous): their
+// workgroup, push constants and set 0 (shared/denoise.h kDenoiseAtrousBinding*; denoise_atrous
+// adds its output image, denoise_pairs writes the pair buffer the others read), the tile activity
+// (denoise_tiles.glsl), their reads of one pixel (the G-buffer and the iteration's input: rgb,
+// variance of its luminance) as a DenoiseTap, the kernel, and the pair weights' slots. Include
+// after shared/denoise.h and passes/denoise_common.glsl.
 #ifndef CAUSTICS_DENOISE_TAP_GLSL
 #define CAUSTICS_DENOISE_TAP_GLSL
 
@@ -20,6 +21,12 @@ layout(set = 0, binding = kDenoiseAtrousBindingInputTiles, scalar) readonly buff
 // Written by denoise_atrous (the output's tile activity).
 layout(set = 0, binding = kDenoiseAtrousBindingOutputTiles, scalar) writeonly buffer OutTiles {
   uint outTiles[];
+};
+
+// w(p, p + d step) for the forward offsets d of each pixel (denoise_pairs writes, the other
+// stages read): [slot][y][x], slot = forwardSlot(i).
+layout(set = 0, binding = kDenoiseAtrousBindingPairs, scalar) buffer Pairs {
+  float pairs[];
 };
 
 #define DENOISE_TILES_INPUT
@@ -72,6 +79,33 @@ float atrousH(int k) {
 
 float atrousTapWeight(ivec2 d) {
   return atrousH(abs(d.x)) * atrousH(abs(d.y));
+}
+
+// Offsets i >= kAtrousTaps / 2 follow the centre in row-major order (forward), and offset
+// kAtrousTaps - 1 - i is -offset(i): the pair (p, p + offset(i) step) is stored once, at p in
+// slot i - kAtrousTaps / 2 when i is forward, else at p + offset(i) step in the slot of its
+// mirror. denoise_pairs evaluates each pair once (12 a pixel for the 5x5, not the 48 of the two
+// stages evaluating it from both ends, as before; they are the same float: the pair weight is
+// symmetric, its operands commute).
+const int kAtrousForward = kAtrousTaps / 2;
+
+bool forwardTap(int i) {
+  return i >= kAtrousForward;
+}
+
+uint pairIndex(int slot, ivec2 p) {
+  return (uint(slot) * pc.size.y + uint(p.y)) * pc.size.x + uint(p.x);
+}
+
+// The stored w(q, q + offset(i) step) (no kernel tap h): 0 where the partner is outside the
+// image, and where either pixel is background or frozen (denoisePairWeight).
+float storedPairWeight(ivec2 q, int i) {
+  if (forwardTap(i)) return pairs[pairIndex(i - kAtrousForward, q)];
+  ivec2 p = q + atrousOffset(i) * int(pc.stepSize);
+  // Branch-free, as loadTap: the read at a clamped pixel, the outside a select.
+  float w = pairs[pairIndex(kAtrousTaps - 1 - i - kAtrousForward,
+                            clamp(p, ivec2(0), ivec2(pc.size) - 1))];
+  return insideImage(p, pc.size) ? w : 0.0;
 }
 
 #endif

@@ -1,9 +1,9 @@
 #version 460
-// Denoiser stage 2a (docs/runtime.md, "Denoising"): the normalisation of one a-trous iteration.
+// Denoiser stage 2b (docs/runtime.md, "Denoising"): the normalisation of one a-trous iteration.
 // Each foreground pixel p exchanges with its 5x5 or 3x3 footprint (denoise_tap.glsl's kernel h,
 // taps spaced stepSize px) in proportion to h w(p, q) (denoise_common.glsl's symmetric pair weight,
-// read from this iteration's input: luminance and its variance); this pass writes W_p = sum_q h
-// w(p, q) (the centre tap h_0^2 included, so W_p > 0), denoise_atrous divides by it. Host: set 0 =
+// which denoise_pairs stored once per pair); this pass writes W_p = sum_q h w(p, q) (the centre
+// tap h_0^2 included, so W_p > 0), denoise_atrous divides by it. Host: set 0 =
 // kDenoiseAtrousBinding* (output and output tiles unused), push DenoiseAtrousPush; dispatch
 // ceil(size / 8) (one workgroup per tile: inactive tiles write nothing).
 #extension GL_GOOGLE_include_directive : require
@@ -22,14 +22,9 @@ void main() {
   if (pc.skipInactiveTiles != 0u && !footprintActive(2u * uint(kAtrousRadius) * pc.stepSize))
     return;
   if (!insideImage(p, pc.size)) return;
-  DenoiseTap a = loadTap(p);
   float sum = atrousH(0) * atrousH(0);
-  if (a.valid && !a.frozen) {
-    for (int i = 0; i < kAtrousTaps; ++i) {
-      ivec2 d = atrousOffset(i);
-      DenoiseTap b = loadTap(p + d * int(pc.stepSize));
-      sum += atrousTapWeight(d) * pairWeight(a, b);
-    }
-  }
+  // A background or frozen pixel's pairs are all 0 (denoise_pairs): W_p = h_0^2.
+  for (int i = 0; i < kAtrousTaps; ++i)
+    sum += atrousTapWeight(atrousOffset(i)) * storedPairWeight(p, i);
   imageStore(weights, p, vec4(sum, 0.0, 0.0, 0.0));
 }

@@ -29,16 +29,24 @@ CAUSTICS_CONST(uint, kDenoiseTemporalBindingTiles, 11u);  // uint per 8x8 tile: 
 // pass's 5 %; the a-trous got no faster, docs/bench/README.md). The writeGeometry dispatch of
 // denoise_temporal writes it.
 
-// denoise_weights and denoise_atrous (set 0): per iteration and layer, denoise_weights writes each
-// pixel's normalisation W_p = sum_q h w(p, q) (the weight it sends out), then denoise_atrous
-// gathers out_q = sum_p h w(p, q) c_p / W_p: a scatter written as a gather, so every pixel's
-// energy is redistributed, none created or lost (docs/runtime.md, "Denoising").
+// denoise_pairs, denoise_weights and denoise_atrous (set 0): per iteration and layer,
+// denoise_pairs evaluates the symmetric pair weight w(p, q) once per pair (each pixel its
+// forward half of the kernel's offsets), denoise_weights sums each pixel's normalisation
+// W_p = sum_q h w(p, q) (the weight it sends out) from them, then denoise_atrous gathers
+// out_q = sum_p a_pq c_p, a_pq = h w(p, q) / max(W_p, W_q): a scatter written as a gather, so
+// every pixel's energy is redistributed, none created or lost (docs/runtime.md, "Denoising").
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingInput, 0u);        // rgba32f: rgb, variance of luminance
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutput, 1u);       // rgba32f: rgb, variance of luminance
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingGuide, 2u);        // rgba32ui: the guide (above)
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingWeights, 3u);      // r32f: W_p (weights writes it)
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingInputTiles, 4u);   // uint per tile: the input's activity
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutputTiles, 5u);  // uint per tile: the output's
+// float per pixel and forward offset (slot-major: [slot][y][x]): w(p, p + d step), denoise_pairs
+// writes it, the other two stages read it at p for forward d and at p + d step for backward d.
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingPairs, 6u);
+// The forward half of the largest kernel's offsets (the 5x5's 24 non-centre taps / 2): the pair
+// buffer's slots per pixel.
+CAUSTICS_CONST(uint, kDenoiseMaxForwardPairs, 12u);
 
 // Tiles: every denoiser dispatch runs 8x8 workgroups, one per tile of kDenoiseTile px, and
 // writes for its output image one uint per tile, nonzero when a pixel of the tile has a colour
@@ -47,9 +55,10 @@ CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutputTiles, 5u);  // uint per tile: t
 // (most of a caustic layer is black: "skip what a scene doesn't need").
 CAUSTICS_CONST(uint, kDenoiseTile, 8u);
 
-// The a-trous kernel's radius in taps, a specialization constant of denoise_weights and
-// denoise_atrous (DenoiseSettings::atrousWideIterations): 2, the 5x5 B3-spline (24 taps), or 1,
-// the 3x3 linear B-spline (8 taps: the iteration costs 0.4x, docs/runtime.md "Denoising").
+// The a-trous kernel's radius in taps, a specialization constant of denoise_pairs,
+// denoise_weights and denoise_atrous (DenoiseSettings::atrousWideIterations): 2, the 5x5 B3-spline
+// (24 taps), or 1, the 3x3 linear B-spline (8 taps: the iteration costs 0.4x, docs/runtime.md
+// "Denoising").
 CAUSTICS_CONST(uint, kDenoiseAtrousRadiusConstantId, 1u);
 
 // Reprojected history is rejected where the previous surface is farther than this fraction of
@@ -92,7 +101,7 @@ struct DenoiseTemporalPush {
 };
 CAUSTICS_ASSERT_SIZE(DenoiseTemporalPush, 32);
 
-// Both a-trous stages (denoise_weights, denoise_atrous) of one iteration.
+// The a-trous stages (denoise_pairs, denoise_weights, denoise_atrous) of one iteration.
 struct DenoiseAtrousPush {
   uvec2 size;
   uint stepSize;  // 1, 2, 4, ...: tap spacing of this iteration

@@ -133,7 +133,9 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
                                {kDenoiseAtrousBindingInputTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                 1, cs, false, false, "input tiles"},
                                {kDenoiseAtrousBindingOutputTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                1, cs, false, false, "output tiles"}},
+                                1, cs, false, false, "output tiles"},
+                               {kDenoiseAtrousBindingPairs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+                                cs, false, false, "pairs"}},
                               "denoise_atrous");
   const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {
       {&s.temporalSetLayout, 2 * DenoiseState::kLayers},
@@ -158,6 +160,14 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
     // One float a pixel: the gather reads W at all 25 taps, a quarter of the traffic of RGBA32F.
     L.weights = makeFrameImage(device, settings.width, settings.height, layer + " weights",
                                VK_FORMAT_R32_SFLOAT);
+    {
+      vk::BufferDesc bd;
+      bd.size =
+          VkDeviceSize(kDenoiseMaxForwardPairs) * settings.width * settings.height * sizeof(float);
+      bd.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+      bd.name = layer + " pairs";
+      L.pairs = vk::Buffer(device, bd);
+    }
     const uint32_t tilesX = (settings.width + kDenoiseTile - 1) / kDenoiseTile;
     const uint32_t tilesY = (settings.height + kDenoiseTile - 1) / kDenoiseTile;
     for (int t = 0; t < 4; ++t) {
@@ -202,6 +212,7 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
             .image(kDenoiseAtrousBindingWeights, L.weights, general)
             .buffer(kDenoiseAtrousBindingInputTiles, L.tiles[src])
             .buffer(kDenoiseAtrousBindingOutputTiles, L.tiles[dst])
+            .buffer(kDenoiseAtrousBindingPairs, L.pairs)
             .update(device, set);
       }
     }
@@ -221,7 +232,9 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
       device, s.temporalLayout,
       vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_temporal.comp.spv"),
       "denoise_temporal", &constants);
-  // denoise_weights reads the same set layout (its subset: guide, input, weights).
+  // denoise_pairs and denoise_weights read the same set layout (their subsets).
+  const vk::ShaderModule pairs =
+      vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_pairs.comp.spv");
   const vk::ShaderModule weights =
       vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_weights.comp.spv");
   const vk::ShaderModule atrous =
@@ -230,12 +243,15 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
     vk::SpecializationConstants kernel;
     kernel.set(kDenoiseAtrousRadiusConstantId, radius);
     const std::string suffix = radius == 2 ? " 5x5" : " 3x3";
+    s.pairsPipeline[radius - 1] =
+        vk::createComputePipeline(device, s.atrousLayout, pairs, "denoise_pairs" + suffix, &kernel);
     s.weightsPipeline[radius - 1] = vk::createComputePipeline(device, s.atrousLayout, weights,
                                                               "denoise_weights" + suffix, &kernel);
     s.atrousPipeline[radius - 1] = vk::createComputePipeline(device, s.atrousLayout, atrous,
                                                              "denoise_atrous" + suffix, &kernel);
   }
   s.resetPending = true;
+  s.pairsCleared = false;
 }
 
 bool DenoiseTemporalPass::enabled(const FrameContext& ctx) const {
@@ -307,6 +323,16 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
   // 0 iterations: one copy dispatch, so the output always holds this frame's result.
   const uint32_t dispatches = std::max(d.atrousIterations, 1u);
   cmd.transition(s.guide[s.guideParity], vk::state::kComputeRead);
+  // A tile skip leaves pair weights of earlier iterations (or none) between empty pixels, where
+  // they move nothing but must be finite: zeros once.
+  if (!s.pairsCleared) {
+    for (int l = 0; l < DenoiseState::kLayers; ++l) {
+      if (!s.present[l]) continue;
+      cmd.transition(s.layers[l].pairs, vk::state::kTransferDst);
+      cmd.fillBuffer(s.layers[l].pairs, 0);
+    }
+    s.pairsCleared = true;
+  }
   // The linear view depth of the guide's positions, as the G-buffer's: -(view x).z.
   const glm::mat4& view = ctx.camera.view;
   const glm::vec4 depthPlane(-view[0][2], -view[1][2], -view[2][2], -view[3][2]);
@@ -345,11 +371,19 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
       DenoiseState::Layer& L = s.layers[l];
       cmd.transition(*L.chain()[src], vk::state::kComputeRead);
       cmd.transition(L.tiles[src], vk::state::kComputeRead);
+      cmd.transition(L.pairs, vk::state::kComputeReadWrite);
       cmd.transition(L.weights, vk::state::kComputeReadWrite);
     }
     cmd.flushBarriers();
-    // W_p of this iteration's scatter, from its input.
-    if (d.atrousIterations > 0) dispatchLayers(s.weightsPipeline[kernel], src, dst);
+    if (d.atrousIterations > 0) {
+      // The pair weights of this iteration's scatter, each pair once, from its input; then W_p.
+      dispatchLayers(s.pairsPipeline[kernel], src, dst);
+      for (int l = 0; l < DenoiseState::kLayers; ++l) {
+        if (layerRuns(s, l)) cmd.transition(s.layers[l].pairs, vk::state::kComputeRead);
+      }
+      cmd.flushBarriers();
+      dispatchLayers(s.weightsPipeline[kernel], src, dst);
+    }
     for (int l = 0; l < DenoiseState::kLayers; ++l) {
       if (!layerRuns(s, l)) continue;
       DenoiseState::Layer& L = s.layers[l];

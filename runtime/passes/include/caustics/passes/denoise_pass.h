@@ -27,6 +27,7 @@ struct DenoiseState {
   bool active = false;          // set by the renderer: the denoiser runs this frame
   bool causticsActive = false;  // the caustic passes ran: their layers are denoised too
   bool resetPending = true;     // the next frame ignores the history
+  bool pairsCleared = false;    // the layers' pair buffers hold finite values (zeros at first)
   uint32_t parity = 0;          // history images [parity] are this frame's
   uint32_t guideParity = 0;     // the guide the temporal pass wrote this frame
   uint32_t width = 0, height = 0;
@@ -36,6 +37,9 @@ struct DenoiseState {
     vk::Image color[2], moments[2];
     vk::Image temporal;  // the temporal result (rgb, variance): the a-trous input
     vk::Image weights;   // an iteration's normalisation W_p (denoise_weights)
+    // An iteration's pair weights w(p, p + d step), kDenoiseMaxForwardPairs floats a pixel
+    // (denoise_pairs); zeroed once (pairsCleared), since a tile skip leaves stale ones.
+    vk::Buffer pairs;
     // Tile activity (shared/denoise.h kDenoiseTile) of temporal, scratch[0], scratch[1], output.
     vk::Buffer tiles[4];
     vk::Image scratch[2];  // a-trous ping-pong
@@ -56,7 +60,7 @@ struct DenoiseState {
   vk::PipelineLayout temporalLayout, atrousLayout;
   vk::Pipeline temporalPipeline;
   // [0]: the 3x3 kernel, [1]: the 5x5 (kDenoiseAtrousRadiusConstantId 1, 2)
-  vk::Pipeline weightsPipeline[2], atrousPipeline[2];
+  vk::Pipeline pairsPipeline[2], weightsPipeline[2], atrousPipeline[2];
   uint32_t historyResets = 0;  // frames that started without history
 };
 

@@ -1,0 +1,34 @@
+#version 460
+// Denoiser stage 2a (docs/runtime.md, "Denoising"): the pair weights of one a-trous iteration.
+// The edge-stopping weight w(p, q) (denoise_common.glsl) is symmetric, so each pair is evaluated
+// once: every foreground pixel p writes w(p, p + d step) for the forward half of the kernel's
+// offsets d (denoise_tap.glsl forwardTap: 12 of the 5x5's 24, 4 of the 3x3's 8), read from this
+// iteration's input (luminance and its variance) and the guide. denoise_weights sums them into
+// W_p, denoise_atrous gathers with them: before, both stages evaluated every pair from both ends
+// (48 evaluations a pixel for the 5x5), and the evaluation, not the loads, is what a tap costs
+// on Hopper (docs/bench/README.md, "The denoiser's cost").
+// Host: set 0 = kDenoiseAtrousBinding* (output, weights and output tiles unused), push
+// DenoiseAtrousPush; dispatch ceil(size / 8) (one workgroup per tile: a tile with nothing active
+// within twice the kernel's reach writes nothing, as denoise_weights).
+#extension GL_GOOGLE_include_directive : require
+
+#include "shared/denoise.h"
+#include "shared/optics.h"
+#include "passes/denoise_common.glsl"
+#include "passes/denoise_guide.glsl"
+#include "passes/denoise_tap.glsl"
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  // The pairs of p enter W_p and W of its partners (denoise_weights' reach: 2 R).
+  if (pc.skipInactiveTiles != 0u && !footprintActive(2u * uint(kAtrousRadius) * pc.stepSize))
+    return;
+  if (!insideImage(p, pc.size)) return;
+  DenoiseTap a = loadTap(p);
+  bool sends = a.valid && !a.frozen;
+  for (int i = kAtrousForward; i < kAtrousTaps; ++i) {
+    float w = 0.0;
+    if (sends) w = pairWeight(a, loadTap(p + atrousOffset(i) * int(pc.stepSize)));
+    pairs[pairIndex(i - kAtrousForward, p)] = w;
+  }
+}
