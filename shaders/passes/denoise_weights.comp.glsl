@@ -23,8 +23,13 @@ void main() {
     return;
   if (!insideImage(p, pc.size)) return;
   float sum = atrousH(0) * atrousH(0);
-  // A background or frozen pixel's pairs are all 0 (denoise_pairs): W_p = h_0^2.
-  for (int i = 0; i < kAtrousTaps; ++i)
-    sum += atrousTapWeight(atrousOffset(i)) * storedPairWeight(p, i);
+  // A background or frozen pixel's pairs are all 0 (denoise_pairs): W_p = h_0^2, read from its
+  // own texels instead of its 24 pair weights (most of a sunlit layer is frozen: the pool's
+  // a-trous took 1.41x its time reading them, docs/bench/denoiser-2026-12-25-c).
+  DenoiseTap a = loadTap(p);
+  if (a.valid && !a.frozen) {
+    for (int i = 0; i < kAtrousTaps; ++i)
+      sum += atrousTapWeight(atrousOffset(i)) * storedPairWeight(p, i);
+  }
   imageStore(weights, p, vec4(sum, 0.0, 0.0, 0.0));
 }

@@ -2,15 +2,17 @@
 # The a-trous stages with each pair weight evaluated once (new: denoise_pairs stores w(p, q) for
 # the forward half of the kernel, denoise_weights and denoise_atrous read it) against the two
 # stages evaluating every pair from both ends (old: the tree at d154978). Issue 14 §4, issue 15
-# §3. Results: NOTES.md.
-# Carry .gl .devicebin (new) .devicebin_old: each bin/caustics-render + spirv.
+# §3. Results and what `new` and `exp` were in each device call: NOTES.md.
+# VARIANTS="old new exp" picks builds; AB_QUICK=1 runs only the three scenes' default rows.
+# Carry .gl .devicebin (new) .devicebin_old .devicebin_exp: each bin/caustics-render + spirv.
 set -uo pipefail
 out=${OUT:-/tmp/o}; mkdir -p "$out"; log=$out/log.txt; : >"$log"
 say() { echo "$*" | tee -a "$log"; }
 source scripts/device_env.sh
 b=.devicebin; S=$b/scenes
-declare -A bin=([old]=.devicebin_old [new]=.devicebin)
-variants=${VARIANTS:-old new}
+declare -A bin=([old]=.devicebin_old [new]=.devicebin [exp]=.devicebin_exp)
+variants=${VARIANTS:-old new exp}
+quick=${AB_QUICK:-0}
 echo "scene,variant,args,denoise_temporal,denoise_atrous,total" > $out/pairs.csv
 one() { # dir stem variant args...
   local d=$1 sc=$2 v=$3; shift 3
@@ -36,6 +38,7 @@ for r in 1 2; do
     one atrium atrium $v $C
     one glass_sphere glass_sphere $v $C
     one pool pool $v $C
+    [ "$quick" = 1 ] && continue
     one atrium atrium $v $C --denoise-no-tile-skip
     [ $r = 1 ] && one atrium atrium $v $C --denoise-iterations 1
   done
