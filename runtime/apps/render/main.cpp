@@ -519,7 +519,10 @@ int run(Options o) {  // a copy: --denoise may imply --last-frame-only
         if (o.denoise) {
           accumulate(illumDenoised, renderer.readImage(passes::res::kCausticsIlluminationDenoised));
           accumulate(mixedDenoised, renderer.readImage(passes::res::kCausticsMixedDenoised));
-          accumulate(sampledDenoised, renderer.readImage(passes::res::kDirectSampledDenoised));
+          // Without a Monte Carlo light direct_sampled is 0 and not denoised: the raw image.
+          accumulate(sampledDenoised, renderer.readImage(renderer.sampledDenoiseRan()
+                                                             ? passes::res::kDirectSampledDenoised
+                                                             : passes::res::kDirectSampled));
         }
         for (const auto& [k, v] : renderer.stats()) {
           stats[k] += v;

@@ -103,7 +103,7 @@ void CompositePass::execute(FrameContext& ctx) {
                            source(m_hasIllumination, m_hasIlluminationDenoised),
                            source(m_hasMixed, m_hasMixedDenoised),
                            ctx.settings.compositeLayers,
-                           m_hasSampledDenoised && m_denoiseActive ? 1u : 0u};
+                           m_hasSampledDenoised && m_sampledDenoiseActive ? 1u : 0u};
   // The dummy is bound where a layer has no denoised image: it must be in GENERAL too.
   ctx.cmd.transition(m_dummyImage, vk::state::kComputeRead);
   ctx.cmd.flushBarriers();

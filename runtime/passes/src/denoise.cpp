@@ -50,9 +50,16 @@ void checkSettings(const DenoiseSettings& s) {
 }
 
 // A layer is denoised this frame when it exists and has this frame's data (the caustic buffers
-// only when the caustic passes ran).
+// only when the caustic passes ran, direct_sampled only when the scene has a Monte Carlo light).
 bool layerRuns(const DenoiseState& s, int l) {
-  return s.present[l] && (l == kSampledLayer || s.causticsActive);
+  return s.present[l] && (l == kSampledLayer ? s.sampledActive : s.causticsActive);
+}
+
+bool anyLayerRuns(const DenoiseState& s) {
+  for (int l = 0; l < DenoiseState::kLayers; ++l) {
+    if (layerRuns(s, l)) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -261,6 +268,12 @@ bool DenoiseTemporalPass::enabled(const FrameContext& ctx) const {
 
 void DenoiseTemporalPass::execute(FrameContext& ctx) {
   DenoiseState& s = *m_state;
+  // Nothing to filter this frame (no caustics ran, no Monte Carlo light): no guide is written,
+  // so the next frame that filters starts afresh.
+  if (!anyLayerRuns(s)) {
+    s.resetPending = true;
+    return;
+  }
   const uint32_t cur = s.parity, prev = 1 - s.parity;
   const auto& d = ctx.settings.denoiser;
   vk::CommandBuffer& cmd = ctx.cmd;
@@ -318,6 +331,7 @@ bool DenoiseAtrousPass::enabled(const FrameContext& ctx) const {
 
 void DenoiseAtrousPass::execute(FrameContext& ctx) {
   DenoiseState& s = *m_state;
+  if (!anyLayerRuns(s)) return;
   const auto& d = ctx.settings.denoiser;
   vk::CommandBuffer& cmd = ctx.cmd;
   // 0 iterations: one copy dispatch, so the output always holds this frame's result.

@@ -164,20 +164,27 @@ std::vector<vk::ScopeTime> Renderer::renderFrame(const shader::GpuCamera& camera
         }
         m_composite->setCausticsActive(caustics);
         m_causticsRan = caustics;
-        bool denoise = false;
+        bool denoise = false, sampled = false;
 #if CAUSTICS_WITH_CAUSTIC_PASSES
         if (m_denoise) {
-          // The denoiser runs whenever asked: direct_sampled has data every frame; the caustic
-          // layers only when the caustic passes ran (DenoiseState::causticsActive).
+          // The denoiser runs whenever asked: direct_sampled when the scene has a Monte Carlo
+          // light (else it is 0: skipped), the caustic layers when the caustic passes ran
+          // (DenoiseState::causticsActive).
           denoise = m_settings.denoise;
+          sampled = denoise && m_scene.hasSampledLight();
           m_denoise->active = denoise;
           m_denoise->causticsActive = caustics;
+          // direct_sampled's history is stale once it was skipped (the viewer's sky slider).
+          if (sampled && !m_denoise->sampledActive) m_denoise->resetPending = true;
+          m_denoise->sampledActive = sampled;
           // A frame without the denoiser breaks the history: the next one starts afresh.
           if (!denoise) m_denoise->resetPending = true;
         }
 #endif
         m_composite->setDenoiseActive(denoise);
+        m_composite->setSampledDenoiseActive(sampled);
         m_denoiseRan = denoise;
+        m_sampledDenoiseRan = sampled;
         if (m_timer) m_timer->cmdReset(cmd);
         m_lastPasses = m_graph.execute(ctx, m_timer.get());
       },

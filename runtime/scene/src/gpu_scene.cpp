@@ -534,4 +534,14 @@ uint32_t GpuScene::keptLightCount() const {
                     [](const formats::LightRecord& l) { return !l.culled; }));
 }
 
+bool GpuScene::hasSampledLight() const {
+  if (m_environmentHeader.enabled != 0u) return true;
+  return std::any_of(m_package.lights.begin(), m_package.lights.end(),
+                     [](const formats::LightRecord& l) {
+                       const shader::GpuLight g = toGpuLight(l);
+                       return g.type == shader::kLightArea ||
+                              (g.type == shader::kLightDirectional && g.cosSourceRadius < 1.0f);
+                     });
+}
+
 }  // namespace caustics::scene

@@ -594,6 +594,53 @@ TEST_F(DenoiseTest, MotionVectorsMatchTheCameraTranslation) {
 
 // The a-trous chain (no GPU): every iteration count 1..8 reads the temporal image first, never
 // writes what it reads, has a descriptor set for each step and ends in the output.
+// Skip what a scene does not need: without a Monte Carlo light (glass_sphere: one point light, no
+// sky) direct_sampled is 0 and the denoiser leaves it alone, while the caustic layers are
+// filtered; a sky set later (the viewer's slider) brings it back with a fresh history, and the
+// denoised sky light keeps the raw frame's mean.
+TEST_F(DenoiseTest, DirectSampledIsDenoisedOnlyWithAMonteCarloLight) {
+  ASSERT_FALSE(scene().hasSampledLight()) << "glass_sphere has a point light and no sky";
+  passes::Renderer r(device(), scene(), settings(0.5f, true));
+  const shader::GpuCamera cam = camera(kEye, kFocus);
+  auto resets = [&] { return r.stats().at("denoise_history_resets"); };
+  for (uint32_t f = 0; f < 2; ++f) {
+    r.renderFrame(cam, f);
+    ASSERT_TRUE(r.denoiseRan());
+    EXPECT_FALSE(r.sampledDenoiseRan()) << "frame " << f;
+    const std::vector<float> raw = r.readImage(passes::res::kDirectSampled);
+    for (size_t i = 0; i < raw.size(); i += 4) {
+      ASSERT_TRUE(raw[i] == 0.0f && raw[i + 1] == 0.0f && raw[i + 2] == 0.0f)
+          << "direct_sampled without a Monte Carlo light must be 0: pixel " << i / 4 << ", frame "
+          << f;
+    }
+    const std::vector<float> caustic = r.readCausticLayer(kCausticsIllumination);
+    EXPECT_GT(*std::max_element(caustic.begin(), caustic.end()), 0.0f)
+        << "the caustic layer is still filtered (frame " << f << ")";
+  }
+  const double before = resets();
+  scene().setEnvironmentLevels({1.0f, 1.0f, 1.0f}, 0.5f, 0.0f);
+  ASSERT_TRUE(scene().hasSampledLight());
+  r.renderFrame(cam, 2);
+  EXPECT_TRUE(r.sampledDenoiseRan());
+  EXPECT_EQ(resets(), before + 1.0) << "the sky's first frame must start without history";
+  const std::vector<float> raw = r.readImage(passes::res::kDirectSampled);
+  const std::vector<float> den = r.readImage(passes::res::kDirectSampledDenoised);
+  ASSERT_TRUE(allFinite(den));
+  double rawSum = 0.0, denSum = 0.0;
+  for (size_t i = 0; i < raw.size(); i += 4) {
+    for (size_t c = 0; c < 3; ++c) {
+      rawSum += double(raw[i + c]);
+      denSum += double(den[i + c]);
+    }
+  }
+  ASSERT_GT(rawSum, 0.0) << "the sky lights nothing";
+  EXPECT_NEAR(denSum / rawSum, 1.0, 1e-3) << "the denoised sky light's mean";
+  scene().setEnvironmentLevels({1.0f, 1.0f, 1.0f}, 0.0f, 0.0f);
+  EXPECT_FALSE(scene().hasSampledLight());
+  r.renderFrame(cam, 3);
+  EXPECT_FALSE(r.sampledDenoiseRan());
+}
+
 TEST(DenoiseLogic, AtrousChainEndsInTheOutput) {
   for (uint32_t n = 1; n <= 8; ++n) {
     int src = 0;

@@ -26,10 +26,13 @@ struct DenoiseState {
   bool fixedPoint = false;      // encoding of the caustic words (shared/caustics.h)
   bool active = false;          // set by the renderer: the denoiser runs this frame
   bool causticsActive = false;  // the caustic passes ran: their layers are denoised too
-  bool resetPending = true;     // the next frame ignores the history
-  bool pairsCleared = false;    // the layers' pair buffers hold finite values (zeros at first)
-  uint32_t parity = 0;          // history images [parity] are this frame's
-  uint32_t guideParity = 0;     // the guide the temporal pass wrote this frame
+  // The scene has a Monte Carlo light (GpuScene::hasSampledLight): direct_sampled is denoised.
+  // Without one it is 0 everywhere, and its temporal pass and a-trous dispatches are skipped.
+  bool sampledActive = true;
+  bool resetPending = true;   // the next frame ignores the history
+  bool pairsCleared = false;  // the layers' pair buffers hold finite values (zeros at first)
+  uint32_t parity = 0;        // history images [parity] are this frame's
+  uint32_t guideParity = 0;   // the guide the temporal pass wrote this frame
   uint32_t width = 0, height = 0;
   std::array<bool, kLayers> present{};
   struct Layer {

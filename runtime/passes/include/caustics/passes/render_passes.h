@@ -96,11 +96,15 @@ class CompositePass : public Pass {
   void setCausticsActive(bool active) { m_causticsActive = active; }
   // Whether the denoiser ran this frame (its images then replace the raw caustic buffers).
   void setDenoiseActive(bool active) { m_denoiseActive = active; }
+  // Whether the denoiser filtered direct_sampled this frame (a Monte Carlo light exists), so
+  // its denoised image replaces the raw one.
+  void setSampledDenoiseActive(bool active) { m_sampledDenoiseActive = active; }
 
  private:
   bool m_fixedPoint;
   bool m_causticsActive = false;
   bool m_denoiseActive = false;
+  bool m_sampledDenoiseActive = false;
   bool m_hasIllumination = false, m_hasMixed = false;
   bool m_hasIlluminationDenoised = false, m_hasMixedDenoised = false;
   bool m_hasSampledDenoised = false;

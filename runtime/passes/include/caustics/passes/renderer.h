@@ -58,6 +58,10 @@ class Renderer {
   void resetHistory();
   // Whether the denoiser (settings.denoise) ran in the last frame.
   bool denoiseRan() const { return m_denoiseRan; }
+  // Whether it filtered direct_sampled in the last frame: only where the scene has a Monte Carlo
+  // light (GpuScene::hasSampledLight); else res::kDirectSampledDenoised is stale and the raw
+  // res::kDirectSampled (0) is what composite summed.
+  bool sampledDenoiseRan() const { return m_sampledDenoiseRan; }
   // The passes that ran in the last frame.
   const std::vector<std::string>& lastPasses() const { return m_lastPasses; }
   // An image resource read back as 4 floats per pixel (RGBA32F, RGBA16F or RGBA8 UNORM; RG32F
@@ -109,6 +113,7 @@ class Renderer {
   std::vector<std::string> m_lastPasses;
   std::shared_ptr<DenoiseState> m_denoise;  // null without the denoiser
   bool m_denoiseRan = false;
+  bool m_sampledDenoiseRan = false;
   glm::mat4 m_prevViewProj{1.0f};
   bool m_hasPrevCamera = false;
 };

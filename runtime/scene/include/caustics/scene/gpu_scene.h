@@ -121,6 +121,11 @@ class GpuScene {
   // Skip what the scene does not need (issue 3 §5).
   bool hasSpecular() const;         // any specular or mixed material
   uint32_t keptLightCount() const;  // lights not culled by the baker
+  // Any Monte Carlo light (shading's direct_sampled: an area light, a directional source with an
+  // angular size, or a non-black environment, as the shaders decide: hasSourceCone,
+  // GpuEnvironment::enabled). Without one direct_sampled is 0 and is not denoised. The
+  // environment's part follows setEnvironmentLevels.
+  bool hasSampledLight() const;
   uint32_t lightViewCount() const { return static_cast<uint32_t>(m_package.lightViews.size()); }
 
   // World-space bounds of every instance (for default camera framing and ray offsets).
