@@ -20,10 +20,7 @@
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  // The pairs of p enter W_p and W of its partners (denoise_weights' reach: 2 R).
-  if (pc.skipInactiveTiles != 0u && !footprintActive(2u * uint(kAtrousRadius) * pc.stepSize))
-    return;
-  if (!insideImage(p, pc.size)) return;
+  if (!weightsTileRuns() || !insideImage(p, pc.size)) return;
   DenoiseTap a = loadTap(p);
   bool sends = a.valid && !a.frozen;
   for (int i = kAtrousForward; i < kAtrousTaps; ++i) {

@@ -108,4 +108,13 @@ float storedPairWeight(ivec2 q, int i) {
   return insideImage(p, pc.size) ? w : 0.0;
 }
 
+// Whether this workgroup's tile computes pair weights and W (denoise_pairs, denoise_weights):
+// denoise_atrous reads W_p at every tap of a tile it runs, and runs a tile with an active input
+// within reach R = radius * step, so W_p (and the pair weights it sums) are needed wherever an
+// active input lies within 2 R (a tile whose own R-neighbourhood is empty can still be read by a
+// neighbour's gather). The same answer for every invocation of the workgroup.
+bool weightsTileRuns() {
+  return pc.skipInactiveTiles == 0u || footprintActive(2u * uint(kAtrousRadius) * pc.stepSize);
+}
+
 #endif

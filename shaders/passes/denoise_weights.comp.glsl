@@ -16,12 +16,7 @@
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  // denoise_atrous reads W_p at every tap of a tile it runs, and runs a tile with an active input
-  // within reach R = radius * step: W_p is needed wherever an active input lies within 2 R (a
-  // tile whose own R-neighbourhood is empty can still be read by a neighbour's gather).
-  if (pc.skipInactiveTiles != 0u && !footprintActive(2u * uint(kAtrousRadius) * pc.stepSize))
-    return;
-  if (!insideImage(p, pc.size)) return;
+  if (!weightsTileRuns() || !insideImage(p, pc.size)) return;
   float sum = atrousH(0) * atrousH(0);
   // A background or frozen pixel's pairs are all 0 (denoise_pairs): W_p = h_0^2, read from its
   // own texels instead of its 24 pair weights (most of a sunlit layer is frozen: the pool's
