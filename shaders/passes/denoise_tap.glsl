@@ -24,7 +24,8 @@ layout(set = 0, binding = kDenoiseAtrousBindingOutputTiles, scalar) writeonly bu
 };
 
 // w(p, p + d step) for the forward offsets d of each pixel (denoise_pairs writes, the other
-// stages read): [slot][y][x], slot = forwardSlot(i).
+// stages read): [slot][y][x], slot i - kAtrousForward for forward offset i (pairIndex,
+// storedPairWeight); kDenoiseMaxForwardPairs slots, the widest kernel's.
 layout(set = 0, binding = kDenoiseAtrousBindingPairs, scalar) buffer Pairs {
   float pairs[];
 };

@@ -44,9 +44,13 @@ CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutputTiles, 5u);  // uint per tile: t
 // float per pixel and forward offset (slot-major: [slot][y][x]): w(p, p + d step), denoise_pairs
 // writes it, the other two stages read it at p for forward d and at p + d step for backward d.
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingPairs, 6u);
-// The forward half of the largest kernel's offsets (the 5x5's 24 non-centre taps / 2): the pair
-// buffer's slots per pixel.
-CAUSTICS_CONST(uint, kDenoiseMaxForwardPairs, 12u);
+// The widest a-trous kernel's radius in taps (the 5x5; kDenoiseAtrousRadiusConstantId is 1 or
+// this), and the forward half of its non-centre offsets (24 / 2): the pair buffer's slots per
+// pixel.
+CAUSTICS_CONST(uint, kDenoiseMaxAtrousRadius, 2u);
+CAUSTICS_CONST(uint, kDenoiseMaxForwardPairs,
+               ((2u * kDenoiseMaxAtrousRadius + 1u) * (2u * kDenoiseMaxAtrousRadius + 1u) - 1u) /
+                   2u);
 
 // Tiles: every denoiser dispatch runs 8x8 workgroups, one per tile of kDenoiseTile px, and
 // writes for its output image one uint per tile, nonzero when a pixel of the tile has a colour

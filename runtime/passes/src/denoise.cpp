@@ -246,10 +246,10 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
       vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_weights.comp.spv");
   const vk::ShaderModule atrous =
       vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_atrous.comp.spv");
-  for (uint32_t radius = 1; radius <= 2; ++radius) {
+  for (uint32_t radius = 1; radius <= kDenoiseMaxAtrousRadius; ++radius) {
     vk::SpecializationConstants kernel;
     kernel.set(kDenoiseAtrousRadiusConstantId, radius);
-    const std::string suffix = radius == 2 ? " 5x5" : " 3x3";
+    const std::string suffix = radius == kDenoiseMaxAtrousRadius ? " 5x5" : " 3x3";
     s.pairsPipeline[radius - 1] =
         vk::createComputePipeline(device, s.atrousLayout, pairs, "denoise_pairs" + suffix, &kernel);
     s.weightsPipeline[radius - 1] = vk::createComputePipeline(device, s.atrousLayout, weights,
