@@ -24,10 +24,10 @@ layout(set = 0, binding = kDenoiseAtrousBindingOutputTiles, scalar) writeonly bu
 };
 
 // w(p, p + d step) for the forward offsets d of each pixel (denoise_pairs writes, the other
-// stages read): [slot][y][x], slot i - kAtrousForward for forward offset i (pairIndex,
-// storedPairWeight); kDenoiseMaxForwardPairs slots, the widest kernel's.
+// stages read): slot i - kAtrousForward for forward offset i, two unorm16 slots a uint, words
+// [k][y][x] (pairWordIndex, storedPairWeight); kDenoisePairWords words, the widest kernel's.
 layout(set = 0, binding = kDenoiseAtrousBindingPairs, scalar) buffer Pairs {
-  float pairs[];
+  uint pairs[];
 };
 
 #define DENOISE_TILES_INPUT
@@ -94,18 +94,30 @@ bool forwardTap(int i) {
   return i >= kAtrousForward;
 }
 
-uint pairIndex(int slot, ivec2 p) {
-  return (uint(slot) * pc.size.y + uint(p.y)) * pc.size.x + uint(p.x);
+// The forward slots' words: slots 2k and 2k + 1 of pixel p in word k.
+const int kAtrousPairWords = (kAtrousTaps / 2 + 1) / 2;
+
+uint pairWordIndex(int word, ivec2 p) {
+  return (uint(word) * pc.size.y + uint(p.y)) * pc.size.x + uint(p.x);
+}
+
+// The weights are stored as 16-bit unorm (w is in [0, 1]: a product of exponentials and a
+// clamped cosine power): half the traffic of floats, and both ends of a pair read the one
+// stored value, so the kernel stays symmetric and the iteration conserves energy exactly
+// whatever the rounding (denoise_atrous). The rounding (1.5e-5) is far below the weights'
+// own tolerance: a w under 7.6e-6 becomes 0 and moves nothing.
+float storedSlot(int slot, ivec2 p) {
+  return unpackUnorm2x16(pairs[pairWordIndex(slot >> 1, p)])[slot & 1];
 }
 
 // The stored w(q, q + offset(i) step) (no kernel tap h): 0 where the partner is outside the
 // image, and where either pixel is background or frozen (denoisePairWeight).
 float storedPairWeight(ivec2 q, int i) {
-  if (forwardTap(i)) return pairs[pairIndex(i - kAtrousForward, q)];
+  if (forwardTap(i)) return storedSlot(i - kAtrousForward, q);
   ivec2 p = q + atrousOffset(i) * int(pc.stepSize);
   // Branch-free, as loadTap: the read at a clamped pixel, the outside a select.
-  float w = pairs[pairIndex(kAtrousTaps - 1 - i - kAtrousForward,
-                            clamp(p, ivec2(0), ivec2(pc.size) - 1))];
+  float w =
+      storedSlot(kAtrousTaps - 1 - i - kAtrousForward, clamp(p, ivec2(0), ivec2(pc.size) - 1));
   return insideImage(p, pc.size) ? w : 0.0;
 }
 

@@ -41,8 +41,9 @@ CAUSTICS_CONST(uint, kDenoiseAtrousBindingGuide, 2u);        // rgba32ui: the gu
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingWeights, 3u);      // r32f: W_p (weights writes it)
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingInputTiles, 4u);   // uint per tile: the input's activity
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingOutputTiles, 5u);  // uint per tile: the output's
-// float per pixel and forward offset (slot-major: [slot][y][x]): w(p, p + d step), denoise_pairs
-// writes it, the other two stages read it at p for forward d and at p + d step for backward d.
+// w(p, p + d step) per pixel and forward offset d, two 16-bit unorm weights a uint (slots 2k and
+// 2k + 1 in word k, word-major: [k][y][x]): denoise_pairs writes it, the other two stages read it
+// at p for forward d and at p + d step for backward d.
 CAUSTICS_CONST(uint, kDenoiseAtrousBindingPairs, 6u);
 // The widest a-trous kernel's radius in taps (the 5x5; kDenoiseAtrousRadiusConstantId is 1 or
 // this), and the forward half of its non-centre offsets (24 / 2): the pair buffer's slots per
@@ -51,6 +52,9 @@ CAUSTICS_CONST(uint, kDenoiseMaxAtrousRadius, 2u);
 CAUSTICS_CONST(uint, kDenoiseMaxForwardPairs,
                ((2u * kDenoiseMaxAtrousRadius + 1u) * (2u * kDenoiseMaxAtrousRadius + 1u) - 1u) /
                    2u);
+// The pair buffer's uints a pixel: two weights a word (unorm16: w is in [0, 1]; half the float
+// buffer's traffic, docs/runtime.md "Denoising").
+CAUSTICS_CONST(uint, kDenoisePairWords, (kDenoiseMaxForwardPairs + 1u) / 2u);
 
 // Tiles: every denoiser dispatch runs 8x8 workgroups, one per tile of kDenoiseTile px, and
 // writes for its output image one uint per tile, nonzero when a pixel of the tile has a colour

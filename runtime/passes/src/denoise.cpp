@@ -170,7 +170,7 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
     {
       vk::BufferDesc bd;
       bd.size =
-          VkDeviceSize(kDenoiseMaxForwardPairs) * settings.width * settings.height * sizeof(float);
+          VkDeviceSize(kDenoisePairWords) * settings.width * settings.height * sizeof(uint32_t);
       bd.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
       bd.name = layer + " pairs";
       L.pairs = vk::Buffer(device, bd);

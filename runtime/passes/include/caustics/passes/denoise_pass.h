@@ -40,8 +40,8 @@ struct DenoiseState {
     vk::Image color[2], moments[2];
     vk::Image temporal;  // the temporal result (rgb, variance): the a-trous input
     vk::Image weights;   // an iteration's normalisation W_p (denoise_weights)
-    // An iteration's pair weights w(p, p + d step), kDenoiseMaxForwardPairs floats a pixel
-    // (denoise_pairs); zeroed once (pairsCleared), since a tile skip leaves stale ones.
+    // An iteration's pair weights w(p, p + d step), kDenoisePairWords uints a pixel (two unorm16
+    // each, denoise_pairs); zeroed once (pairsCleared), since a tile skip leaves stale ones.
     vk::Buffer pairs;
     // Tile activity (shared/denoise.h kDenoiseTile) of temporal, scratch[0], scratch[1], output.
     vk::Buffer tiles[4];
