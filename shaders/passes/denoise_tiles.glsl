@@ -22,19 +22,31 @@ void publishTileActivity(bool pixelActive) {
 }
 
 #ifdef DENOISE_TILES_INPUT
+shared uint sFootprintActive;
+
 // Whether any input tile within `reach` px of this workgroup's tile is active: the same answer
-// for every invocation of the workgroup.
+// for every invocation of the workgroup, which all call it once (uniform control flow). The
+// (2r + 1)^2 flags are read side by side, one an invocation (64 cover r <= 3: every kernel and
+// step up to the 8 px one; wider steps loop). Read one after another, each behind the early exit
+// of the last, a skipped tile waited for up to 25 L2 round trips before it could exit, where the
+// skipped tiles' dispatches are most of a sparse layer's a-trous time on the H100 (glass_sphere:
+// 1.16 ms with the skip, 1.76 without; docs/bench/denoiser-2026-12-25-d measures the change).
 bool footprintActive(uint reach) {
   int r = int((reach + kDenoiseTile - 1u) / kDenoiseTile);
+  int side = 2 * r + 1;
   ivec2 t = ivec2(gl_WorkGroupID.xy), n = ivec2(gl_NumWorkGroups.xy);
-  for (int dy = -r; dy <= r; ++dy) {
-    for (int dx = -r; dx <= r; ++dx) {
-      ivec2 u = t + ivec2(dx, dy);
-      if (all(greaterThanEqual(u, ivec2(0))) && all(lessThan(u, n)) && inTiles[tileIndex(u)] != 0u)
-        return true;
-    }
+  if (gl_LocalInvocationIndex == 0u) sFootprintActive = 0u;
+  barrier();
+  bool any = false;
+  for (int k = int(gl_LocalInvocationIndex); k < side * side;
+       k += int(gl_WorkGroupSize.x * gl_WorkGroupSize.y)) {
+    ivec2 u = t + ivec2(k % side - r, k / side - r);
+    if (all(greaterThanEqual(u, ivec2(0))) && all(lessThan(u, n)) && inTiles[tileIndex(u)] != 0u)
+      any = true;
   }
-  return false;
+  if (any) atomicOr(sFootprintActive, 1u);
+  barrier();
+  return sFootprintActive != 0u;
 }
 #endif
 
