@@ -123,13 +123,20 @@ struct Row {
   double rmseRaw, rmseDen, relRaw, relDen, flux, peak, fluxConverged;
 };
 
-// rawMean: for a still camera the mean of the raw frames the denoised frame's history holds
-// (frames 1..f; on frame 1 that frame's): a single raw frame's mean moves with its own noise (the
-// atrium's mixed layer: 0.57x to 2.4x the converged mean from frame to frame), and the temporal
-// mean of those frames is what the history is. Along the orbit the converged mean of the pose:
-// the raw single frame there is no reference for a history of other views (measured 2026-12-25:
-// against it the atrium's illumination, 1.001 of the converged mean, read 1.052, its raw frame
-// being 0.952; cornell_box's 0.976 read 1.017).
+// rawMean: the mean of the raw frames the denoised frame's history holds, seen from its pose: for
+// a still camera frames 1..f (on frame 1 that frame's). Along the orbit the raw frames of the
+// poses' seeds 0..k, each rendered from pose k (historyMeans); the mixed layer keeps no history
+// where the view moves (docs/runtime.md, "Denoising"), so its frame's own. A single raw frame's
+// mean moves with its own noise (the atrium's mixed layer: 0.57x to 2.4x the converged mean from
+// frame to frame), and the temporal mean of those frames is what the history is: the rule asks
+// that the denoiser neither add nor lose light against its input. Caustic rays start at the
+// lights, so a seed's illumination deposits lie where they lie whatever the camera: rendered
+// from pose k, the history's frames are the noise the orbit's frames were. Not the raw single
+// frame at the pose (its own noise: the atrium's illumination, 1.001 of the converged mean, read
+// 1.052 against it, its raw frame being 0.952), not the raw frames as the orbit saw them (other
+// views: glass_sphere's caustic moves in the frame, their means 1.04-1.06x the pose's), and not
+// the converged mean (the rule before 2026-12-25's last change, printed as "conv": it charges the
+// denoiser with its input's noise, cornell_box's 0.976 where the history's frames read 1.008).
 Row judge(const std::vector<float>& raw, const std::vector<float>& den,
           const std::vector<float>& converged, double rawMean) {
   const metrics::Metrics mr = metrics::compare(raw, converged, 3);
@@ -206,6 +213,20 @@ class FrameRulesTest : public VulkanTest, public ::testing::WithParamInterface<S
         passes::orbitCameraToWorld(m_toWorld, m_pivot, kOrbitStep * float(pose));
     return passes::makeSceneCamera(toWorld, m_yfov, m_znear, m_scene->boundsMin(),
                                    m_scene->boundsMax(), kW, kH);
+  }
+  // Each tested layer's mean over the raw frames of the given seeds, all rendered from `pose`.
+  std::vector<double> historyMeans(uint32_t pose, uint32_t firstSeed, uint32_t frames) {
+    const auto& layers = GetParam().layers;
+    std::vector<double> m(layers.size(), 0.0);
+    passes::Renderer r(device(), *m_scene, settings(false));
+    for (uint32_t f = 0; f < frames; ++f) {
+      shader::GpuCamera c = camera(pose);
+      c.frame = firstSeed + f;
+      r.renderFrame(c, c.frame);
+      for (size_t i = 0; i < layers.size(); ++i)
+        m[i] += mean(rawLayer(r, layers[i])) / double(frames);
+    }
+    return m;
   }
   // Every tested layer accumulated over kConvergedFrames raw frames at `pose`.
   std::vector<std::vector<float>> converged(uint32_t pose) {
@@ -287,19 +308,19 @@ TEST_P(FrameRulesTest, MovingCamera) {
   if (!GetParam().assertMoving && !runAll())
     GTEST_SKIP() << "measured only: CAUSTICS_FRAME_RULES_ALL=1";
   const auto& layers = GetParam().layers;
+  constexpr uint32_t kFirstSeed = 50;
   passes::Renderer r(device(), *m_scene, settings(true));
   for (uint32_t pose = 0; pose < kOrbitPoses; ++pose) {
     shader::GpuCamera c = camera(pose);
-    c.frame = 50 + pose;
+    c.frame = kFirstSeed + pose;
     r.renderFrame(c, c.frame);
     ASSERT_TRUE(r.denoiseRan());
     if (pose == 0) continue;  // the first pose is the still camera's frame 1
     const std::vector<std::vector<float>> conv = converged(pose);
+    const std::vector<double> history = historyMeans(pose, kFirstSeed, pose + 1);
     for (size_t i = 0; i < layers.size(); ++i) {
       const std::vector<float> raw = rawLayer(r, layers[i]), den = denoisedLayer(r, layers[i]);
-      // The flux against the converged mean of this pose: the poses' raw means are of other
-      // views, the history holds parts of them.
-      const Row row = judge(raw, den, conv[i], mean(conv[i]));
+      const Row row = judge(raw, den, conv[i], layers[i] == Layer::Mixed ? mean(raw) : history[i]);
       if (std::getenv("CAUSTICS_FRAME_RULES_DUMP")) {  // the worst pixels (diagnosis)
         std::printf("  raw mean / converged mean %.4f\n", mean(raw) / mean(conv[i]));
         std::vector<size_t> idx(raw.size() / 3);
@@ -332,9 +353,9 @@ INSTANTIATE_TEST_SUITE_P(
     ShippedScenes, FrameRulesTest,
     ::testing::Values(SceneCase{"glass_sphere", {Layer::Illumination}, true, true},
                       SceneCase{"metal_ring", {Layer::Illumination}},
-                      SceneCase{"cornell_box", {Layer::Illumination}, true, false},
+                      SceneCase{"cornell_box", {Layer::Illumination}, true, true},
                       SceneCase{"atrium", {Layer::Illumination, Layer::Mixed, Layer::Sampled}},
-                      SceneCase{"pool", {Layer::Mixed, Layer::Sampled}},
+                      SceneCase{"pool", {Layer::Mixed, Layer::Sampled}, true, true},
                       SceneCase{"glass_sphere_mirror", {Layer::Illumination, Layer::Mixed}}),
     [](const ::testing::TestParamInfo<SceneCase>& p) { return std::string(p.param.name); });
 
