@@ -6,7 +6,7 @@
 #   u16  1896225: the pair weights as two 16-bit unorm a uint;
 #   new  4557ef5: + the tile-skip test's flags read side by side by the workgroup.
 # Carry .gl .devicebin (new) .devicebin_u16 .devicebin_base: each bin/caustics-render + spirv
-# (scripts/device_bundle.sh's, at that commit). VARIANTS picks builds.
+# (scripts/device_bundle.sh's, at that commit). VARIANTS picks builds, AB_REPS the repetitions (2).
 set -uo pipefail
 out=${OUT:-/tmp/o}; mkdir -p "$out"; log=$out/log.txt; : >"$log"
 say() { echo "$*" | tee -a "$log"; }
@@ -35,7 +35,7 @@ PY
 }
 C="--map-res 512 --rays-per-texel 1 --max-depth 3 --denoise"
 one atrium atrium base $C  # warm the clock
-for r in 1 2; do
+for r in $(seq 1 ${AB_REPS:-2}); do
   for v in $variants; do
     one atrium atrium $v $C
     one glass_sphere glass_sphere $v $C
