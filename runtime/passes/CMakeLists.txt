@@ -31,6 +31,7 @@ if(CAUSTICS_CAUSTIC_PASSES)
   # The caustic denoiser (denoise_pass.h) filters the caustic layers: built with them.
   list(APPEND CAUSTICS_PASS_SHADERS ${causticShaders}
        ${CMAKE_SOURCE_DIR}/shaders/passes/denoise_temporal.comp.glsl
+       ${CMAKE_SOURCE_DIR}/shaders/passes/denoise_tile_lists.comp.glsl
        ${CMAKE_SOURCE_DIR}/shaders/passes/denoise_pairs.comp.glsl
        ${CMAKE_SOURCE_DIR}/shaders/passes/denoise_weights.comp.glsl
        ${CMAKE_SOURCE_DIR}/shaders/passes/denoise_atrous.comp.glsl)

@@ -18,7 +18,8 @@
 // 5x worse than raw). A frozen pixel (converged: std below skipRelativeStd of its luminance)
 // keeps its value; a pixel whose neighbours' shot noise says they differ by many standard
 // deviations (a focus and its dark flank) exchanges nothing with them, so a focus stays a focus.
-// Host: set 0 = kDenoiseAtrousBinding*; push DenoiseAtrousPush; dispatch ceil(size / 8).
+// Host: set 0 = kDenoiseAtrousBinding*; push DenoiseAtrousPush; one workgroup per tile:
+// ceil(size / 8), or with the tile skip indirectly over denoise_tile_lists' list 1.
 #extension GL_GOOGLE_include_directive : require
 
 #include "shared/denoise.h"
@@ -60,16 +61,17 @@ vec4 filterPixel(ivec2 q) {
 }
 
 void main() {
-  ivec2 q = ivec2(gl_GlobalInvocationID.xy);
+  WorkTile w = workTile(kTileListAtrous);
+  ivec2 q = workPixel(w);
   bool inside = insideImage(q, pc.size);
-  // Nothing within reach (the radius in steps) of this tile in the input: zeros, no taps read.
-  if (pc.copyOnly == 0u && pc.skipInactiveTiles != 0u &&
-      !footprintActive(uint(kAtrousRadius) * pc.stepSize)) {
+  // Nothing within reach (the radius in steps) of this tile in the input, but a stale output:
+  // zeros, no taps read (denoise_tile_lists; an unlisted tile's output is already 0).
+  if (w.clear) {
     if (inside) imageStore(dst, q, vec4(0.0));
-    if (gl_LocalInvocationIndex == 0u) outTiles[tileIndex(ivec2(gl_WorkGroupID.xy))] = 0u;
+    if (gl_LocalInvocationIndex == 0u) outTiles[w.index] = 0u;
     return;
   }
   vec4 r = inside ? filterPixel(q) : vec4(0.0);
   if (inside) imageStore(dst, q, r);
-  publishTileActivity(any(greaterThan(r, vec4(0.0))));
+  publishTileActivity(any(greaterThan(r, vec4(0.0))), w.index);
 }

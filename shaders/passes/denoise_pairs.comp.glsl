@@ -9,8 +9,9 @@
 // (48 evaluations a pixel for the 5x5), and the evaluation, not the loads, is what a tap costs
 // on Hopper (docs/bench/README.md, "The denoiser's cost").
 // Host: set 0 = kDenoiseAtrousBinding* (output, weights and output tiles unused), push
-// DenoiseAtrousPush; dispatch ceil(size / 8) (one workgroup per tile: a tile with nothing active
-// within twice the kernel's reach writes nothing, as denoise_weights).
+// DenoiseAtrousPush; one workgroup per tile: ceil(size / 8), or with the tile skip indirectly
+// over denoise_tile_lists' list 0 (the tiles with an active input within twice the kernel's
+// reach; the others keep older pair weights, docs/runtime.md "Tiles").
 #extension GL_GOOGLE_include_directive : require
 
 #include "shared/denoise.h"
@@ -20,8 +21,8 @@
 #include "passes/denoise_tap.glsl"
 
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  if (!weightsTileRuns() || !insideImage(p, pc.size)) return;
+  ivec2 p = workPixel(workTile(kTileListWeights));
+  if (!insideImage(p, pc.size)) return;
   DenoiseTap a = loadTap(p);
   bool sends = a.valid && !a.frozen;
   for (int k = 0; k < kAtrousPairWords; ++k) {

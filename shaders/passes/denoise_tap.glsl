@@ -18,9 +18,15 @@ layout(set = 0, binding = kDenoiseAtrousBindingWeights, r32f) uniform image2D we
 layout(set = 0, binding = kDenoiseAtrousBindingInputTiles, scalar) readonly buffer InTiles {
   uint inTiles[];
 };
-// Written by denoise_atrous (the output's tile activity).
-layout(set = 0, binding = kDenoiseAtrousBindingOutputTiles, scalar) writeonly buffer OutTiles {
+// The output's tile activity: denoise_atrous writes it, denoise_tile_lists reads what the output
+// image holds before the iteration (a tile with a stale nonzero flag must be cleared).
+layout(set = 0, binding = kDenoiseAtrousBindingOutputTiles, scalar) buffer OutTiles {
   uint outTiles[];
+};
+// The tile lists and their dispatch arguments (shared/denoise.h): denoise_tile_lists writes them,
+// the stages read their workgroup's tile (workTile).
+layout(set = 0, binding = kDenoiseAtrousBindingTileLists, scalar) buffer TileLists {
+  uint tileLists[];
 };
 
 // w(p, p + d step) for the forward offsets d of each pixel (denoise_pairs writes, the other
@@ -121,13 +127,37 @@ float storedPairWeight(ivec2 q, int i) {
   return insideImage(p, pc.size) ? w : 0.0;
 }
 
-// Whether this workgroup's tile computes pair weights and W (denoise_pairs, denoise_weights):
-// denoise_atrous reads W_p at every tap of a tile it runs, and runs a tile with an active input
-// within reach R = radius * step, so W_p (and the pair weights it sums) are needed wherever an
-// active input lies within 2 R (a tile whose own R-neighbourhood is empty can still be read by a
-// neighbour's gather). The same answer for every invocation of the workgroup.
-bool weightsTileRuns() {
-  return pc.skipInactiveTiles == 0u || footprintActive(2u * uint(kAtrousRadius) * pc.stepSize);
+// The list of denoise_pairs and denoise_weights (0) and that of denoise_atrous (1).
+const uint kTileListWeights = 0u;
+const uint kTileListAtrous = 1u;
+
+// This workgroup's tile: with the tile skip, entry gl_WorkGroupID.x of the stage's list
+// (denoise_tile_lists; `clear`: nothing within reach, zeros to write), else the grid's.
+struct WorkTile {
+  ivec2 tile;
+  uint index;  // in the tile buffers
+  bool clear;
+};
+
+WorkTile workTile(uint list) {
+  uvec2 grid = tileGrid(pc.size);
+  WorkTile w;
+  if (pc.skipInactiveTiles == 0u) {
+    w.tile = ivec2(gl_WorkGroupID.xy);
+    w.index = tileIndex(w.tile, grid);
+    w.clear = false;
+    return w;
+  }
+  uint entry = tileLists[kDenoiseTileListsHeader + list * grid.x * grid.y + gl_WorkGroupID.x];
+  w.index = entry & ~kDenoiseTileClear;
+  w.tile = ivec2(w.index % grid.x, w.index / grid.x);
+  w.clear = (entry & kDenoiseTileClear) != 0u;
+  return w;
+}
+
+// The pixel of this invocation in `tile`.
+ivec2 workPixel(WorkTile w) {
+  return w.tile * int(kDenoiseTile) + ivec2(gl_LocalInvocationID.xy);
 }
 
 #endif

@@ -237,5 +237,6 @@ bool temporalPixel(ivec2 p) {
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   bool lit = insideImage(p, pc.size) && temporalPixel(p);
-  publishTileActivity(lit);  // the a-trous stages skip inactive tiles
+  // The a-trous stages skip inactive tiles (one workgroup per tile here: the grid's).
+  publishTileActivity(lit, tileIndex(ivec2(gl_WorkGroupID.xy), tileGrid(pc.size)));
 }

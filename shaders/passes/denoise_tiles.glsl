@@ -1,52 +1,49 @@
-// The denoiser's tile activity (shared/denoise.h, kDenoiseTile): one uint per 8x8 workgroup of
-// an image, nonzero when a pixel of it has a colour or a variance. The includer declares the
-// buffers `outTiles` (written) and, to test a footprint, `inTiles` (read), and dispatches one
-// workgroup per tile (gl_NumWorkGroups = the tile grid).
+// The denoiser's tile activity (shared/denoise.h, kDenoiseTile): one uint per 8x8 tile of an
+// image, nonzero when a pixel of it has a colour or a variance, 0 only where every pixel is 0
+// (denoise_tile_lists relies on it: a tile it does not list keeps its zeros). The includer
+// declares the buffer `outTiles` (written) and, for footprintActive, `inTiles` (read).
 #ifndef CAUSTICS_DENOISE_TILES_GLSL
 #define CAUSTICS_DENOISE_TILES_GLSL
 
 shared uint sTileActive;
 
-uint tileIndex(ivec2 tile) {
-  return uint(tile.y) * gl_NumWorkGroups.x + uint(tile.x);
+// The tile grid of an image of `size` px.
+uvec2 tileGrid(uvec2 size) {
+  return (size + kDenoiseTile - 1u) / kDenoiseTile;
 }
 
-// Every invocation of the workgroup calls it (uniform control flow): the tile's flag is the OR
-// of `pixelActive` over its pixels.
-void publishTileActivity(bool pixelActive) {
+uint tileIndex(ivec2 tile, uvec2 grid) {
+  return uint(tile.y) * grid.x + uint(tile.x);
+}
+
+// Every invocation of the workgroup (one tile, `index`) calls it (uniform control flow): the
+// tile's flag is the OR of `pixelActive` over its pixels.
+void publishTileActivity(bool pixelActive, uint index) {
   if (gl_LocalInvocationIndex == 0u) sTileActive = 0u;
   barrier();
   if (pixelActive) atomicOr(sTileActive, 1u);
   barrier();
-  if (gl_LocalInvocationIndex == 0u) outTiles[tileIndex(ivec2(gl_WorkGroupID.xy))] = sTileActive;
+  if (gl_LocalInvocationIndex == 0u) outTiles[index] = sTileActive;
 }
 
 #ifdef DENOISE_TILES_INPUT
-shared uint sFootprintActive;
-
-// Whether any input tile within `reach` px of this workgroup's tile is active: the same answer
-// for every invocation of the workgroup, which all call it once (uniform control flow). The
-// (2r + 1)^2 flags are read side by side, one an invocation (64 cover r <= 3: every kernel and
-// step up to the 8 px one; wider steps loop). Read one after another, each behind the early exit
-// of the last, a skipped tile waited for up to 25 L2 round trips before it could exit, where the
-// skipped tiles' dispatches are most of a sparse layer's a-trous time on the H100 (glass_sphere:
-// 1.16 ms with the skip, 1.76 without; docs/bench/denoiser-2026-12-25-d measures the change).
-bool footprintActive(uint reach) {
+// Whether an input tile within `reach` px of `tile` is active, and (second) one within `near` px
+// (near <= reach): one invocation's answer for one tile (denoise_tile_lists).
+bvec2 footprintActive(ivec2 tile, uvec2 grid, uint reach, uint near) {
   int r = int((reach + kDenoiseTile - 1u) / kDenoiseTile);
-  int side = 2 * r + 1;
-  ivec2 t = ivec2(gl_WorkGroupID.xy), n = ivec2(gl_NumWorkGroups.xy);
-  if (gl_LocalInvocationIndex == 0u) sFootprintActive = 0u;
-  barrier();
-  bool any = false;
-  for (int k = int(gl_LocalInvocationIndex); k < side * side;
-       k += int(gl_WorkGroupSize.x * gl_WorkGroupSize.y)) {
-    ivec2 u = t + ivec2(k % side - r, k / side - r);
-    if (all(greaterThanEqual(u, ivec2(0))) && all(lessThan(u, n)) && inTiles[tileIndex(u)] != 0u)
-      any = true;
+  int rn = int((near + kDenoiseTile - 1u) / kDenoiseTile);
+  bvec2 found = bvec2(false);
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      ivec2 u = tile + ivec2(dx, dy);
+      if (any(lessThan(u, ivec2(0))) || any(greaterThanEqual(u, ivec2(grid))) ||
+          inTiles[tileIndex(u, grid)] == 0u)
+        continue;
+      found.x = true;
+      if (max(abs(dx), abs(dy)) <= rn) found.y = true;
+    }
   }
-  if (any) atomicOr(sFootprintActive, 1u);
-  barrier();
-  return sFootprintActive != 0u;
+  return found;
 }
 #endif
 

@@ -4,8 +4,8 @@
 // taps spaced stepSize px) in proportion to h w(p, q) (denoise_common.glsl's symmetric pair weight,
 // which denoise_pairs stored once per pair); this pass writes W_p = sum_q h w(p, q) (the centre
 // tap h_0^2 included, so W_p > 0), denoise_atrous divides by it. Host: set 0 =
-// kDenoiseAtrousBinding* (output and output tiles unused), push DenoiseAtrousPush; dispatch
-// ceil(size / 8) (one workgroup per tile: inactive tiles write nothing).
+// kDenoiseAtrousBinding* (output and output tiles unused), push DenoiseAtrousPush; dispatched as
+// denoise_pairs (list 0 with the tile skip: unlisted tiles write nothing).
 #extension GL_GOOGLE_include_directive : require
 
 #include "shared/denoise.h"
@@ -15,8 +15,8 @@
 #include "passes/denoise_tap.glsl"
 
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  if (!weightsTileRuns() || !insideImage(p, pc.size)) return;
+  ivec2 p = workPixel(workTile(kTileListWeights));
+  if (!insideImage(p, pc.size)) return;
   float sum = atrousH(0) * atrousH(0);
   // A background or frozen pixel's pairs are all 0 (denoise_pairs): W_p = h_0^2, read from its
   // own texels instead of its 24 pair weights (most of a sunlit layer is frozen: the pool's

@@ -62,6 +62,25 @@ CAUSTICS_CONST(uint, kDenoisePairWords, (kDenoiseMaxForwardPairs + 1u) / 2u);
 // whose input tiles within that reach are all inactive writes zeros without reading a tap
 // (most of a caustic layer is black: "skip what a scene doesn't need").
 CAUSTICS_CONST(uint, kDenoiseTile, 8u);
+// The tile lists (DenoiseAtrousPush::skipInactiveTiles): per layer a uint buffer that
+// denoise_tile_lists fills before each iteration's stages, which are dispatched indirectly over
+// it, a workgroup per listed tile (an unlisted tile costs nothing):
+//   word kDenoiseTileArgsStride i + 0..2: VkDispatchIndirectCommand of iteration i's
+//     denoise_pairs and denoise_weights, over list 0 (the tiles with an active input tile
+//     within 2 R S px: denoise_atrous reads their W);
+//   word kDenoiseTileArgsStride i + kDenoiseTileArgsAtrous + 0..2: that of its denoise_atrous,
+//     over list 1 (the tiles with an active input within R S px, and those to clear: nothing
+//     within reach but a stale output, entries marked kDenoiseTileClear);
+//   from word kDenoiseTileListsHeader: list 0, then list 1, a tile count of words each (tile
+//   index y * tilesX + x).
+CAUSTICS_CONST(uint, kDenoiseAtrousBindingTileLists, 7u);
+// The a-trous iterations at most (DenoiseSettings::atrousIterations, checked in setScene; the
+// 8th has a step of 128 px).
+CAUSTICS_CONST(uint, kDenoiseMaxAtrousIterations, 8u);
+CAUSTICS_CONST(uint, kDenoiseTileArgsStride, 8u);
+CAUSTICS_CONST(uint, kDenoiseTileArgsAtrous, 4u);
+CAUSTICS_CONST(uint, kDenoiseTileListsHeader, kDenoiseMaxAtrousIterations* kDenoiseTileArgsStride);
+CAUSTICS_CONST(uint, kDenoiseTileClear, 0x80000000u);
 
 // The a-trous kernel's radius in taps, a specialization constant of denoise_pairs,
 // denoise_weights and denoise_atrous (DenoiseSettings::atrousWideIterations): 2, the 5x5 B3-spline
@@ -118,11 +137,14 @@ struct DenoiseAtrousPush {
   float sigmaNormal;
   float sigmaPlane;
   float skipRelativeStd;
-  uint skipInactiveTiles;  // 1: tiles with nothing within reach are skipped (same result, faster)
+  // 1: tiles with nothing within reach are skipped (same result, faster): the stages run over
+  // the tile lists (kDenoiseAtrousBindingTileLists), not the whole grid.
+  uint skipInactiveTiles;
   // The linear view depth of a guide position x: dot(depthPlane.xyz, x) + depthPlane.w (minus the
   // view matrix's third row, as the G-buffer's depth: common/gbuffer_encode.glsl).
   vec4 depthPlane;
-  uint _pad0, _pad1, _pad2;
+  uint iteration;  // its tile lists' arguments: word kDenoiseTileArgsStride * iteration
+  uint _pad0, _pad1;
 };
 CAUSTICS_ASSERT_SIZE(DenoiseAtrousPush, 64);
 

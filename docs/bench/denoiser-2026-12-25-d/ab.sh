@@ -1,19 +1,21 @@
 #!/usr/bin/env bash
-# The a-trous stages, three builds (issue 14 §4, issue 15 §3; NOTES.md):
+# The a-trous stages, four builds (issue 14 §4, issue 15 §3; NOTES.md):
 #   base b736760 (the last stop): the pair weights as floats, a frozen pixel's W_p from its own
 #        texels (c508b6b) and direct_sampled denoised only with a Monte Carlo light (1a1710b),
 #        neither timed before;
 #   u16  1896225: the pair weights as two 16-bit unorm a uint;
-#   new  4557ef5: + the tile-skip test's flags read side by side by the workgroup.
-# Carry .gl .devicebin (new) .devicebin_u16 .devicebin_base: each bin/caustics-render + spirv
-# (scripts/device_bundle.sh's, at that commit). VARIANTS picks builds, AB_REPS the repetitions (2).
+#   tile 4557ef5: + the tile-skip test's flags read side by side by the workgroup;
+#   new  the working tree: the stages dispatched indirectly over denoise_tile_lists' lists.
+# Call 1 ran base, u16 and new = 4557ef5 (NOTES.md). Carry .gl .devicebin (new) and the
+# variants' .devicebin_<name>: each bin/caustics-render + spirv (scripts/device_bundle.sh's, at
+# that commit). VARIANTS picks builds (default: tile new), AB_REPS the repetitions (2).
 set -uo pipefail
 out=${OUT:-/tmp/o}; mkdir -p "$out"; log=$out/log.txt; : >"$log"
 say() { echo "$*" | tee -a "$log"; }
 source scripts/device_env.sh
 b=.devicebin; S=$b/scenes
-declare -A bin=([base]=.devicebin_base [u16]=.devicebin_u16 [new]=.devicebin)
-variants=${VARIANTS:-base u16 new}
+declare -A bin=([base]=.devicebin_base [u16]=.devicebin_u16 [tile]=.devicebin_tile [new]=.devicebin)
+variants=${VARIANTS:-tile new}
 echo "scene,variant,args,denoise_temporal,denoise_atrous,total" > $out/ab.csv
 one() { # dir stem variant args...
   local d=$1 sc=$2 v=$3; shift 3
@@ -44,7 +46,7 @@ for r in $(seq 1 ${AB_REPS:-2}); do
   done
 done
 # Same image? (--deterministic: the caustic words in fixed point; u16 differs from base by the
-# weights' rounding, new must equal u16.)
+# weights' rounding, tile and new must equal u16.)
 for v in $variants; do
   F=4 one atrium atrium $v --map-res 512 --max-depth 3 --denoise --deterministic
   F=4 one pool pool $v --map-res 512 --max-depth 3 --denoise --deterministic

@@ -24,7 +24,7 @@ constexpr int kSampledLayer = 2;
 // What each layer's count word means for its noise (shared/denoise.h, kDenoiseNoise*).
 constexpr uint32_t kLayerNoise[DenoiseState::kLayers] = {
     shader::kDenoiseNoiseDeposits, shader::kDenoiseNoisePhotons, shader::kDenoiseNoiseSamples};
-constexpr uint32_t kMaxAtrousIterations = 8;  // step 2^7 = 128 px
+constexpr uint32_t kMaxAtrousIterations = shader::kDenoiseMaxAtrousIterations;
 
 void checkSettings(const DenoiseSettings& s) {
   auto fail = [](const std::string& what) {
@@ -142,7 +142,9 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
                                {kDenoiseAtrousBindingOutputTiles, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                                 1, cs, false, false, "output tiles"},
                                {kDenoiseAtrousBindingPairs, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
-                                cs, false, false, "pairs"}},
+                                cs, false, false, "pairs"},
+                               {kDenoiseAtrousBindingTileLists, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                1, cs, false, false, "tile lists"}},
                               "denoise_atrous");
   const std::pair<const vk::DescriptorSetLayout*, uint32_t> sets[] = {
       {&s.temporalSetLayout, 2 * DenoiseState::kLayers},
@@ -180,9 +182,18 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
     for (int t = 0; t < 4; ++t) {
       vk::BufferDesc bd;
       bd.size = VkDeviceSize(tilesX) * tilesY * sizeof(uint32_t);
-      bd.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+      bd.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
       bd.name = layer + " tiles " + std::to_string(t);
       L.tiles[t] = vk::Buffer(device, bd);
+    }
+    {
+      vk::BufferDesc bd;  // the arguments, then two lists of every tile
+      bd.size = (VkDeviceSize(kDenoiseTileListsHeader) + 2 * VkDeviceSize(tilesX) * tilesY) *
+                sizeof(uint32_t);
+      bd.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                 VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+      bd.name = layer + " tile lists";
+      L.tileLists = vk::Buffer(device, bd);
     }
     L.output = makeFrameImage(device, settings.width, settings.height, kLayerOutputs[l]);
     resources.set(kLayerOutputs[l], L.output);
@@ -220,6 +231,7 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
             .buffer(kDenoiseAtrousBindingInputTiles, L.tiles[src])
             .buffer(kDenoiseAtrousBindingOutputTiles, L.tiles[dst])
             .buffer(kDenoiseAtrousBindingPairs, L.pairs)
+            .buffer(kDenoiseAtrousBindingTileLists, L.tileLists)
             .update(device, set);
       }
     }
@@ -239,7 +251,9 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
       device, s.temporalLayout,
       vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_temporal.comp.spv"),
       "denoise_temporal", &constants);
-  // denoise_pairs and denoise_weights read the same set layout (their subsets).
+  // denoise_tile_lists, denoise_pairs and denoise_weights read the same set layout (subsets).
+  const vk::ShaderModule tileLists =
+      vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_tile_lists.comp.spv");
   const vk::ShaderModule pairs =
       vk::ShaderModule::fromFile(device, spirvDir() / "passes/denoise_pairs.comp.spv");
   const vk::ShaderModule weights =
@@ -250,6 +264,8 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
     vk::SpecializationConstants kernel;
     kernel.set(kDenoiseAtrousRadiusConstantId, radius);
     const std::string suffix = radius == kDenoiseMaxAtrousRadius ? " 5x5" : " 3x3";
+    s.tileListsPipeline[radius - 1] = vk::createComputePipeline(
+        device, s.atrousLayout, tileLists, "denoise_tile_lists" + suffix, &kernel);
     s.pairsPipeline[radius - 1] =
         vk::createComputePipeline(device, s.atrousLayout, pairs, "denoise_pairs" + suffix, &kernel);
     s.weightsPipeline[radius - 1] = vk::createComputePipeline(device, s.atrousLayout, weights,
@@ -258,7 +274,7 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
                                                              "denoise_atrous" + suffix, &kernel);
   }
   s.resetPending = true;
-  s.pairsCleared = false;
+  s.buffersCleared = false;
 }
 
 bool DenoiseTemporalPass::enabled(const FrameContext& ctx) const {
@@ -330,6 +346,7 @@ bool DenoiseAtrousPass::enabled(const FrameContext& ctx) const {
 }
 
 void DenoiseAtrousPass::execute(FrameContext& ctx) {
+  using namespace shader;
   DenoiseState& s = *m_state;
   if (!anyLayerRuns(s)) return;
   const auto& d = ctx.settings.denoiser;
@@ -338,14 +355,30 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
   const uint32_t dispatches = std::max(d.atrousIterations, 1u);
   cmd.transition(s.guide[s.guideParity], vk::state::kComputeRead);
   // A tile skip leaves pair weights of earlier iterations (or none) between empty pixels, where
-  // they move nothing but must be finite: zeros once.
-  if (!s.pairsCleared) {
+  // they move nothing but must be finite: zeros once. The a-trous images' tile flags start set
+  // (what a new image holds is unknown), so the first frame clears every tile it does not run.
+  if (!s.buffersCleared) {
     for (int l = 0; l < DenoiseState::kLayers; ++l) {
       if (!s.present[l]) continue;
-      cmd.transition(s.layers[l].pairs, vk::state::kTransferDst);
-      cmd.fillBuffer(s.layers[l].pairs, 0);
+      DenoiseState::Layer& L = s.layers[l];
+      cmd.transition(L.pairs, vk::state::kTransferDst);
+      cmd.fillBuffer(L.pairs, 0);
+      for (int t = 1; t < 4; ++t) {
+        cmd.transition(L.tiles[t], vk::state::kTransferDst);
+        cmd.fillBuffer(L.tiles[t], ~0u);
+      }
     }
-    s.pairsCleared = true;
+    s.buffersCleared = true;
+  }
+  // With the tile skip every stage runs over the tile lists that denoise_tile_lists builds for
+  // its iteration (0 iterations: the copy runs every tile).
+  const bool lists = d.skipInactiveTiles && d.atrousIterations > 0;
+  if (lists) {  // this frame's dispatch counts start at 0
+    for (int l = 0; l < DenoiseState::kLayers; ++l) {
+      if (!layerRuns(s, l)) continue;
+      cmd.transition(s.layers[l].tileLists, vk::state::kTransferDst);
+      cmd.fillBuffer(s.layers[l].tileLists, 0, 0, kDenoiseTileListsHeader * sizeof(uint32_t));
+    }
   }
   // The linear view depth of the guide's positions, as the G-buffer's: -(view x).z.
   const glm::mat4& view = ctx.camera.view;
@@ -354,13 +387,26 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
   // layers are independent, so the GPU runs them side by side, and a sparse layer's short
   // dispatch no longer waits alone for its own barrier (5-7 % off the a-trous on an H200,
   // docs/bench/denoiser-2026-12-25-b).
-  auto dispatchLayers = [&](const vk::Pipeline& pipeline, int src, int dst) {
+  const uint32_t tilesX = (s.width + kDenoiseTile - 1) / kDenoiseTile;
+  const uint32_t tilesY = (s.height + kDenoiseTile - 1) / kDenoiseTile;
+  // A stage's dispatch of each layer: one workgroup per tile (kEveryTile), one invocation per
+  // tile (kOneInvocationPerTile: denoise_tile_lists, 8x8 tiles a workgroup), or one workgroup
+  // per entry of the tile list whose arguments are word `argsWord` of the layer's lists.
+  constexpr int64_t kEveryTile = -1, kOneInvocationPerTile = -2;
+  auto dispatchLayers = [&](const vk::Pipeline& pipeline, int src, int dst, int64_t argsWord) {
     cmd.bindPipeline(pipeline);
     for (int l = 0; l < DenoiseState::kLayers; ++l) {
       if (!layerRuns(s, l)) continue;
       cmd.bindDescriptorSet(pipeline, 0,
                             s.layers[l].atrousSets[s.guideParity][atrousSetIndex(src, dst)]);
-      cmd.dispatch((s.width + 7) / 8, (s.height + 7) / 8);
+      if (argsWord == kEveryTile) {
+        cmd.dispatch(tilesX, tilesY);
+      } else if (argsWord == kOneInvocationPerTile) {
+        cmd.dispatch((tilesX + kDenoiseTile - 1) / kDenoiseTile,
+                     (tilesY + kDenoiseTile - 1) / kDenoiseTile);
+      } else {
+        cmd.dispatchIndirect(s.layers[l].tileLists, VkDeviceSize(argsWord) * sizeof(uint32_t));
+      }
     }
   };
   int src = 0;
@@ -374,12 +420,27 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
                                          d.sigmaNormal,
                                          d.sigmaPlane,
                                          d.skipRelativeStd,
-                                         d.skipInactiveTiles ? 1u : 0u,
+                                         lists ? 1u : 0u,
                                          depthPlane,
-                                         0u,
+                                         i,
                                          0u,
                                          0u};
     cmd.pushConstants(s.atrousLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
+    const int64_t argsWeights = lists ? int64_t(kDenoiseTileArgsStride) * i : kEveryTile;
+    const int64_t argsAtrous = lists ? argsWeights + kDenoiseTileArgsAtrous : kEveryTile;
+    if (lists) {
+      // The lists from the input's and the output's tile flags (after the last iteration's
+      // stages read the lists and its denoise_atrous wrote this input).
+      for (int l = 0; l < DenoiseState::kLayers; ++l) {
+        if (!layerRuns(s, l)) continue;
+        DenoiseState::Layer& L = s.layers[l];
+        cmd.transition(L.tiles[src], vk::state::kComputeRead);
+        cmd.transition(L.tiles[dst], vk::state::kComputeRead);
+        cmd.transition(L.tileLists, vk::state::kComputeReadWrite);
+      }
+      cmd.flushBarriers();
+      dispatchLayers(s.tileListsPipeline[kernel], src, dst, kOneInvocationPerTile);
+    }
     for (int l = 0; l < DenoiseState::kLayers; ++l) {
       if (!layerRuns(s, l)) continue;
       DenoiseState::Layer& L = s.layers[l];
@@ -387,16 +448,17 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
       cmd.transition(L.tiles[src], vk::state::kComputeRead);
       cmd.transition(L.pairs, vk::state::kComputeReadWrite);
       cmd.transition(L.weights, vk::state::kComputeReadWrite);
+      if (lists) cmd.transition(L.tileLists, vk::state::kIndirectComputeRead);
     }
     cmd.flushBarriers();
     if (d.atrousIterations > 0) {
       // The pair weights of this iteration's scatter, each pair once, from its input; then W_p.
-      dispatchLayers(s.pairsPipeline[kernel], src, dst);
+      dispatchLayers(s.pairsPipeline[kernel], src, dst, argsWeights);
       for (int l = 0; l < DenoiseState::kLayers; ++l) {
         if (layerRuns(s, l)) cmd.transition(s.layers[l].pairs, vk::state::kComputeRead);
       }
       cmd.flushBarriers();
-      dispatchLayers(s.weightsPipeline[kernel], src, dst);
+      dispatchLayers(s.weightsPipeline[kernel], src, dst, argsWeights);
     }
     for (int l = 0; l < DenoiseState::kLayers; ++l) {
       if (!layerRuns(s, l)) continue;
@@ -406,7 +468,7 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
       cmd.transition(L.tiles[dst], vk::state::kComputeReadWrite);
     }
     cmd.flushBarriers();
-    dispatchLayers(s.atrousPipeline[kernel], src, dst);
+    dispatchLayers(s.atrousPipeline[kernel], src, dst, argsAtrous);
     src = dst;
   }
 }

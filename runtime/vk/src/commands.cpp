@@ -216,6 +216,11 @@ void CommandBuffer::dispatch(uint32_t x, uint32_t y, uint32_t z) {
   vkCmdDispatch(m_cmd, x, y, z);
 }
 
+void CommandBuffer::dispatchIndirect(const Buffer& args, VkDeviceSize offset) {
+  flushBarriers();
+  vkCmdDispatchIndirect(m_cmd, args.handle(), offset);
+}
+
 void CommandBuffer::traceRays(const VkStridedDeviceAddressRegionKHR& raygen,
                               const VkStridedDeviceAddressRegionKHR& miss,
                               const VkStridedDeviceAddressRegionKHR& hit,

@@ -532,13 +532,17 @@ TEST_F(DenoiseTest, FiniteAndZeroWithoutCaustics) {
 // The tile skip (shared/denoise.h kDenoiseTile) only skips work: with it and without it the
 // denoised layers agree, frame after frame, on a view where most tiles are black; skipped pixels
 // are exactly 0 in both. (Not bit for bit: the two shader paths may round a fused multiply-add
-// differently, seen as 1 ulp at frame 3 on lavapipe.)
+// differently, seen as 1 ulp at frame 3 on lavapipe.) Frames 4-7 move the camera sideways, so
+// the caustic leaves tiles it lit: their stale output must be cleared (denoise_tile_lists'
+// clear entries), since an unlisted tile keeps what it holds.
 TEST_F(DenoiseTest, TileSkipChangesNothing) {
-  const shader::GpuCamera cam = camera(kEye, kFocus);
+  const glm::vec3 right = glm::vec3(passes::lookAtCameraToWorld(kEye, kFocus)[0]);
   passes::FrameSettings on = settings(0.5f, true), off = on;
   off.denoiser.skipInactiveTiles = false;
   passes::Renderer a(device(), scene(), on), b(device(), scene(), off);
-  for (uint32_t f = 0; f < 4; ++f) {
+  for (uint32_t f = 0; f < 8; ++f) {
+    const glm::vec3 shift = float(f < 4 ? 0 : f - 3) * 0.25f * right;
+    const shader::GpuCamera cam = camera(kEye + shift, kFocus + shift);
     a.renderFrame(cam, f);
     b.renderFrame(cam, f);
     const std::vector<float> da = a.readCausticLayer(kCausticsIllumination);

@@ -29,10 +29,12 @@ struct DenoiseState {
   // The scene has a Monte Carlo light (GpuScene::hasSampledLight): direct_sampled is denoised.
   // Without one it is 0 everywhere, and its temporal pass and a-trous dispatches are skipped.
   bool sampledActive = true;
-  bool resetPending = true;   // the next frame ignores the history
-  bool pairsCleared = false;  // the layers' pair buffers hold finite values (zeros at first)
-  uint32_t parity = 0;        // history images [parity] are this frame's
-  uint32_t guideParity = 0;   // the guide the temporal pass wrote this frame
+  bool resetPending = true;  // the next frame ignores the history
+  // The layers' pair buffers hold finite values (zeros at first) and their a-trous tile flags
+  // say what the images hold (all set at first: every tile stale).
+  bool buffersCleared = false;
+  uint32_t parity = 0;       // history images [parity] are this frame's
+  uint32_t guideParity = 0;  // the guide the temporal pass wrote this frame
   uint32_t width = 0, height = 0;
   std::array<bool, kLayers> present{};
   struct Layer {
@@ -41,10 +43,12 @@ struct DenoiseState {
     vk::Image temporal;  // the temporal result (rgb, variance): the a-trous input
     vk::Image weights;   // an iteration's normalisation W_p (denoise_weights)
     // An iteration's pair weights w(p, p + d step), kDenoisePairWords uints a pixel (two unorm16
-    // each, denoise_pairs); zeroed once (pairsCleared), since a tile skip leaves stale ones.
+    // each, denoise_pairs); zeroed once (buffersCleared), since a tile skip leaves stale ones.
     vk::Buffer pairs;
     // Tile activity (shared/denoise.h kDenoiseTile) of temporal, scratch[0], scratch[1], output.
     vk::Buffer tiles[4];
+    // An iteration's tile lists and their dispatch arguments (denoise_tile_lists; the tile skip).
+    vk::Buffer tileLists;
     vk::Image scratch[2];  // a-trous ping-pong
     vk::Image output;      // registered as the layer's .denoised resource
     // The a-trous chain: its input, the ping-pong, its output (tiles[] in the same order).
@@ -63,7 +67,7 @@ struct DenoiseState {
   vk::PipelineLayout temporalLayout, atrousLayout;
   vk::Pipeline temporalPipeline;
   // [0]: the 3x3 kernel, [1]: the 5x5 (kDenoiseAtrousRadiusConstantId 1, 2)
-  vk::Pipeline pairsPipeline[2], weightsPipeline[2], atrousPipeline[2];
+  vk::Pipeline tileListsPipeline[2], pairsPipeline[2], weightsPipeline[2], atrousPipeline[2];
   uint32_t historyResets = 0;  // frames that started without history
 };
 

@@ -94,6 +94,9 @@ class CommandBuffer {
     pushConstants(layout, stages, 0, sizeof(T), &value);
   }
   void dispatch(uint32_t x, uint32_t y = 1, uint32_t z = 1);
+  // The workgroup counts from a VkDispatchIndirectCommand in `args` at `offset` (a GPU-built
+  // count; the buffer in an indirect-read state, e.g. state::kIndirectComputeRead).
+  void dispatchIndirect(const Buffer& args, VkDeviceSize offset);
   void traceRays(const VkStridedDeviceAddressRegionKHR& raygen,
                  const VkStridedDeviceAddressRegionKHR& miss,
                  const VkStridedDeviceAddressRegionKHR& hit,

@@ -80,6 +80,11 @@ inline constexpr ResourceState kVertexInput{
 inline constexpr ResourceState kIndirectArgs{VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
                                              VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT,
                                              VK_IMAGE_LAYOUT_UNDEFINED};
+// A buffer that holds both a dispatch's indirect arguments and data its compute shaders read.
+inline constexpr ResourceState kIndirectComputeRead{
+    VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+    VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+    VK_IMAGE_LAYOUT_UNDEFINED};
 // Vertex/index/AABB/instance buffers read by an acceleration-structure build.
 inline constexpr ResourceState kAsBuildInput{
     VK_PIPELINE_STAGE_2_ACCELERATION_STRUCTURE_BUILD_BIT_KHR, VK_ACCESS_2_SHADER_READ_BIT,
