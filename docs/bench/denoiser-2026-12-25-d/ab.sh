@@ -36,7 +36,7 @@ PY
   echo "$sc $v $* $(md5sum < /tmp/x_$v.png | cut -c1-16)" >> $out/png_md5.txt
 }
 C="--map-res 512 --rays-per-texel 1 --max-depth 3 --denoise"
-one atrium atrium base $C  # warm the clock
+one atrium atrium ${variants%% *} $C  # warm the clock
 for r in $(seq 1 ${AB_REPS:-2}); do
   for v in $variants; do
     one atrium atrium $v $C
