@@ -26,6 +26,11 @@ constexpr uint32_t kLayerNoise[DenoiseState::kLayers] = {
     shader::kDenoiseNoiseDeposits, shader::kDenoiseNoisePhotons, shader::kDenoiseNoiseSamples};
 constexpr uint32_t kMaxAtrousIterations = shader::kDenoiseMaxAtrousIterations;
 
+// Tiles of kDenoiseTile px (every denoiser workgroup is one) covering `n` px, or tiles of tiles.
+constexpr uint32_t tilesOver(uint32_t n) {
+  return (n + shader::kDenoiseTile - 1) / shader::kDenoiseTile;
+}
+
 void checkSettings(const DenoiseSettings& s) {
   auto fail = [](const std::string& what) {
     throw std::invalid_argument("denoiser settings: " + what);
@@ -177,8 +182,7 @@ void DenoiseTemporalPass::setScene(scene::GpuScene& scene, FrameResources& resou
       bd.name = layer + " pairs";
       L.pairs = vk::Buffer(device, bd);
     }
-    const uint32_t tilesX = (settings.width + kDenoiseTile - 1) / kDenoiseTile;
-    const uint32_t tilesY = (settings.height + kDenoiseTile - 1) / kDenoiseTile;
+    const uint32_t tilesX = tilesOver(settings.width), tilesY = tilesOver(settings.height);
     for (int t = 0; t < 4; ++t) {
       vk::BufferDesc bd;
       bd.size = VkDeviceSize(tilesX) * tilesY * sizeof(uint32_t);
@@ -321,7 +325,7 @@ void DenoiseTemporalPass::execute(FrameContext& ctx) {
     first = false;
     cmd.bindDescriptorSet(s.temporalPipeline, 0, L.temporalSets[cur]);
     cmd.pushConstants(s.temporalLayout, VK_SHADER_STAGE_COMPUTE_BIT, push);
-    cmd.dispatch((s.width + 7) / 8, (s.height + 7) / 8);
+    cmd.dispatch(tilesOver(s.width), tilesOver(s.height));
     ctx.resources.set(kLayerHistories[l], L.color[cur]);  // readback names this frame's
   }
   s.resetPending = false;
@@ -387,8 +391,7 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
   // layers are independent, so the GPU runs them side by side, and a sparse layer's short
   // dispatch no longer waits alone for its own barrier (5-7 % off the a-trous on an H200,
   // docs/bench/denoiser-2026-12-25-b).
-  const uint32_t tilesX = (s.width + kDenoiseTile - 1) / kDenoiseTile;
-  const uint32_t tilesY = (s.height + kDenoiseTile - 1) / kDenoiseTile;
+  const uint32_t tilesX = tilesOver(s.width), tilesY = tilesOver(s.height);
   // A stage's dispatch of each layer: one workgroup per tile (kEveryTile), one invocation per
   // tile (kOneInvocationPerTile: denoise_tile_lists, 8x8 tiles a workgroup), or one workgroup
   // per entry of the tile list whose arguments are word `argsWord` of the layer's lists.
@@ -402,8 +405,7 @@ void DenoiseAtrousPass::execute(FrameContext& ctx) {
       if (argsWord == kEveryTile) {
         cmd.dispatch(tilesX, tilesY);
       } else if (argsWord == kOneInvocationPerTile) {
-        cmd.dispatch((tilesX + kDenoiseTile - 1) / kDenoiseTile,
-                     (tilesY + kDenoiseTile - 1) / kDenoiseTile);
+        cmd.dispatch(tilesOver(tilesX), tilesOver(tilesY));
       } else {
         cmd.dispatchIndirect(s.layers[l].tileLists, VkDeviceSize(argsWord) * sizeof(uint32_t));
       }
