@@ -3,8 +3,8 @@
 // The edge-stopping weight w(p, q) (denoise_common.glsl) is symmetric, so each pair is evaluated
 // once: every foreground pixel p writes w(p, p + d step) for the forward half of the kernel's
 // offsets d (denoise_tap.glsl forwardTap: 12 of the 5x5's 24, 4 of the 3x3's 8; two unorm16 a
-// uint, storedSlot), read from this
-// iteration's input (luminance and its variance) and the guide. denoise_weights sums them into
+// uint, storedSlot), read from this iteration's input (luminance and its variance) and the
+// guide. denoise_weights sums them into
 // W_p, denoise_atrous gathers with them: before, both stages evaluated every pair from both ends
 // (48 evaluations a pixel for the 5x5), and the evaluation, not the loads, is what a tap costs
 // on Hopper (docs/bench/README.md, "The denoiser's cost").
